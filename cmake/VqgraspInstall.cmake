@@ -1,0 +1,37 @@
+# Installation: headers, libraries, tools, data under share/vqgrasp, a CMake package with a version
+# file (find_package(vqgrasp CONFIG)), the SuiteSparse find module it relies on, and pkg-config.
+include(CMakePackageConfigHelpers)
+set(VQG_CMAKE_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/vqgrasp")
+
+install(DIRECTORY include/vqgrasp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY "${PROJECT_BINARY_DIR}/include/vqgrasp" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vqgrasp)
+
+install(TARGETS ${VQG_LIBRARY_TARGETS} EXPORT vqgraspTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT vqgraspTargets NAMESPACE vqgrasp:: DESTINATION ${VQG_CMAKE_INSTALL_DIR})
+
+configure_package_config_file(cmake/vqgraspConfig.cmake.in
+  "${PROJECT_BINARY_DIR}/vqgraspConfig.cmake" INSTALL_DESTINATION ${VQG_CMAKE_INSTALL_DIR})
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/vqgraspConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/vqgraspConfig.cmake"
+              "${PROJECT_BINARY_DIR}/vqgraspConfigVersion.cmake"
+              cmake/FindSuiteSparse.cmake
+        DESTINATION ${VQG_CMAKE_INSTALL_DIR})
+
+set(VQG_PC_NATIVE_FLAG "")
+if(VQG_NATIVE)
+  set(VQG_PC_NATIVE_FLAG "-march=native")
+endif()
+set(VQG_PC_SPQR_LIBS "")
+if(VQG_WITH_SPQR)
+  set(VQG_PC_SPQR_LIBS "-lspqr -lcholmod -lsuitesparseconfig -llapack -lblas")
+endif()
+configure_file(cmake/vqgrasp.pc.in "${PROJECT_BINARY_DIR}/vqgrasp.pc" @ONLY)
+install(FILES "${PROJECT_BINARY_DIR}/vqgrasp.pc" DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -1,0 +1,1 @@
+namespace vqgrasp { int placeholder_core() { return 0; } }

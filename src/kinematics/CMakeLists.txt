@@ -1,0 +1,1 @@
+target_sources(vqgrasp_kinematics PRIVATE placeholder.cpp)

@@ -1,0 +1,1 @@
+namespace vqgrasp { int placeholder_kin() { return 0; } }

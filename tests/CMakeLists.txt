@@ -1,0 +1,36 @@
+# The GoogleTest suite under ctest; tests/ mirrors src/ (one executable per area).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(VQG_FIXTURE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+
+# vqg_add_test(NAME SOURCES src... [LIBS lib...]): one test executable, its tests listed in ctest.
+function(vqg_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${ARG_LIBS})
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_FUNCTION_LIST_DIR}")
+  target_compile_definitions(${name} PRIVATE
+    VQG_SHARED_DATA_DIR="${VQG_SHARED_DATA_DIR}"
+    VQG_FIXTURE_DIR="${VQG_FIXTURE_DIR}"
+    VQG_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/tests")
+  vqg_configure_executable(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "VQG_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+endfunction()
+
+foreach(area IN ITEMS support kinematics core io nn optim models data grasp train tools)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt")
+    add_subdirectory(${area})
+  endif()
+endforeach()
+
+# The installed package, used by a tiny consumer project through find_package(vqgrasp CONFIG).
+add_test(NAME package.find_package_consumer
+         COMMAND ${CMAKE_COMMAND}
+                 -DVQG_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DVQG_BINARY_DIR=${PROJECT_BINARY_DIR}
+                 -DVQG_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
+set_tests_properties(package.find_package_consumer PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)

@@ -1,0 +1,25 @@
+# Installs the built tree into a fresh prefix, then configures, builds and runs the consumer
+# project in tests/package/consumer against it with find_package(vqgrasp CONFIG REQUIRED).
+file(REMOVE_RECURSE "${VQG_WORK_DIR}")
+set(prefix "${VQG_WORK_DIR}/prefix")
+
+function(run_step)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT result EQUAL 0)
+    message(FATAL_ERROR "step failed (${result}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(step_output "${out}" PARENT_SCOPE)
+endfunction()
+
+run_step(${CMAKE_COMMAND} --install "${VQG_BINARY_DIR}" --prefix "${prefix}")
+run_step(${CMAKE_COMMAND} -S "${VQG_SOURCE_DIR}/tests/package/consumer" -B "${VQG_WORK_DIR}/build"
+         -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
+run_step(${CMAKE_COMMAND} --build "${VQG_WORK_DIR}/build" -j 2)
+run_step("${VQG_WORK_DIR}/build/consumer")
+message(STATUS "consumer printed:\n${step_output}")
+if(NOT step_output MATCHES "consumer ok")
+  message(FATAL_ERROR "the consumer did not report success: ${step_output}")
+endif()
+if(NOT EXISTS "${prefix}/lib/pkgconfig/vqgrasp.pc")
+  message(FATAL_ERROR "no pkg-config file installed")
+endif()

@@ -1,0 +1,2 @@
+vqg_add_test(test_support SOURCES test_progress.cpp test_build_info.cpp test_data_paths.cpp
+             LIBS vqgrasp::support)

@@ -1,0 +1,16 @@
+# Command-line tools: one small main() each over the library; binaries land in build/bin.
+add_library(vqgrasp_tool_common STATIC common/tool_app.cpp)
+target_link_libraries(vqgrasp_tool_common PUBLIC vqgrasp_support CLI11::CLI11)
+target_include_directories(vqgrasp_tool_common PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/common")
+vqg_configure_executable(vqgrasp_tool_common)
+
+# vqg_add_tool(NAME LIBS lib...): tools/NAME.cpp linked with the tool helpers and LIBS.
+function(vqg_add_tool name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE vqgrasp_tool_common ${ARG_LIBS})
+  vqg_configure_executable(${name})
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()
+
+vqg_add_tool(vqgrasp_build_info LIBS vqgrasp::support)
