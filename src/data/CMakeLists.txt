@@ -1,0 +1,2 @@
+# Cornell data: reading, depth, crops and augmentation, splits, batches, the synthetic set.
+target_sources(vqgrasp PRIVATE text_lines.cpp rectangle_file.cpp depth.cpp cornell.cpp)

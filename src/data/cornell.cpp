@@ -1,0 +1,115 @@
+// Discovery of Cornell samples in the dataset's own folder layout, and loading of their images.
+#include "vqgrasp/data/cornell.hpp"
+
+#include <algorithm>
+#include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <regex>
+
+#include "vqgrasp/data/depth.hpp"
+#include "vqgrasp/data/rectangle_file.hpp"
+#include "vqgrasp/support/error.hpp"
+
+namespace vqgrasp::data {
+namespace fs = std::filesystem;
+
+namespace {
+bool is_sample_folder(const fs::path& p) {
+  const std::string name = p.filename().string();
+  return name.size() == 2 && std::isdigit(static_cast<unsigned char>(name[0])) &&
+         std::isdigit(static_cast<unsigned char>(name[1]));
+}
+
+// Numeric order of ids, then textual order ("100" and "0100" stay distinct).
+bool id_less(const std::string& a, const std::string& b) {
+  const std::string ta = a.substr(std::min(a.find_first_not_of('0'), a.size()));
+  const std::string tb = b.substr(std::min(b.find_first_not_of('0'), b.size()));
+  if (ta.size() != tb.size()) return ta.size() < tb.size();
+  return ta != tb ? ta < tb : a < b;
+}
+
+struct Found {
+  std::string folder;
+  fs::path first_file;
+  SampleFiles files;
+};
+
+void scan_folder(const fs::path& dir, const std::string& folder,
+                 std::map<std::string, Found>& ids) {
+  static const std::regex pattern(R"(pcd(\d+)(r\.png|cpos\.txt|cneg\.txt|d\.tiff|\.txt))");
+  std::vector<fs::path> entries;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir))
+    if (e.is_regular_file()) entries.push_back(e.path());
+  std::sort(entries.begin(), entries.end());
+  for (const fs::path& path : entries) {
+    std::smatch m;
+    const std::string name = path.filename().string();
+    if (!std::regex_match(name, m, pattern)) continue;
+    const std::string id = m[1];
+    auto [it, inserted] = ids.try_emplace(id, Found{folder, path, {}});
+    if (!inserted && it->second.folder != folder)
+      throw FileError(path.string(), "sample id " + id + " also appears as " +
+                                         it->second.first_file.string() + " (duplicate id)");
+    SampleFiles& f = it->second.files;
+    const std::string kind = m[2];
+    (kind == "r.png"      ? f.rgb
+     : kind == "cpos.txt" ? f.positive
+     : kind == "cneg.txt" ? f.negative
+     : kind == "d.tiff"   ? f.depth
+                          : f.point_cloud) = path;
+  }
+}
+}  // namespace
+
+CornellDataset::CornellDataset(const fs::path& dir) : root_(dir) {
+  if (!fs::is_directory(dir)) throw FileError(dir.string(), "not a folder");
+  std::map<std::string, Found> ids;
+  scan_folder(dir, "", ids);
+  std::vector<fs::path> folders;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir))
+    if (e.is_directory() && is_sample_folder(e.path())) folders.push_back(e.path());
+  std::sort(folders.begin(), folders.end());
+  for (const fs::path& folder : folders) scan_folder(folder, folder.filename().string(), ids);
+
+  std::vector<std::string> sorted;
+  for (const auto& [id, found] : ids) sorted.push_back(id);
+  std::sort(sorted.begin(), sorted.end(), id_less);
+  for (const std::string& id : sorted) {
+    const Found& found = ids.at(id);
+    if (found.files.rgb.empty() || found.files.positive.empty()) {
+      const std::string missing = found.files.rgb.empty() && found.files.positive.empty()
+                                      ? "r.png, cpos.txt"
+                                  : found.files.rgb.empty() ? "r.png"
+                                                            : "cpos.txt";
+      incomplete_.push_back({id, found.folder, missing});
+      continue;
+    }
+    Sample s{id, found.folder, found.files, {}, {}, 0, 0};
+    RectangleFile pos = read_rectangle_file(s.files.positive);
+    s.positives = std::move(pos.rectangles);
+    s.dropped_nan_positive = pos.dropped_nan;
+    if (!s.files.negative.empty()) {
+      RectangleFile neg = read_rectangle_file(s.files.negative);
+      s.negatives = std::move(neg.rectangles);
+      s.dropped_nan_negative = neg.dropped_nan;
+    }
+    samples_.push_back(std::move(s));
+  }
+}
+
+cv::Mat load_image(const Sample& sample) {
+  cv::Mat image = cv::imread(sample.files.rgb.string(), cv::IMREAD_COLOR);
+  if (image.empty()) throw FileError(sample.files.rgb.string(), "cannot read image");
+  return image;
+}
+
+cv::Mat load_depth(const Sample& sample) {
+  if (!sample.files.depth.empty()) return inpaint_depth(read_depth_tiff(sample.files.depth));
+  if (!sample.files.point_cloud.empty())
+    return inpaint_depth(
+        read_point_cloud_depth(sample.files.point_cloud, load_image(sample).size()));
+  throw FileError(sample.files.rgb.string(),
+                  "sample " + sample.id + " has neither a d.tiff depth image nor a point cloud");
+}
+
+}  // namespace vqgrasp::data
