@@ -1,2 +1,2 @@
 # Grasp geometry and target maps (knows no data and no model).
-target_sources(vqgrasp PRIVATE rectangle.cpp target_maps.cpp)
+target_sources(vqgrasp PRIVATE affine.cpp rectangle.cpp target_maps.cpp)

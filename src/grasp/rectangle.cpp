@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vqgrasp/grasp/affine.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::grasp {
@@ -82,10 +83,7 @@ GraspRectangle GraspRectangle::middle_third() const {
 }
 
 GraspRectangle GraspRectangle::rotated(double angle, const cv::Point2d& pivot) const {
-  const double c = std::cos(angle), s = std::sin(angle);
-  // Counter-clockwise on screen with y pointing down: (1, 0) turns towards (0, -1).
-  return transformed(cv::Matx23d(c, s, pivot.x - c * pivot.x - s * pivot.y,  //
-                                 -s, c, pivot.y + s * pivot.x - c * pivot.y));
+  return transformed(rotation_about(angle, pivot));
 }
 
 GraspRectangle GraspRectangle::scaled(double factor, const cv::Point2d& pivot) const {
@@ -99,10 +97,7 @@ GraspRectangle GraspRectangle::translated(const cv::Point2d& offset) const {
 
 GraspRectangle GraspRectangle::transformed(const cv::Matx23d& a) const {
   std::array<cv::Point2d, 4> out;
-  for (std::size_t i = 0; i < 4; ++i) {
-    const cv::Point2d& p = corners_[i];
-    out[i] = {a(0, 0) * p.x + a(0, 1) * p.y + a(0, 2), a(1, 0) * p.x + a(1, 1) * p.y + a(1, 2)};
-  }
+  for (std::size_t i = 0; i < 4; ++i) out[i] = apply_affine(a, corners_[i]);
   return GraspRectangle(out);
 }
 
