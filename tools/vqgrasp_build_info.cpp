@@ -1,4 +1,5 @@
-// vqgrasp_build_info: prints the library's build configuration (version, build type, SIMD, threads).
+// vqgrasp_build_info: prints the library's build configuration (version, build type, SIMD,
+// threads).
 #include <iostream>
 
 #include "tool_app.hpp"

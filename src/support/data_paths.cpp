@@ -33,8 +33,8 @@ fs::path data_dir() {
     if (fs::is_directory(candidate)) return candidate;
   std::string list;
   for (const fs::path& candidate : tried) list += (list.empty() ? "" : ", ") + candidate.string();
-  throw FileError(tried.front().string(), "no vqgrasp data folder found (tried " + list +
-                                              "; set VQG_DATA_DIR)");
+  throw FileError(tried.front().string(),
+                  "no vqgrasp data folder found (tried " + list + "; set VQG_DATA_DIR)");
 }
 
 fs::path data_file(const std::string& relative) {

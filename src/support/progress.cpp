@@ -33,7 +33,8 @@ ProgressLine::~ProgressLine() {
   if (!finished_) finish();
 }
 
-std::string ProgressLine::format(std::int64_t done, double elapsed, const std::string& extra) const {
+std::string ProgressLine::format(std::int64_t done, double elapsed,
+                                 const std::string& extra) const {
   std::ostringstream s;
   s << label_ << " " << done;
   const double rate = elapsed > 0 ? done / elapsed : 0.0;

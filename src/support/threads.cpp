@@ -31,7 +31,9 @@ int& current() {
 }
 }  // namespace
 
-int num_threads() { return current(); }
+int num_threads() {
+  return current();
+}
 
 void set_num_threads(int n) {
   current() = n > 0 ? n : default_threads();

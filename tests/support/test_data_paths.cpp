@@ -8,7 +8,9 @@
 
 namespace vqgrasp {
 
-TEST(DataPaths, FindsTheDataFolder) { EXPECT_TRUE(std::filesystem::is_directory(data_dir())); }
+TEST(DataPaths, FindsTheDataFolder) {
+  EXPECT_TRUE(std::filesystem::is_directory(data_dir()));
+}
 
 TEST(DataPaths, MissingFileIsNamed) {
   try {

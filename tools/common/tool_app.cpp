@@ -57,8 +57,9 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
     values.push_back(value);
   }
   if (count > 0 && values.size() != count)
-    throw UsageError(option + ": expected " + std::to_string(count) + " comma-separated numbers, got " +
-                     std::to_string(values.size()) + " in '" + text + "'");
+    throw UsageError(option + ": expected " + std::to_string(count) +
+                     " comma-separated numbers, got " + std::to_string(values.size()) + " in '" +
+                     text + "'");
   return values;
 }
 

@@ -9,12 +9,12 @@ namespace vqgrasp {
 
 struct BuildInfo {
   std::string version;
-  std::string build_type;    ///< CMake configuration, e.g. "Release".
-  std::string simd;          ///< Eigen::SimdInstructionSetsInUse().
-  int float_packet_size;     ///< floats per Eigen packet (16 with AVX-512).
-  int threads;               ///< vqgrasp::num_threads().
-  bool optimised;            ///< false in a build without NDEBUG.
-  bool with_spqr;            ///< SuiteSparseQR linked (GPL-2+).
+  std::string build_type;  ///< CMake configuration, e.g. "Release".
+  std::string simd;        ///< Eigen::SimdInstructionSetsInUse().
+  int float_packet_size;   ///< floats per Eigen packet (16 with AVX-512).
+  int threads;             ///< vqgrasp::num_threads().
+  bool optimised;          ///< false in a build without NDEBUG.
+  bool with_spqr;          ///< SuiteSparseQR linked (GPL-2+).
   std::string compiler;
 };
 

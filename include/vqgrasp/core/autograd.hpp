@@ -1,0 +1,52 @@
+// Reverse-mode autodiff: each tracked op records one Node (its name, its inputs, one backward
+// function); Tensor::backward walks the nodes in reverse topological order, accumulating
+// gradients across fan-out into the leaves. A NoGradGuard scope records nothing.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "vqgrasp/core/tensor.hpp"
+
+namespace vqgrasp::autograd {
+
+/// Gradients of an op's inputs from the gradient of its output. `needed[i]` tells whether input i
+/// wants one; entries for the others may be left undefined.
+using BackwardFn =
+    std::function<std::vector<Tensor>(const Tensor& grad_output, const std::vector<bool>& needed)>;
+
+struct Node {
+  std::string op;
+  std::vector<std::shared_ptr<TensorImpl>> inputs;
+  BackwardFn backward;  ///< empty for an op without a backward: using it throws, naming the op
+};
+
+/// Whether ops record history in this thread (true unless inside a NoGradGuard).
+bool grad_enabled();
+
+/// Turns recording off for its lifetime (nests).
+class NoGradGuard {
+ public:
+  NoGradGuard();
+  ~NoGradGuard();
+  NoGradGuard(const NoGradGuard&) = delete;
+  NoGradGuard& operator=(const NoGradGuard&) = delete;
+
+ private:
+  bool previous_;
+};
+
+/// True when grad mode is on and any of `inputs` requires grad.
+bool any_requires_grad(const std::vector<Tensor>& inputs);
+
+/// Attaches history to `output` when any input requires grad (and grad mode is on): `output`
+/// then requires grad and its gradient flows to the inputs through `backward`. Returns `output`.
+/// Requires: output is a fresh tensor with no history.
+Tensor record(Tensor output, std::string op, const std::vector<Tensor>& inputs,
+              BackwardFn backward);
+
+/// Runs backpropagation from `root` with gradient `grad_root` (same shape as root).
+void run_backward(const Tensor& root, const Tensor& grad_root);
+
+}  // namespace vqgrasp::autograd

@@ -1,0 +1,54 @@
+// The convolution kernels behind conv2d and conv_transpose2d, on raw NCHW buffers, each fast
+// kernel with a naive reference beside it (the tests check one against the other).
+//
+// One geometry serves both ops. A conv2d maps an "image" [N, C, H, W] to "columns"
+// [N, O, Ho, Wo] with weights [O, C, KH, KW]:
+//   columns[n, o, y, x] = sum_{c, i, j} weight[o, c, i, j] * image[n, c, y*s - p + i*d, x*s - p +
+//   j*d]
+// (positions outside the image read 0). conv_transpose2d is the adjoint: its input is the
+// columns side and its output the image side, so its forward pass is backward_image, and its
+// input gradient is forward.
+#pragma once
+
+#include <cstdint>
+
+namespace vqgrasp::kernels {
+
+struct ConvGeometry {
+  std::int64_t batch = 1;
+  std::int64_t image_channels = 1, image_height = 1, image_width = 1;
+  std::int64_t column_channels = 1, column_height = 1, column_width = 1;
+  std::int64_t kernel_height = 1, kernel_width = 1;
+  std::int64_t stride = 1, padding = 0, dilation = 1;
+
+  std::int64_t patch_size() const { return image_channels * kernel_height * kernel_width; }
+  std::int64_t image_size() const { return image_channels * image_height * image_width; }
+  std::int64_t column_plane() const { return column_height * column_width; }
+  /// Multiply-adds of one pass (forward, or either backward).
+  double macs() const {
+    return static_cast<double>(batch) * column_channels * column_plane() * patch_size();
+  }
+};
+
+/// columns = weight * im2col(image) (+ bias[o] when bias is not null). Tiled by output rows, the
+/// column buffer kept in cache, threads over (image, tile), Eigen's GEMM inside each tile.
+void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
+             float* columns);
+/// image_grad = col2im(weight^T * column_grad) (overwritten).
+void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
+                    float* image_grad);
+/// weight_grad = column_grad * im2col(image)^T summed over the batch (overwritten).
+void backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
+                     float* weight_grad);
+
+/// The same three by direct loops with double accumulation: slow, obviously right.
+namespace reference {
+void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
+             float* columns);
+void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
+                    float* image_grad);
+void backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
+                     float* weight_grad);
+}  // namespace reference
+
+}  // namespace vqgrasp::kernels

@@ -1,0 +1,117 @@
+// The autodiff tape: recording nodes and walking them backwards.
+#include "vqgrasp/core/autograd.hpp"
+
+#include <unordered_map>
+#include <unordered_set>
+
+#include "vqgrasp/core/elementwise.hpp"
+#include "vqgrasp/support/error.hpp"
+
+namespace vqgrasp::autograd {
+namespace {
+thread_local bool g_grad_enabled = true;
+
+void accumulate(std::shared_ptr<TensorImpl>& slot, const Tensor& grad) {
+  if (slot == nullptr)
+    slot = grad.clone().impl();
+  else
+    add_(Tensor(slot), grad);
+}
+
+// Nodes reachable from `root`, each after every node that consumes its output.
+std::vector<Node*> reverse_topological(Node* root) {
+  std::vector<Node*> order;
+  std::unordered_set<Node*> visited;
+  std::vector<std::pair<Node*, std::size_t>> stack{{root, 0}};
+  visited.insert(root);
+  while (!stack.empty()) {
+    auto& [node, next_input] = stack.back();
+    if (next_input < node->inputs.size()) {
+      Node* child = node->inputs[next_input++]->grad_fn.get();
+      if (child != nullptr && visited.insert(child).second) stack.emplace_back(child, 0);
+    } else {
+      order.push_back(node);
+      stack.pop_back();
+    }
+  }
+  return {order.rbegin(), order.rend()};
+}
+}  // namespace
+
+bool grad_enabled() {
+  return g_grad_enabled;
+}
+
+NoGradGuard::NoGradGuard() : previous_(g_grad_enabled) {
+  g_grad_enabled = false;
+}
+NoGradGuard::~NoGradGuard() {
+  g_grad_enabled = previous_;
+}
+
+bool any_requires_grad(const std::vector<Tensor>& inputs) {
+  if (!g_grad_enabled) return false;
+  for (const Tensor& t : inputs)
+    if (t.defined() && t.requires_grad()) return true;
+  return false;
+}
+
+Tensor record(Tensor output, std::string op, const std::vector<Tensor>& inputs,
+              BackwardFn backward) {
+  if (!any_requires_grad(inputs)) return output;
+  auto node = std::make_shared<Node>();
+  node->op = std::move(op);
+  for (const Tensor& t : inputs) node->inputs.push_back(t.defined() ? t.impl() : nullptr);
+  node->backward = std::move(backward);
+  output.impl()->grad_fn = std::move(node);
+  output.impl()->requires_grad = true;
+  return output;
+}
+
+void run_backward(const Tensor& root, const Tensor& grad_root) {
+  if (!root.requires_grad())
+    throw Error("backward: the tensor does not require grad (no tracked op produced it)");
+  if (grad_root.shape() != root.shape())
+    throw ShapeError("backward: gradient shape " + shape_string(grad_root.shape()) +
+                     " differs from the tensor's " + shape_string(root.shape()));
+  NoGradGuard no_grad;
+  if (root.is_leaf()) {
+    accumulate(root.impl()->grad, grad_root);
+    return;
+  }
+  std::unordered_map<Node*, Tensor> pending;
+  Node* root_node = root.impl()->grad_fn.get();
+  pending[root_node] = grad_root;
+  for (Node* node : reverse_topological(root_node)) {
+    auto found = pending.find(node);
+    if (found == pending.end()) continue;
+    const Tensor grad_output = std::move(found->second);
+    pending.erase(found);
+    if (!node->backward) throw Error("backward: op '" + node->op + "' has no backward");
+    std::vector<bool> needed;
+    for (const auto& input : node->inputs) needed.push_back(input && input->requires_grad);
+    const std::vector<Tensor> grads = node->backward(grad_output, needed);
+    for (std::size_t i = 0; i < node->inputs.size(); ++i) {
+      if (!needed[i]) continue;
+      TensorImpl& input = *node->inputs[i];
+      if (i >= grads.size() || !grads[i].defined())
+        throw Error("backward of op '" + node->op + "' gave no gradient for input " +
+                    std::to_string(i));
+      if (grads[i].shape() != input.shape)
+        throw ShapeError("backward of op '" + node->op + "': gradient of input " +
+                         std::to_string(i) + " has shape " + shape_string(grads[i].shape()) +
+                         ", the input " + shape_string(input.shape));
+      if (input.grad_fn) {
+        Tensor& slot = pending[input.grad_fn.get()];
+        if (!slot.defined())
+          slot = grads[i];
+        else
+          slot = add(slot, grads[i]);
+      } else {
+        accumulate(input.grad, grads[i]);
+      }
+    }
+  }
+}
+
+}  // namespace vqgrasp::autograd

@@ -1,0 +1,151 @@
+// conv2d and conv_transpose2d: shape checks, the kernel calls, and their backward functions.
+#include "vqgrasp/core/conv.hpp"
+
+#include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/conv_kernels.hpp"
+#include "vqgrasp/support/error.hpp"
+
+namespace vqgrasp {
+namespace {
+using kernels::ConvGeometry;
+
+void check_rank4(const Tensor& t, const char* op, const char* what) {
+  if (t.dim() != 4)
+    throw ShapeError(std::string(op) + ": " + what + " must be 4-d, got shape " +
+                     shape_string(t.shape()));
+}
+
+void check_bias(const Tensor& bias, std::int64_t channels, const char* op, const Tensor& weight) {
+  if (bias.defined() && bias.shape() != Shape{channels})
+    throw ShapeError(std::string(op) + ": bias shape " + shape_string(bias.shape()) +
+                     " does not fit weight " + shape_string(weight.shape()) + " (needs [" +
+                     std::to_string(channels) + "])");
+}
+
+// Sum of g [N, C, H, W] over N, H, W.
+Tensor channel_sums(const Tensor& g) {
+  const std::int64_t n = g.size(0), c = g.size(1), plane = g.size(2) * g.size(3);
+  Tensor out = Tensor::empty({c});
+  for (std::int64_t k = 0; k < c; ++k) {
+    double total = 0.0;
+    for (std::int64_t b = 0; b < n; ++b) {
+      const float* p = g.data() + (b * c + k) * plane;
+      float partial = 0.0f;
+      for (std::int64_t e = 0; e < plane; ++e) partial += p[e];
+      total += partial;
+    }
+    out.data()[k] = static_cast<float>(total);
+  }
+  return out;
+}
+
+std::string geometry_text(const Tensor& x, const Tensor& w) {
+  return "input " + shape_string(x.shape()) + ", weight " + shape_string(w.shape());
+}
+}  // namespace
+
+Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
+              const Conv2dOptions& options) {
+  check_rank4(x, "conv2d", "input");
+  check_rank4(weight, "conv2d", "weight");
+  if (weight.size(1) != x.size(1))
+    throw ShapeError("conv2d: input channels do not match the weight: " + geometry_text(x, weight));
+  if (options.stride < 1 || options.dilation < 1 || options.padding < 0)
+    throw ValueError("conv2d: stride and dilation must be >= 1 and padding >= 0");
+  check_bias(bias, weight.size(0), "conv2d", weight);
+  ConvGeometry g;
+  g.batch = x.size(0);
+  g.image_channels = x.size(1);
+  g.image_height = x.size(2);
+  g.image_width = x.size(3);
+  g.column_channels = weight.size(0);
+  g.kernel_height = weight.size(2);
+  g.kernel_width = weight.size(3);
+  g.stride = options.stride;
+  g.padding = options.padding;
+  g.dilation = options.dilation;
+  const std::int64_t span_h = options.dilation * (g.kernel_height - 1) + 1;
+  const std::int64_t span_w = options.dilation * (g.kernel_width - 1) + 1;
+  g.column_height = (g.image_height + 2 * g.padding - span_h) / g.stride + 1;
+  g.column_width = (g.image_width + 2 * g.padding - span_w) / g.stride + 1;
+  if (g.image_height + 2 * g.padding < span_h || g.image_width + 2 * g.padding < span_w)
+    throw ShapeError("conv2d: kernel larger than the padded input: " + geometry_text(x, weight));
+  Tensor out = Tensor::empty({g.batch, g.column_channels, g.column_height, g.column_width});
+  kernels::forward(g, x.data(), weight.data(), bias.defined() ? bias.data() : nullptr, out.data());
+  return autograd::record(
+      out, "conv2d", {x, weight, bias},
+      [g, xd = x.detach(), wd = weight.detach()](const Tensor& grad, const auto& need) {
+        std::vector<Tensor> grads(3);
+        if (need[0]) {
+          grads[0] = Tensor::empty(xd.shape());
+          kernels::backward_image(g, grad.data(), wd.data(), grads[0].data());
+        }
+        if (need[1]) {
+          grads[1] = Tensor::empty(wd.shape());
+          kernels::backward_weight(g, xd.data(), grad.data(), grads[1].data());
+        }
+        if (need[2]) grads[2] = channel_sums(grad);
+        return grads;
+      });
+}
+
+Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
+                        const ConvTranspose2dOptions& options) {
+  check_rank4(x, "conv_transpose2d", "input");
+  check_rank4(weight, "conv_transpose2d", "weight");
+  if (weight.size(0) != x.size(1))
+    throw ShapeError("conv_transpose2d: input channels do not match the weight: " +
+                     geometry_text(x, weight));
+  if (options.stride < 1 || options.dilation < 1 || options.padding < 0 ||
+      options.output_padding < 0)
+    throw ValueError("conv_transpose2d: stride and dilation must be >= 1, padding >= 0");
+  if (options.output_padding >= options.stride && options.output_padding >= options.dilation)
+    throw ValueError("conv_transpose2d: output_padding " + std::to_string(options.output_padding) +
+                     " must be smaller than stride or dilation");
+  check_bias(bias, weight.size(1), "conv_transpose2d", weight);
+  ConvGeometry g;
+  g.batch = x.size(0);
+  g.column_channels = x.size(1);
+  g.column_height = x.size(2);
+  g.column_width = x.size(3);
+  g.image_channels = weight.size(1);
+  g.kernel_height = weight.size(2);
+  g.kernel_width = weight.size(3);
+  g.stride = options.stride;
+  g.padding = options.padding;
+  g.dilation = options.dilation;
+  g.image_height = (g.column_height - 1) * g.stride - 2 * g.padding +
+                   g.dilation * (g.kernel_height - 1) + options.output_padding + 1;
+  g.image_width = (g.column_width - 1) * g.stride - 2 * g.padding +
+                  g.dilation * (g.kernel_width - 1) + options.output_padding + 1;
+  if (g.image_height < 1 || g.image_width < 1)
+    throw ShapeError("conv_transpose2d: empty output for " + geometry_text(x, weight));
+  Tensor out = Tensor::empty({g.batch, g.image_channels, g.image_height, g.image_width});
+  kernels::backward_image(g, x.data(), weight.data(), out.data());
+  if (bias.defined()) {
+    const std::int64_t plane = g.image_height * g.image_width;
+    for (std::int64_t n = 0; n < g.batch; ++n)
+      for (std::int64_t c = 0; c < g.image_channels; ++c) {
+        float* p = out.data() + (n * g.image_channels + c) * plane;
+        const float b = bias.data()[c];
+        for (std::int64_t e = 0; e < plane; ++e) p[e] += b;
+      }
+  }
+  return autograd::record(
+      out, "conv_transpose2d", {x, weight, bias},
+      [g, xd = x.detach(), wd = weight.detach()](const Tensor& grad, const auto& need) {
+        std::vector<Tensor> grads(3);
+        if (need[0]) {
+          grads[0] = Tensor::empty(xd.shape());
+          kernels::forward(g, grad.data(), wd.data(), nullptr, grads[0].data());
+        }
+        if (need[1]) {
+          grads[1] = Tensor::empty(wd.shape());
+          kernels::backward_weight(g, grad.data(), xd.data(), grads[1].data());
+        }
+        if (need[2]) grads[2] = channel_sums(grad);
+        return grads;
+      });
+}
+
+}  // namespace vqgrasp

@@ -1,0 +1,66 @@
+// max_pool2d: forward keeps the winning index of each window; backward scatters to it.
+#include "vqgrasp/core/pool.hpp"
+
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/support/error.hpp"
+
+namespace vqgrasp {
+
+Tensor max_pool2d(const Tensor& x, const MaxPool2dOptions& options) {
+  if (x.dim() != 4)
+    throw ShapeError("max_pool2d: input must be 4-d, got shape " + shape_string(x.shape()));
+  const std::int64_t k = options.kernel_size;
+  const std::int64_t s = options.stride == 0 ? k : options.stride;
+  const std::int64_t p = options.padding, d = options.dilation;
+  if (k < 1 || s < 1 || d < 1 || p < 0 || 2 * p > k)
+    throw ValueError("max_pool2d: need kernel, stride, dilation >= 1 and 0 <= padding <= kernel/2");
+  const std::int64_t N = x.size(0), C = x.size(1), H = x.size(2), W = x.size(3);
+  const std::int64_t span = d * (k - 1) + 1;
+  if (H + 2 * p < span || W + 2 * p < span)
+    throw ShapeError("max_pool2d: window larger than the padded input " + shape_string(x.shape()));
+  const std::int64_t Ho = (H + 2 * p - span) / s + 1, Wo = (W + 2 * p - span) / s + 1;
+  Tensor out = Tensor::empty({N, C, Ho, Wo});
+  auto winners = std::make_shared<std::vector<std::int64_t>>(static_cast<std::size_t>(out.numel()));
+  const float* px = x.data();
+  float* po = out.data();
+#pragma omp parallel for if (N * C > 1)
+  for (std::int64_t plane = 0; plane < N * C; ++plane) {
+    const float* in = px + plane * H * W;
+    for (std::int64_t oy = 0; oy < Ho; ++oy)
+      for (std::int64_t ox = 0; ox < Wo; ++ox) {
+        float best = -std::numeric_limits<float>::infinity();
+        std::int64_t best_index = -1;
+        for (std::int64_t i = 0; i < k; ++i) {
+          const std::int64_t iy = oy * s - p + i * d;
+          if (iy < 0 || iy >= H) continue;
+          for (std::int64_t j = 0; j < k; ++j) {
+            const std::int64_t ix = ox * s - p + j * d;
+            if (ix < 0 || ix >= W) continue;
+            const float v = in[iy * W + ix];
+            if (best_index < 0 || v > best || std::isnan(v)) {
+              best = v;
+              best_index = iy * W + ix;
+            }
+          }
+        }
+        const std::int64_t o = (plane * Ho + oy) * Wo + ox;
+        po[o] = best;
+        (*winners)[static_cast<std::size_t>(o)] = plane * H * W + best_index;
+      }
+  }
+  return autograd::record(out, "max_pool2d", {x},
+                          [winners, in_shape = x.shape()](const Tensor& g, const auto&) {
+                            Tensor gx = Tensor::zeros(in_shape);
+                            const float* pg = g.data();
+                            float* pgx = gx.data();
+                            for (std::size_t o = 0; o < winners->size(); ++o)
+                              pgx[(*winners)[o]] += pg[o];
+                            return std::vector<Tensor>{gx};
+                          });
+}
+
+}  // namespace vqgrasp
