@@ -44,15 +44,22 @@ CropTransform::CropTransform(const cv::Point2d& centre, const cv::Size& image_si
 }
 
 CropTransform CropTransform::random(const cv::Point2d& centre, const cv::Size& image_size,
-                                    const CropOptions& options, Rng& rng) {
-  const int turns = options.random_rotate ? rng.integer(0, 3) : 0;
-  const double zoom = options.random_zoom ? rng.uniform(options.zoom_min, options.zoom_max) : 1.0;
+                                    const CropOptions& options, Generator& rng) {
+  const int turns = options.random_rotate ? static_cast<int>(rng.uniform_int(4)) : 0;
+  const double zoom =
+      options.random_zoom
+          ? options.zoom_min + (options.zoom_max - options.zoom_min) * rng.uniform_double()
+          : 1.0;
   return CropTransform(centre, image_size, options, turns, zoom);
 }
 
-double CropTransform::rotation() const { return quarter_turns_ * kPi / 2; }
+double CropTransform::rotation() const {
+  return quarter_turns_ * kPi / 2;
+}
 
-double CropTransform::length_scale() const { return output_size_ / crop_size_ / zoom_; }
+double CropTransform::length_scale() const {
+  return output_size_ / crop_size_ / zoom_;
+}
 
 cv::Point2d CropTransform::apply(const cv::Point2d& p) const {
   return grasp::apply_affine(matrix_, p);
@@ -60,8 +67,8 @@ cv::Point2d CropTransform::apply(const cv::Point2d& p) const {
 
 cv::Mat CropTransform::warp(const cv::Mat& image, int interpolation) const {
   cv::Mat out;
-  cv::warpAffine(image, out, cv::Mat(matrix_), cv::Size(output_size_, output_size_),
-                 interpolation, cv::BORDER_REFLECT_101);
+  cv::warpAffine(image, out, cv::Mat(matrix_), cv::Size(output_size_, output_size_), interpolation,
+                 cv::BORDER_REFLECT_101);
   return out;
 }
 

@@ -22,9 +22,13 @@ int input_channels(InputKind kind) {
   return (needs_depth(kind) ? 1 : 0) + (needs_rgb(kind) ? 3 : 0);
 }
 
-bool needs_depth(InputKind kind) { return kind != InputKind::rgb; }
+bool needs_depth(InputKind kind) {
+  return kind != InputKind::rgb;
+}
 
-bool needs_rgb(InputKind kind) { return kind != InputKind::depth; }
+bool needs_rgb(InputKind kind) {
+  return kind != InputKind::depth;
+}
 
 InputKind parse_input_kind(const std::string& name) {
   if (name == "rgb") return InputKind::rgb;

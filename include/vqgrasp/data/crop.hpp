@@ -7,15 +7,16 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
-#include "vqgrasp/data/random.hpp"
+#include "vqgrasp/core/random.hpp"
 #include "vqgrasp/grasp/rectangle.hpp"
 
 namespace vqgrasp::data {
 
 struct CropOptions {
-  int crop_size = 300;    ///< side of the square window taken from the source image
-  int output_size = 0;    ///< side of the result; 0 means crop_size
+  int crop_size = 300;         ///< side of the square window taken from the source image
+  int output_size = 0;         ///< side of the result; 0 means crop_size
   bool random_rotate = false;  ///< a random multiple of 90 degrees
   bool random_zoom = false;    ///< a random zoom in [zoom_min, zoom_max]
   double zoom_min = 0.5;
@@ -30,7 +31,7 @@ class CropTransform {
 
   /// Draws the rotation and zoom that `options` asks for from `rng`.
   static CropTransform random(const cv::Point2d& centre, const cv::Size& image_size,
-                              const CropOptions& options, Rng& rng);
+                              const CropOptions& options, Generator& rng);
 
   /// Source (x, y) -> output (x, y).
   const cv::Matx23d& matrix() const { return matrix_; }
@@ -42,7 +43,9 @@ class CropTransform {
   double length_scale() const;
 
   cv::Point2d apply(const cv::Point2d& p) const;
-  grasp::GraspRectangle apply(const grasp::GraspRectangle& r) const { return r.transformed(matrix_); }
+  grasp::GraspRectangle apply(const grasp::GraspRectangle& r) const {
+    return r.transformed(matrix_);
+  }
   /// The output image; outside the source, pixels mirror its border (GGCNN's 'symmetric').
   cv::Mat warp(const cv::Mat& image, int interpolation = cv::INTER_LINEAR) const;
 

@@ -1,6 +1,7 @@
 // Network inputs from a cropped sample, normalised as GGCNN does: RGB scaled to [0, 1] minus the
 // image's mean over all channels; depth minus its mean, clipped to [-1, 1]. The input kinds are
-// rgb (3 channels R, G, B: the paper's), depth (1) and rgbd (4: depth first, then R, G, B, as GGCNN).
+// rgb (3 channels R, G, B: the paper's), depth (1) and rgbd (4: depth first, then R, G, B, as
+// GGCNN).
 #pragma once
 
 #include <opencv2/core.hpp>
