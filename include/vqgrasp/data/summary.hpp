@@ -1,0 +1,47 @@
+// What a Cornell dataset holds, per folder and in total: images, valid positive and negative
+// rectangles, rectangles dropped for NaN, incomplete samples, image sizes, and the spread of grasp
+// openings, jaw sizes and angles (cornell_info prints it).
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "vqgrasp/data/cornell.hpp"
+
+namespace vqgrasp::data {
+
+struct Counts {
+  int images = 0;
+  int positive = 0;
+  int negative = 0;
+  int dropped_nan_positive = 0;
+  int dropped_nan_negative = 0;
+  int incomplete = 0;
+};
+
+/// Minimum, maximum, mean and standard deviation of n values (all 0 when n = 0).
+struct Spread {
+  int n = 0;
+  double min = 0, max = 0, mean = 0, stddev = 0;
+};
+
+struct DatasetSummary {
+  Counts total;
+  std::map<std::string, Counts>
+      folders;  ///< "01", ...; samples directly in the dataset folder under its name
+  std::map<std::string, int> image_sizes;  ///< "640x480" -> number of images
+  Spread opening;                          ///< positive rectangles' gripper opening, pixels
+  Spread jaw;                              ///< positive rectangles' jaw size, pixels
+  Spread angle_degrees;                    ///< positive rectangles' angle, degrees in [-90, 90)
+  std::vector<int> angle_histogram;        ///< 6 bins of 30 degrees from -90
+};
+
+DatasetSummary summarise(const CornellDataset& dataset);
+
+/// Width and height from a PNG file's header (without decoding it); FileError if not a PNG.
+cv::Size png_size(const std::filesystem::path& path);
+
+}  // namespace vqgrasp::data
