@@ -43,28 +43,41 @@ cv::Mat read_point_cloud_depth(const std::filesystem::path& path, const cv::Size
   return depth;
 }
 
+namespace {
+bool is_hole(float d) {
+  return d == 0.0f || !std::isfinite(d);
+}
+}  // namespace
+
 cv::Mat inpaint_depth(const cv::Mat& depth) {
   CV_Assert(depth.type() == CV_32FC1);
+  float scale = 0.0f;
+  bool holes = false;
+  for (int y = 0; y < depth.rows; ++y) {
+    const float* d = depth.ptr<float>(y);
+    for (int x = 0; x < depth.cols; ++x) {
+      if (is_hole(d[x]))
+        holes = true;
+      else
+        scale = std::max(scale, std::abs(d[x]));
+    }
+  }
+  if (!holes || scale == 0.0f) return depth.clone();
   // OpenCV's inpainting leaves holes next to the image border unfilled (a NaN corner pixel stays
   // 0 with a one-pixel margin), so work on a copy with a two-pixel reflected margin.
   constexpr int kMargin = 2;
   cv::Mat padded;
   cv::copyMakeBorder(depth, padded, kMargin, kMargin, kMargin, kMargin, cv::BORDER_DEFAULT);
   cv::Mat mask = cv::Mat::zeros(padded.size(), CV_8UC1);
-  float scale = 0.0f;
   for (int y = 0; y < padded.rows; ++y) {
     float* d = padded.ptr<float>(y);
     unsigned char* m = mask.ptr<unsigned char>(y);
-    for (int x = 0; x < padded.cols; ++x) {
-      if (d[x] == 0.0f || !std::isfinite(d[x])) {
+    for (int x = 0; x < padded.cols; ++x)
+      if (is_hole(d[x])) {
         m[x] = 1;
         d[x] = 0.0f;
-      } else {
-        scale = std::max(scale, std::abs(d[x]));
       }
-    }
   }
-  if (cv::countNonZero(mask) == 0 || scale == 0.0f) return depth.clone();
   padded /= scale;  // inpainting expects values within [-1, 1]
   cv::Mat filled;
   cv::inpaint(padded, mask, filled, 1, cv::INPAINT_NS);

@@ -8,15 +8,12 @@
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::data {
-namespace {
-// Copies a CV_32FC1 image into out as one plane.
 float* copy_plane(const cv::Mat& plane, float* out) {
   CV_Assert(plane.type() == CV_32FC1);
   for (int y = 0; y < plane.rows; ++y, out += plane.cols)
     std::memcpy(out, plane.ptr<float>(y), sizeof(float) * static_cast<std::size_t>(plane.cols));
   return out;
 }
-}  // namespace
 
 int input_channels(InputKind kind) {
   return (needs_depth(kind) ? 1 : 0) + (needs_rgb(kind) ? 3 : 0);

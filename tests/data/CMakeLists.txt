@@ -1,2 +1,2 @@
 vqg_add_test(test_data SOURCES test_rectangle_file.cpp test_cornell.cpp test_crop.cpp test_inputs.cpp test_splits.cpp
-             test_synthetic.cpp LIBS vqgrasp::vqgrasp)
+             test_synthetic.cpp test_loader.cpp LIBS vqgrasp::vqgrasp)

@@ -23,6 +23,9 @@ cv::Mat normalise_rgb(const cv::Mat& bgr);
 /// CV_32FC1 metres -> CV_32FC1 normalised.
 cv::Mat normalise_depth(const cv::Mat& depth);
 
+/// Copies a CV_32FC1 image row by row to `out` (rows * cols floats); returns the end.
+float* copy_plane(const cv::Mat& plane, float* out);
+
 /// Writes the channels of `kind` as planes (C x H x W, row-major) to `out`, which holds
 /// input_channels(kind) * H * W floats. Unused images may be empty.
 void write_planes(InputKind kind, const cv::Mat& rgb, const cv::Mat& depth, float* out);

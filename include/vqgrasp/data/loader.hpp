@@ -1,0 +1,83 @@
+// Batches of prepared samples as tensors, made by worker threads ahead of use so training does not
+// wait on decoding. The order of an epoch and every sample's augmentation follow from (seed,
+// epoch, position) alone, so batches are the same whatever the number of workers.
+//
+//   input    [B, C, S, S]  C = input_channels(kind), S = the crop's output size
+//   quality, cos2, sin2, width  [B, 1, S, S]  (labelled loaders only; undefined otherwise)
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "vqgrasp/core/tensor.hpp"
+#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/sample_prep.hpp"
+
+namespace vqgrasp::data {
+
+struct LoaderOptions {
+  int batch_size = 8;
+  bool shuffle = true;     ///< a new seeded order each epoch; else the given order
+  bool drop_last = false;  ///< leave out a last, smaller batch
+  std::uint64_t seed = 0;
+  int workers = 2;   ///< threads preparing batches (>= 1)
+  int prefetch = 4;  ///< batches prepared ahead of the one being used (>= 1)
+  SampleOptions sample;
+};
+
+struct Batch {
+  std::vector<std::size_t> indices;  ///< dataset indices of the samples, in batch order
+  Tensor input;
+  Tensor quality, cos2, sin2, width;
+  std::vector<std::vector<grasp::GraspRectangle>> positives;  ///< per sample, output pixels
+};
+
+class BatchLoader {
+ public:
+  /// `dataset` must outlive the loader. `labelled` false gives images only (for unlabelled
+  /// samples). Throws ValueError for an empty index list or bad options.
+  BatchLoader(const CornellDataset& dataset, std::vector<std::size_t> indices, bool labelled,
+              const LoaderOptions& options);
+  ~BatchLoader();
+  BatchLoader(const BatchLoader&) = delete;
+  BatchLoader& operator=(const BatchLoader&) = delete;
+
+  std::size_t batches_per_epoch() const { return batch_count_; }
+  /// Starts (or restarts) epoch `epoch`: its order is set and workers begin preparing.
+  void start_epoch(int epoch);
+  /// The next batch of the epoch, or nothing at its end. Rethrows a worker's error.
+  std::optional<Batch> next();
+
+ private:
+  void work();
+  /// The batch of `members`, the first at position `first_position` of the epoch.
+  Batch make_batch(std::uint64_t epoch_seed, std::size_t first_position,
+                   const std::vector<std::size_t>& members) const;
+
+  const CornellDataset& dataset_;
+  const std::vector<std::size_t> indices_;
+  const bool labelled_;
+  const LoaderOptions options_;
+  const std::size_t batch_count_;
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  bool stopping_ = false;
+  bool started_ = false;
+  std::uint64_t generation_ = 0;  ///< bumped by start_epoch; stale work is dropped
+  std::uint64_t epoch_seed_ = 0;
+  std::vector<std::size_t> order_;
+  std::size_t next_to_prepare_ = 0;
+  std::size_t next_to_deliver_ = 0;
+  std::map<std::size_t, Batch> ready_;
+  std::exception_ptr error_;
+  std::vector<std::thread> workers_;
+};
+
+}  // namespace vqgrasp::data

@@ -1,0 +1,136 @@
+// The batch loader on a small synthetic set: tensor shapes, epochs covering every sample once,
+// the same batches whatever the number of workers, new orders per epoch, image-only batches.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include <cstdlib>
+#include "vqgrasp/data/loader.hpp"
+#include "vqgrasp/data/synthetic_dataset.hpp"
+#include "vqgrasp/support/error.hpp"
+
+namespace vqgrasp::data {
+namespace {
+
+class Loader : public ::testing::Test {
+ protected:
+  // Every test runs in its own process: they share one small synthetic set through a cache
+  // folder in the build tree, which also exercises the cache's atomic publication.
+  static void SetUpTestSuite() {
+    setenv("XDG_CACHE_HOME", VQG_BINARY_DIR "/tests/cache", 1);
+    dataset_ = new CornellDataset(synthetic_dataset({5, 12}));
+  }
+  static void TearDownTestSuite() { delete dataset_; }
+  static LoaderOptions small(int workers) {
+    LoaderOptions o;
+    o.batch_size = 5;
+    o.workers = workers;
+    o.seed = 3;
+    o.sample.input = InputKind::rgbd;
+    o.sample.crop.crop_size = 240;
+    o.sample.crop.output_size = 48;
+    o.sample.crop.random_rotate = true;
+    o.sample.crop.random_zoom = true;
+    return o;
+  }
+  static std::vector<std::size_t> all() {
+    std::vector<std::size_t> v(dataset_->size());
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = i;
+    return v;
+  }
+  static std::vector<Batch> epoch(BatchLoader& loader, int e) {
+    loader.start_epoch(e);
+    std::vector<Batch> out;
+    while (auto b = loader.next()) out.push_back(std::move(*b));
+    return out;
+  }
+  static CornellDataset* dataset_;
+};
+CornellDataset* Loader::dataset_ = nullptr;
+
+bool same(const Tensor& a, const Tensor& b) {
+  return a.shape() == b.shape() && a.to_vector() == b.to_vector();
+}
+}  // namespace
+
+TEST_F(Loader, BatchesHaveTheDocumentedShapesAndCoverTheEpochOnce) {
+  BatchLoader loader(*dataset_, all(), true, small(2));
+  EXPECT_EQ(loader.batches_per_epoch(), 3u);
+  const std::vector<Batch> batches = epoch(loader, 0);
+  ASSERT_EQ(batches.size(), 3u);
+  EXPECT_EQ(batches[0].input.shape(), (Shape{5, 4, 48, 48}));
+  EXPECT_EQ(batches[0].quality.shape(), (Shape{5, 1, 48, 48}));
+  EXPECT_EQ(batches[0].width.shape(), (Shape{5, 1, 48, 48}));
+  EXPECT_EQ(batches[2].input.shape(), (Shape{2, 4, 48, 48}));
+  EXPECT_EQ(batches[2].positives.size(), 2u);
+  std::multiset<std::size_t> seen;
+  for (const Batch& b : batches) seen.insert(b.indices.begin(), b.indices.end());
+  EXPECT_EQ(seen.size(), 12u);
+  EXPECT_EQ(std::set<std::size_t>(seen.begin(), seen.end()).size(), 12u);
+  float q = 0;
+  for (float v : batches[0].quality.to_vector()) q += v;
+  EXPECT_GT(q, 0.0f);  // grasps are drawn
+  LoaderOptions drop = small(1);
+  drop.drop_last = true;
+  EXPECT_EQ(BatchLoader(*dataset_, all(), true, drop).batches_per_epoch(), 2u);
+}
+
+TEST_F(Loader, SameBatchesWhateverTheWorkersAndNewOrdersPerEpoch) {
+  BatchLoader one(*dataset_, all(), true, small(1));
+  BatchLoader three(*dataset_, all(), true, small(3));
+  for (int e : {0, 1}) {
+    const std::vector<Batch> a = epoch(one, e), b = epoch(three, e);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].indices, b[i].indices);
+      EXPECT_TRUE(same(a[i].input, b[i].input));
+      EXPECT_TRUE(same(a[i].cos2, b[i].cos2));
+    }
+  }
+  EXPECT_NE(epoch(one, 0)[0].indices, epoch(one, 1)[0].indices);
+  LoaderOptions other = small(1);
+  other.seed = 4;
+  BatchLoader reseeded(*dataset_, all(), true, other);
+  EXPECT_NE(epoch(reseeded, 0)[0].indices, epoch(one, 0)[0].indices);
+  LoaderOptions ordered = small(2);
+  ordered.shuffle = false;
+  BatchLoader plain(*dataset_, {3, 1, 2}, true, ordered);
+  EXPECT_EQ(epoch(plain, 7)[0].indices, (std::vector<std::size_t>{3, 1, 2}));
+}
+
+TEST_F(Loader, RestartingAnEpochMidwayGivesItFromTheStart) {
+  BatchLoader loader(*dataset_, all(), true, small(2));
+  loader.start_epoch(0);
+  const Batch first = *loader.next();
+  const std::vector<Batch> again = epoch(loader, 0);
+  EXPECT_EQ(again[0].indices, first.indices);
+  EXPECT_TRUE(same(again[0].input, first.input));
+}
+
+TEST_F(Loader, UnlabelledBatchesHoldImagesOnly) {
+  LoaderOptions o = small(2);
+  o.sample.input = InputKind::rgb;
+  BatchLoader loader(*dataset_, {0, 1, 2, 3}, false, o);
+  const std::vector<Batch> batches = epoch(loader, 0);
+  ASSERT_EQ(batches.size(), 1u);
+  EXPECT_EQ(batches[0].input.shape(), (Shape{4, 3, 48, 48}));
+  EXPECT_FALSE(batches[0].quality.defined());
+  EXPECT_TRUE(batches[0].positives.empty());
+}
+
+TEST_F(Loader, BadArgumentsAndWorkerErrorsAreReported) {
+  EXPECT_THROW(BatchLoader(*dataset_, {}, true, small(1)), ValueError);
+  EXPECT_THROW(BatchLoader(*dataset_, {99}, true, small(1)), ValueError);
+  LoaderOptions zero = small(1);
+  zero.batch_size = 0;
+  EXPECT_THROW(BatchLoader(*dataset_, all(), true, zero), ValueError);
+  BatchLoader loader(*dataset_, all(), true, small(1));
+  EXPECT_THROW(loader.next(), ValueError);  // before start_epoch
+  LoaderOptions bad_crop = small(1);
+  bad_crop.sample.crop.crop_size = -1;
+  BatchLoader failing(*dataset_, all(), true, bad_crop);
+  failing.start_epoch(0);
+  EXPECT_THROW(failing.next(), ValueError);
+}
+
+}  // namespace vqgrasp::data
