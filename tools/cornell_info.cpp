@@ -7,6 +7,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 
 #include "tool_app.hpp"
 #include "vqgrasp/data/contact_sheet.hpp"
@@ -76,8 +77,11 @@ int main(int argc, char** argv) {
     fs::path root = dir;
     if (root.empty()) {
       const data::SyntheticOptions options = data::default_synthetic_options();
-      vqgrasp::ProgressLine progress("synthetic images", options.count);
-      root = data::synthetic_dataset(options, [&](int done) { progress.update(done); });
+      std::optional<vqgrasp::ProgressLine> progress;  // only when the cache is being filled
+      root = data::synthetic_dataset(options, [&](int done) {
+        if (!progress) progress.emplace("synthetic images", options.count);
+        progress->update(done);
+      });
     }
     if (!sheet.empty() && inside(sheet, root))
       throw vqgrasp::UsageError("--sheet " + sheet + " is inside the dataset folder " +

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "tool_app.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
@@ -32,8 +33,11 @@ int main(int argc, char** argv) {
     if (*seed_opt) options.seed = seed;
     if (*count_opt) options.count = count;
     const auto start = std::chrono::steady_clock::now();
-    vqgrasp::ProgressLine progress("synthetic images", options.count);
-    const auto report = [&](int done) { progress.update(done); };
+    std::optional<vqgrasp::ProgressLine> progress;  // only when images are actually written
+    const auto report = [&](int done) {
+      if (!progress) progress.emplace("synthetic images", options.count);
+      progress->update(done);
+    };
     std::filesystem::path path;
     if (out.empty()) {
       path = data::synthetic_dataset(options, report);
@@ -41,7 +45,7 @@ int main(int argc, char** argv) {
       path = out;
       data::write_synthetic_dataset(path, options, report);
     }
-    progress.finish();
+    progress.reset();
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (json) {

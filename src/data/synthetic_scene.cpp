@@ -174,7 +174,7 @@ bool can_grasp(const cv::Mat& mask, const grasp::GraspRectangle& r) {
 // axis of a bar, across a disk too wide for the gripper).
 void candidates(const Part& p, Generator& g, std::vector<grasp::Grasp>& good,
                 std::vector<grasp::Grasp>& bad) {
-  const double jaw = uniform(g, 10, 18);
+  const double jaw = uniform(g, 14, 32);
   const auto jitter = [&] { return uniform(g, -0.14, 0.14); };
   const cv::Point2d axis(std::cos(p.angle), -std::sin(p.angle));
   if (p.kind == Part::Kind::bar) {
@@ -284,7 +284,7 @@ SyntheticScene render_synthetic_scene(std::uint64_t seed, int index) {
       off.push_back({{uniform(g, 60, 580), uniform(g, 60, 420)},
                      uniform(g, -kPi / 2, kPi / 2),
                      uniform(g, 30, 80),
-                     uniform(g, 10, 18)});
+                     uniform(g, 14, 32)});
     g.shuffle(good);
     g.shuffle(bad);
     for (const grasp::Grasp& c : good) {
