@@ -2,6 +2,7 @@
 // positive and negative rectangles, NaN drops, incomplete samples, image sizes, spread of grasp
 // openings and angles), as text or one JSON object; optionally a PNG contact sheet. It never
 // writes into the dataset folder. Without DIR it reads the built-in synthetic dataset.
+#include <algorithm>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -49,14 +50,9 @@ void print_spread(const std::string& name, const data::Spread& s, const std::str
 // True when `path` would land inside `dir` (after resolving both as far as they exist).
 bool inside(const fs::path& path, const fs::path& dir) {
   const fs::path p = fs::weakly_canonical(fs::absolute(path));
-  const fs::path d = fs::weakly_canonical(fs::absolute(dir));
-  auto pi = p.begin();
-  for (auto di = d.begin(); di != d.end(); ++di, ++pi)
-    if (di->empty())
-      break;  // a trailing separator
-    else if (pi == p.end() || *pi != *di)
-      return false;
-  return true;
+  fs::path d = fs::weakly_canonical(fs::absolute(dir));
+  if (d.filename().empty()) d = d.parent_path();  // a trailing separator
+  return std::mismatch(d.begin(), d.end(), p.begin(), p.end()).first == d.end();
 }
 }  // namespace
 

@@ -2,6 +2,7 @@
 #include "vqgrasp/data/cornell.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
@@ -64,12 +65,16 @@ void scan_folder(const fs::path& dir, const std::string& folder,
 CornellDataset::CornellDataset(const fs::path& dir) : root_(dir) {
   if (!fs::is_directory(dir)) throw FileError(dir.string(), "not a folder");
   std::map<std::string, Found> ids;
-  scan_folder(dir, "", ids);
-  std::vector<fs::path> folders;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir))
-    if (e.is_directory() && is_sample_folder(e.path())) folders.push_back(e.path());
-  std::sort(folders.begin(), folders.end());
-  for (const fs::path& folder : folders) scan_folder(folder, folder.filename().string(), ids);
+  try {
+    scan_folder(dir, "", ids);
+    std::vector<fs::path> folders;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir))
+      if (e.is_directory() && is_sample_folder(e.path())) folders.push_back(e.path());
+    std::sort(folders.begin(), folders.end());
+    for (const fs::path& folder : folders) scan_folder(folder, folder.filename().string(), ids);
+  } catch (const fs::filesystem_error& e) {
+    throw FileError(e.path1().string(), std::string("cannot list folder: ") + e.code().message());
+  }
 
   std::vector<std::string> sorted;
   for (const auto& [id, found] : ids) sorted.push_back(id);

@@ -45,6 +45,9 @@ CropTransform::CropTransform(const cv::Point2d& centre, const cv::Size& image_si
 
 CropTransform CropTransform::random(const cv::Point2d& centre, const cv::Size& image_size,
                                     const CropOptions& options, Generator& rng) {
+  if (options.random_zoom && !(options.zoom_min > 0 && options.zoom_min <= options.zoom_max))
+    throw ValueError("CropTransform: zoom range [" + std::to_string(options.zoom_min) + ", " +
+                     std::to_string(options.zoom_max) + "] must be positive and ordered");
   const int turns = options.random_rotate ? static_cast<int>(rng.uniform_int(4)) : 0;
   const double zoom =
       options.random_zoom

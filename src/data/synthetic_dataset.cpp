@@ -84,22 +84,29 @@ bool generate_and_publish(const fs::path& dir, const SyntheticOptions& options,
     throw ValueError("synthetic dataset: count " + std::to_string(options.count) +
                      " is outside 1 ... 9900");
   const fs::path parent = dir.parent_path().empty() ? fs::path(".") : dir.parent_path();
-  fs::create_directories(parent);
+  std::error_code made;
+  fs::create_directories(parent, made);
+  if (made) throw FileError(parent.string(), "cannot create folder: " + made.message());
   std::random_device rd;
   const fs::path temp = parent / (dir.filename().string() + ".partial-" + std::to_string(getpid()) +
                                   "-" + std::to_string(rd()));
-  try {
-    write_all(temp, options, progress);
-  } catch (...) {
+  const auto discard = [&] {
     std::error_code ignored;
     fs::remove_all(temp, ignored);
+  };
+  try {
+    write_all(temp, options, progress);
+  } catch (const fs::filesystem_error& e) {  // as a vqgrasp error naming the path
+    discard();
+    throw FileError(e.path1().string(), e.code().message());
+  } catch (...) {
+    discard();
     throw;
   }
   std::error_code ec;
   fs::rename(temp, dir, ec);
   if (!ec) return true;
-  std::error_code ignored;
-  fs::remove_all(temp, ignored);
+  discard();
   if (fs::is_directory(dir)) return false;
   throw FileError(dir.string(), "cannot rename " + temp.string() + " into place: " + ec.message());
 }

@@ -41,9 +41,9 @@ std::vector<std::string_view> split_tokens(std::string_view line) {
   std::vector<std::string_view> tokens;
   std::size_t i = 0;
   while (i < line.size()) {
-    while (i < line.size() && (is_blank(line[i]) || line[i] == '\n')) ++i;
+    while (i < line.size() && is_blank(line[i])) ++i;
     std::size_t j = i;
-    while (j < line.size() && !is_blank(line[j]) && line[j] != '\n') ++j;
+    while (j < line.size() && !is_blank(line[j])) ++j;
     if (j > i) tokens.push_back(line.substr(i, j - i));
     i = j;
   }

@@ -118,6 +118,8 @@ TEST(CropTransform, RandomDrawsAreSeededAndInRange) {
     seen[static_cast<int>(std::lround(ta.rotation() / (kPi / 2)))] = true;
   }
   EXPECT_TRUE(seen[0] && seen[1] && seen[2] && seen[3]);
+  options.zoom_min = 0.0;
+  EXPECT_THROW(CropTransform::random({320, 240}, kImage, options, a), ValueError);
   const CropTransform plain = CropTransform::random({320, 240}, kImage, CropOptions{}, a);
   EXPECT_EQ(plain.rotation(), 0.0);
   EXPECT_EQ(plain.zoom(), 1.0);
