@@ -1,0 +1,83 @@
+// The autodiff tape: fan-out accumulation, no-grad scope, detach, frozen leaves, explicit
+// gradients for non-scalars, and the error for an op without a backward.
+#include <gtest/gtest.h>
+
+#include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/ops.hpp"
+#include "vqgrasp/support/error.hpp"
+
+namespace vqgrasp {
+
+TEST(Autograd, FanOutAccumulates) {
+  Tensor x = Tensor::from_vector({2}, {3, -2}, true);
+  Tensor y = sum(add(mul(x, x), mul(x, 3.0f)));  // d/dx = 2x + 3
+  y.backward();
+  EXPECT_EQ(x.grad().to_vector(), (std::vector<float>{9, -1}));
+  sum(x).backward();  // gradients accumulate across backward calls
+  EXPECT_EQ(x.grad().to_vector(), (std::vector<float>{10, 0}));
+  x.zero_grad();
+  EXPECT_FALSE(x.grad().defined());
+}
+
+TEST(Autograd, NoGradScopeRecordsNothing) {
+  Tensor x = Tensor::ones({2}, true);
+  {
+    autograd::NoGradGuard guard;
+    EXPECT_FALSE(autograd::grad_enabled());
+    Tensor y = mul(x, 2.0f);
+    EXPECT_FALSE(y.requires_grad());
+    EXPECT_TRUE(y.is_leaf());
+  }
+  EXPECT_TRUE(autograd::grad_enabled());
+  EXPECT_TRUE(mul(x, 2.0f).requires_grad());
+}
+
+TEST(Autograd, DetachAndFrozenStopGradients) {
+  Tensor w = Tensor::ones({2}, true);
+  Tensor frozen = Tensor::ones({2}, true);
+  frozen.set_requires_grad(false);
+  Tensor y = sum(add(mul(w, frozen), mul(w.detach(), 5.0f)));
+  y.backward();
+  EXPECT_EQ(w.grad().to_vector(), (std::vector<float>{1, 1}));
+  EXPECT_FALSE(frozen.grad().defined());
+}
+
+TEST(Autograd, NonScalarNeedsExplicitGradient) {
+  Tensor x = Tensor::from_vector({3}, {1, 2, 3}, true);
+  Tensor y = mul(x, x);
+  EXPECT_THROW(y.backward(), ShapeError);
+  y.backward(Tensor::from_vector({3}, {1, 0, 2}));
+  EXPECT_EQ(x.grad().to_vector(), (std::vector<float>{2, 0, 12}));
+  EXPECT_THROW(y.backward(Tensor::ones({2})), ShapeError);
+}
+
+TEST(Autograd, MissingBackwardNamesTheOp) {
+  Tensor x = Tensor::ones({2}, true);
+  Tensor y = autograd::record(x.clone(), "mystery_op", {x}, nullptr);
+  try {
+    sum(y).backward();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("mystery_op"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Autograd, OnlyLeavesChangeRequiresGrad) {
+  Tensor x = Tensor::ones({2}, true);
+  Tensor y = mul(x, 2.0f);
+  EXPECT_EQ(y.op_name(), "mul");
+  EXPECT_THROW(y.set_requires_grad(false), Error);
+  EXPECT_THROW(sum(Tensor::ones({2})).backward(), Error);  // nothing requires grad
+}
+
+TEST(Autograd, StraightThroughEstimator) {
+  // z + (q - z).detach(): forward gives q, gradient flows to z unchanged (what VQ uses).
+  Tensor z = Tensor::from_vector({2}, {0.2f, 0.7f}, true);
+  Tensor q = Tensor::from_vector({2}, {0.0f, 1.0f});
+  Tensor st = add(z, sub(q, z).detach());
+  EXPECT_EQ(st.to_vector(), q.to_vector());
+  sum(mul(st, 3.0f)).backward();
+  EXPECT_EQ(z.grad().to_vector(), (std::vector<float>{3, 3}));
+}
+
+}  // namespace vqgrasp

@@ -1,0 +1,105 @@
+// The fast convolution kernels against the naive references on random geometries, with one
+// thread and with several, batches smaller and larger than the thread count.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "vqgrasp/core/conv_kernels.hpp"
+#include "vqgrasp/core/random.hpp"
+#include "vqgrasp/support/threads.hpp"
+
+namespace vqgrasp::kernels {
+namespace {
+std::vector<float> random_vector(std::int64_t n, Generator& gen) {
+  std::vector<float> v(static_cast<std::size_t>(n));
+  for (float& x : v) x = gen.uniform(-1.0f, 1.0f);
+  return v;
+}
+
+void expect_close(const std::vector<float>& fast, const std::vector<float>& naive,
+                  const char* what) {
+  ASSERT_EQ(fast.size(), naive.size());
+  for (std::size_t i = 0; i < fast.size(); ++i)
+    ASSERT_NEAR(fast[i], naive[i], 1e-4f + 1e-4f * std::fabs(naive[i])) << what << " element " << i;
+}
+
+ConvGeometry random_geometry(Generator& gen) {
+  ConvGeometry g;
+  g.batch = 1 + static_cast<std::int64_t>(gen.uniform_int(4));
+  g.image_channels = 1 + static_cast<std::int64_t>(gen.uniform_int(5));
+  g.column_channels = 1 + static_cast<std::int64_t>(gen.uniform_int(6));
+  g.kernel_height = 1 + static_cast<std::int64_t>(gen.uniform_int(6));
+  g.kernel_width = 1 + static_cast<std::int64_t>(gen.uniform_int(6));
+  g.stride = 1 + static_cast<std::int64_t>(gen.uniform_int(3));
+  g.dilation = 1 + static_cast<std::int64_t>(gen.uniform_int(3));
+  g.padding = static_cast<std::int64_t>(gen.uniform_int(4));
+  g.image_height = 6 + static_cast<std::int64_t>(gen.uniform_int(30));
+  g.image_width = 6 + static_cast<std::int64_t>(gen.uniform_int(30));
+  const auto out = [&](std::int64_t size, std::int64_t k) {
+    return (size + 2 * g.padding - g.dilation * (k - 1) - 1) / g.stride + 1;
+  };
+  g.column_height = out(g.image_height, g.kernel_height);
+  g.column_width = out(g.image_width, g.kernel_width);
+  return g;
+}
+}  // namespace
+
+TEST(ConvKernels, FastMatchesNaiveOnRandomGeometries) {
+  Generator gen(11);
+  int tested = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const ConvGeometry g = random_geometry(gen);
+    if (g.column_height < 1 || g.column_width < 1) continue;
+    ++tested;
+    const auto image = random_vector(g.batch * g.image_size(), gen);
+    const auto weight = random_vector(g.column_channels * g.patch_size(), gen);
+    const auto bias = random_vector(g.column_channels, gen);
+    const auto column_grad = random_vector(g.batch * g.column_channels * g.column_plane(), gen);
+    for (int threads : {1, 3}) {
+      set_num_threads(threads);
+      std::vector<float> fast(column_grad.size()), naive(column_grad.size());
+      forward(g, image.data(), weight.data(), bias.data(), fast.data());
+      reference::forward(g, image.data(), weight.data(), bias.data(), naive.data());
+      expect_close(fast, naive, "forward");
+      std::vector<float> fast_image(image.size()), naive_image(image.size());
+      backward_image(g, column_grad.data(), weight.data(), fast_image.data());
+      reference::backward_image(g, column_grad.data(), weight.data(), naive_image.data());
+      expect_close(fast_image, naive_image, "backward_image");
+      std::vector<float> fast_weight(weight.size()), naive_weight(weight.size());
+      backward_weight(g, image.data(), column_grad.data(), fast_weight.data());
+      reference::backward_weight(g, image.data(), column_grad.data(), naive_weight.data());
+      expect_close(fast_weight, naive_weight, "backward_weight");
+    }
+  }
+  set_num_threads(0);
+  EXPECT_GT(tested, 40);
+}
+
+TEST(ConvKernels, LargeImageUsesSeveralTiles) {
+  // 11x11 over a 3-channel 120x120 image: the column buffer holds a few rows, so tiling, tile
+  // edges and the per-thread weight-gradient sums are all exercised.
+  Generator gen(12);
+  ConvGeometry g;
+  g.batch = 2;
+  g.image_channels = 3;
+  g.image_height = g.image_width = 120;
+  g.column_channels = 4;
+  g.kernel_height = g.kernel_width = 11;
+  g.padding = 5;
+  g.column_height = g.column_width = 120;
+  const auto image = random_vector(g.batch * g.image_size(), gen);
+  const auto weight = random_vector(g.column_channels * g.patch_size(), gen);
+  const auto column_grad = random_vector(g.batch * g.column_channels * g.column_plane(), gen);
+  std::vector<float> fast(column_grad.size()), naive(column_grad.size());
+  forward(g, image.data(), weight.data(), nullptr, fast.data());
+  reference::forward(g, image.data(), weight.data(), nullptr, naive.data());
+  expect_close(fast, naive, "forward");
+  std::vector<float> fast_weight(weight.size()), naive_weight(weight.size());
+  backward_weight(g, image.data(), column_grad.data(), fast_weight.data());
+  reference::backward_weight(g, image.data(), column_grad.data(), naive_weight.data());
+  for (std::size_t i = 0; i < fast_weight.size(); ++i)  // sums of 28,800 products
+    ASSERT_NEAR(fast_weight[i], naive_weight[i], 2e-3f + 1e-4f * std::fabs(naive_weight[i]));
+}
+
+}  // namespace vqgrasp::kernels

@@ -1,0 +1,113 @@
+// safetensors: round trip with metadata, files written by Python (the committed fixtures were
+// written with json + struct only), and clear errors on truncated or corrupted files.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+
+#include <fstream>
+
+#include "vqgrasp/core/random.hpp"
+#include "vqgrasp/io/safetensors.hpp"
+#include "vqgrasp/support/error.hpp"
+
+namespace vqgrasp::io {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path temp_path(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("vqg_test_io_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+std::string read_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void write_bytes(const fs::path& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+std::string error_of(const fs::path& path) {
+  try {
+    load_safetensors(path);
+  } catch (const FileError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Safetensors, RoundTripKeepsOrderValuesAndMetadata) {
+  Generator gen(1);
+  const NamedTensors tensors = {{"encoder.0.weight", Tensor::normal({4, 3, 2, 2}, 0, 1, gen)},
+                                {"a.bias", Tensor::normal({4}, 0, 1, gen)},
+                                {"scalar", Tensor::scalar(2.5f)}};
+  const fs::path path = temp_path("round.safetensors");
+  save_safetensors(path, tensors, {{"model", "ggcnn2"}, {"epoch", "3"}});
+  const SafetensorsContents back = load_safetensors(path);
+  ASSERT_EQ(back.tensors.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(back.tensors[i].first, tensors[i].first);
+    EXPECT_EQ(back.tensors[i].second.shape(), tensors[i].second.shape());
+    EXPECT_EQ(back.tensors[i].second.to_vector(), tensors[i].second.to_vector());
+  }
+  EXPECT_EQ(back.metadata.at("model"), "ggcnn2");
+  EXPECT_EQ(back.metadata.at("epoch"), "3");
+  EXPECT_EQ(read_bytes(path).size() % 4, 0u);
+  for (const auto& entry : fs::directory_iterator(path.parent_path()))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos)
+        << "temporary file left behind";
+}
+
+TEST(Safetensors, ReadsFilesWrittenByPython) {
+  const auto contents =
+      load_safetensors(fs::path(VQG_FIXTURE_DIR) / "ops" / "conv2d_s2_p1.safetensors");
+  EXPECT_EQ(contents.find("x").shape(), (Shape{2, 3, 9, 10}));
+  EXPECT_EQ(contents.find("weight").shape(), (Shape{4, 3, 3, 3}));
+  EXPECT_EQ(contents.metadata.at("op"), "conv2d");
+  EXPECT_FALSE(contents.find("no_such").defined());
+}
+
+TEST(Safetensors, TruncatedAndCorruptFilesGiveClearErrors) {
+  const fs::path good = temp_path("good.safetensors");
+  save_safetensors(good, {{"w", Tensor::ones({16})}});
+  const std::string bytes = read_bytes(good);
+
+  const fs::path truncated = temp_path("truncated.safetensors");
+  write_bytes(truncated, bytes.substr(0, bytes.size() - 5));
+  EXPECT_NE(error_of(truncated).find("truncated.safetensors"), std::string::npos);
+  EXPECT_NE(error_of(truncated).find("offsets"), std::string::npos) << error_of(truncated);
+
+  const fs::path tiny = temp_path("tiny.safetensors");
+  write_bytes(tiny, bytes.substr(0, 3));
+  EXPECT_NE(error_of(tiny).find("too short"), std::string::npos);
+
+  std::string bad_json = bytes;
+  bad_json[9] = '#';
+  const fs::path corrupt = temp_path("corrupt.safetensors");
+  write_bytes(corrupt, bad_json);
+  EXPECT_NE(error_of(corrupt).find("not valid JSON"), std::string::npos) << error_of(corrupt);
+
+  std::string huge = bytes;
+  huge[6] = '\x7f';
+  const fs::path huge_header = temp_path("huge.safetensors");
+  write_bytes(huge_header, huge);
+  EXPECT_NE(error_of(huge_header).find("exceeds"), std::string::npos);
+
+  EXPECT_NE(error_of(temp_path("missing.safetensors")).find("cannot open"), std::string::npos);
+}
+
+TEST(Safetensors, FailedWriteKeepsTheOldFile) {
+  const fs::path path = temp_path("keep.safetensors");
+  save_safetensors(path, {{"w", Tensor::ones({2})}});
+  EXPECT_THROW(save_safetensors(path, {{"w", Tensor::ones({3})}, {"w", Tensor::ones({3})}}),
+               FileError);  // repeated name: refused before anything is written
+  EXPECT_EQ(load_safetensors(path).find("w").numel(), 2);
+  EXPECT_THROW(save_safetensors("/nonexistent-dir/x.safetensors", {{"w", Tensor::ones({1})}}),
+               FileError);
+}
+
+}  // namespace vqgrasp::io
