@@ -5,6 +5,7 @@
 #include <unordered_set>
 
 #include "vqgrasp/core/elementwise.hpp"
+#include "vqgrasp/core/profiler.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::autograd {
@@ -27,7 +28,8 @@ std::vector<Node*> reverse_topological(Node* root) {
   while (!stack.empty()) {
     auto& [node, next_input] = stack.back();
     if (next_input < node->inputs.size()) {
-      Node* child = node->inputs[next_input++]->grad_fn.get();
+      const auto& input = node->inputs[next_input++];
+      Node* child = input ? input->grad_fn.get() : nullptr;
       if (child != nullptr && visited.insert(child).second) stack.emplace_back(child, 0);
     } else {
       order.push_back(node);
@@ -90,7 +92,11 @@ void run_backward(const Tensor& root, const Tensor& grad_root) {
     if (!node->backward) throw Error("backward: op '" + node->op + "' has no backward");
     std::vector<bool> needed;
     for (const auto& input : node->inputs) needed.push_back(input && input->requires_grad);
-    const std::vector<Tensor> grads = node->backward(grad_output, needed);
+    std::vector<Tensor> grads;
+    {
+      profiler::Scope scope(profiler::enabled() ? node->op + " backward" : std::string());
+      grads = node->backward(grad_output, needed);
+    }
     for (std::size_t i = 0; i < node->inputs.size(); ++i) {
       if (!needed[i]) continue;
       TensorImpl& input = *node->inputs[i];

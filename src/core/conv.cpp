@@ -3,6 +3,7 @@
 
 #include "vqgrasp/core/autograd.hpp"
 #include "vqgrasp/core/conv_kernels.hpp"
+#include "vqgrasp/core/profiler.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp {
@@ -46,6 +47,7 @@ std::string geometry_text(const Tensor& x, const Tensor& w) {
 
 Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
               const Conv2dOptions& options) {
+  profiler::Scope scope("conv2d");
   check_rank4(x, "conv2d", "input");
   check_rank4(weight, "conv2d", "weight");
   if (weight.size(1) != x.size(1))
@@ -91,6 +93,7 @@ Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
 
 Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
                         const ConvTranspose2dOptions& options) {
+  profiler::Scope scope("conv_transpose2d");
   check_rank4(x, "conv_transpose2d", "input");
   check_rank4(weight, "conv_transpose2d", "weight");
   if (weight.size(0) != x.size(1))

@@ -5,6 +5,7 @@
 
 #include "shape_helpers.hpp"
 #include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/profiler.hpp"
 #include "vqgrasp/core/reduce.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -14,6 +15,7 @@ constexpr std::int64_t kParallelMin = 1 << 15;
 
 template <typename F>
 Tensor binary_map(const Tensor& a, const Tensor& b, const char* op, F f) {
+  profiler::Scope scope(op);
   const Shape out_shape = broadcast_shapes(a.shape(), b.shape(), op);
   Tensor out = Tensor::empty(out_shape);
   const float* pa = a.data();
@@ -37,7 +39,8 @@ Tensor binary_map(const Tensor& a, const Tensor& b, const char* op, F f) {
 }
 
 template <typename F>
-Tensor unary_map(const Tensor& x, F f) {
+Tensor unary_map(const Tensor& x, const char* op, F f) {
+  profiler::Scope scope(op);
   Tensor out = Tensor::empty(x.shape());
   const float* px = x.data();
   float* po = out.data();
@@ -108,68 +111,68 @@ Tensor div(const Tensor& a, const Tensor& b) {
 }
 
 Tensor add(const Tensor& a, float b) {
-  Tensor out = unary_map(a, [b](float x) { return x + b; });
+  Tensor out = unary_map(a, "add", [b](float x) { return x + b; });
   return autograd::record(out, "add", {a},
                           [](const Tensor& g, const auto&) { return std::vector<Tensor>{g}; });
 }
 
 Tensor mul(const Tensor& a, float b) {
-  Tensor out = unary_map(a, [b](float x) { return x * b; });
+  Tensor out = unary_map(a, "mul", [b](float x) { return x * b; });
   return autograd::record(out, "mul", {a}, [b](const Tensor& g, const auto&) {
     return std::vector<Tensor>{mul(g, b)};
   });
 }
 
 Tensor neg(const Tensor& x) {
-  Tensor out = unary_map(x, [](float v) { return -v; });
+  Tensor out = unary_map(x, "neg", [](float v) { return -v; });
   return autograd::record(out, "neg", {x},
                           [](const Tensor& g, const auto&) { return std::vector<Tensor>{neg(g)}; });
 }
 
 Tensor relu(const Tensor& x) {
-  Tensor out = unary_map(x, [](float v) { return v > 0.0f ? v : 0.0f; });
+  Tensor out = unary_map(x, "relu", [](float v) { return v > 0.0f ? v : 0.0f; });
   return autograd::record(out, "relu", {x}, [od = out.detach()](const Tensor& g, const auto&) {
     return std::vector<Tensor>{grad_map(g, od, [](float y) { return y > 0.0f ? 1.0f : 0.0f; })};
   });
 }
 
 Tensor sigmoid(const Tensor& x) {
-  Tensor out = unary_map(x, [](float v) { return 1.0f / (1.0f + std::exp(-v)); });
+  Tensor out = unary_map(x, "sigmoid", [](float v) { return 1.0f / (1.0f + std::exp(-v)); });
   return autograd::record(out, "sigmoid", {x}, [od = out.detach()](const Tensor& g, const auto&) {
     return std::vector<Tensor>{grad_map(g, od, [](float y) { return y * (1.0f - y); })};
   });
 }
 
 Tensor tanh(const Tensor& x) {
-  Tensor out = unary_map(x, [](float v) { return std::tanh(v); });
+  Tensor out = unary_map(x, "tanh", [](float v) { return std::tanh(v); });
   return autograd::record(out, "tanh", {x}, [od = out.detach()](const Tensor& g, const auto&) {
     return std::vector<Tensor>{grad_map(g, od, [](float y) { return 1.0f - y * y; })};
   });
 }
 
 Tensor exp(const Tensor& x) {
-  Tensor out = unary_map(x, [](float v) { return std::exp(v); });
+  Tensor out = unary_map(x, "exp", [](float v) { return std::exp(v); });
   return autograd::record(out, "exp", {x}, [od = out.detach()](const Tensor& g, const auto&) {
     return std::vector<Tensor>{mul(g, od)};
   });
 }
 
 Tensor log(const Tensor& x) {
-  Tensor out = unary_map(x, [](float v) { return std::log(v); });
+  Tensor out = unary_map(x, "log", [](float v) { return std::log(v); });
   return autograd::record(out, "log", {x}, [xd = x.detach()](const Tensor& g, const auto&) {
     return std::vector<Tensor>{div(g, xd)};
   });
 }
 
 Tensor square(const Tensor& x) {
-  Tensor out = unary_map(x, [](float v) { return v * v; });
+  Tensor out = unary_map(x, "square", [](float v) { return v * v; });
   return autograd::record(out, "square", {x}, [xd = x.detach()](const Tensor& g, const auto&) {
     return std::vector<Tensor>{grad_map(g, xd, [](float v) { return 2.0f * v; })};
   });
 }
 
 Tensor pow(const Tensor& x, float exponent) {
-  Tensor out = unary_map(x, [exponent](float v) { return std::pow(v, exponent); });
+  Tensor out = unary_map(x, "pow", [exponent](float v) { return std::pow(v, exponent); });
   return autograd::record(
       out, "pow", {x}, [xd = x.detach(), exponent](const Tensor& g, const auto&) {
         return std::vector<Tensor>{grad_map(

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/profiler.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp {
@@ -18,6 +19,7 @@ void check_same(const Tensor& a, const Tensor& b, const char* op) {
 template <typename Value, typename Slope>
 Tensor mean_pointwise_loss(const Tensor& input, const Tensor& target, const char* op, Value value,
                            Slope slope) {
+  profiler::Scope scope(op);
   check_same(input, target, op);
   const std::int64_t n = input.numel();
   const float* pi = input.data();

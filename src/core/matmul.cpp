@@ -2,11 +2,13 @@
 #include "vqgrasp/core/matmul.hpp"
 
 #include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/profiler.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp {
 
 Tensor matmul(const Tensor& a, const Tensor& b) {
+  profiler::Scope scope("matmul");
   if (a.dim() != 2 || b.dim() != 2 || a.size(1) != b.size(0))
     throw ShapeError("matmul: shapes " + shape_string(a.shape()) + " and " +
                      shape_string(b.shape()) + " do not multiply");

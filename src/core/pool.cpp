@@ -6,11 +6,13 @@
 #include <memory>
 
 #include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/profiler.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp {
 
 Tensor max_pool2d(const Tensor& x, const MaxPool2dOptions& options) {
+  profiler::Scope scope("max_pool2d");
   if (x.dim() != 4)
     throw ShapeError("max_pool2d: input must be 4-d, got shape " + shape_string(x.shape()));
   const std::int64_t k = options.kernel_size;

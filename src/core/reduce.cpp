@@ -6,6 +6,7 @@
 #include "shape_helpers.hpp"
 #include "vqgrasp/core/autograd.hpp"
 #include "vqgrasp/core/elementwise.hpp"
+#include "vqgrasp/core/profiler.hpp"
 #include "vqgrasp/core/shape_ops.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -56,6 +57,7 @@ Tensor sum(const Tensor& x) {
 }
 
 Tensor sum(const Tensor& x, const std::vector<std::int64_t>& dims, bool keepdim) {
+  profiler::Scope scope("sum");
   const auto [keep, squeezed] = reduced_shapes(x.shape(), dims, "sum");
   Tensor out = sum_into(x, keep);
   out.impl()->shape = keepdim ? keep : squeezed;

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/profiler.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp {
@@ -36,6 +37,7 @@ Taps make_taps(std::int64_t in, std::int64_t out, bool align_corners, double sca
 
 Tensor upsample(const Tensor& x, std::int64_t oh, std::int64_t ow, bool align_corners,
                 double scale_h, double scale_w) {
+  profiler::Scope scope("upsample_bilinear2d");
   if (x.dim() != 4)
     throw ShapeError("upsample_bilinear2d: input must be 4-d, got shape " +
                      shape_string(x.shape()));

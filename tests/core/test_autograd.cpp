@@ -81,3 +81,17 @@ TEST(Autograd, StraightThroughEstimator) {
 }
 
 }  // namespace vqgrasp
+
+namespace vqgrasp {
+
+TEST(Autograd, UndefinedOptionalInputsAreSkipped) {
+  // conv2d without a bias records an undefined input; backward must route around it.
+  Tensor x = Tensor::ones({1, 1, 4, 4}, true);
+  Tensor w = Tensor::ones({2, 1, 3, 3}, true);
+  sum(conv2d(relu(x), w, Tensor())).backward();
+  EXPECT_EQ(w.grad().shape(), (Shape{2, 1, 3, 3}));
+  EXPECT_EQ(w.grad().data()[0], 4.0f);  // top-left tap sees the 2x2 output's 4 input pixels
+  EXPECT_EQ(x.grad().data()[5], 8.0f);  // pixel (1, 1) lies in all 4 windows of both filters
+}
+
+}  // namespace vqgrasp

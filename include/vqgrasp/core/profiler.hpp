@@ -1,0 +1,46 @@
+// A per-op time profile, like PyTorch's profiler table: while enabled, every op's forward call and
+// every backward function is timed under the op's name; table() prints calls, total and mean
+// time and share, heaviest first. Only the outermost timed scope of a thread counts, so an op
+// built from other ops (or a backward that calls ops) is not counted twice. Off by default; when
+// off an op pays one flag check.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vqgrasp::profiler {
+
+struct OpStats {
+  std::string name;  ///< "conv2d", "conv2d backward", ...
+  std::int64_t calls = 0;
+  double total_ms = 0.0;
+};
+
+void enable(bool on = true);
+bool enabled();
+void reset();
+/// Stats sorted by total time, largest first.
+std::vector<OpStats> snapshot();
+/// A text table: op, calls, total ms, mean ms, % of the profiled total.
+std::string table();
+
+/// Times its lifetime under `name` when profiling is enabled and no other Scope of this thread
+/// is open.
+class Scope {
+ public:
+  explicit Scope(const char* name);
+  explicit Scope(const std::string& name) : Scope(name.c_str()) {}
+  ~Scope();
+  Scope(const Scope&) = delete;
+  Scope& operator=(const Scope&) = delete;
+
+ private:
+  bool nested_ = false;  ///< counted in this thread's depth
+  bool active_ = false;  ///< the outermost scope: records its time
+  std::string name_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace vqgrasp::profiler
