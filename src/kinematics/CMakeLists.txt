@@ -1,1 +1,17 @@
-target_sources(vqgrasp_kinematics PRIVATE placeholder.cpp)
+# Sources of vqgrasp::kinematics (camera, orientation, mappings, Baxter FK/IK, trajectory).
+target_sources(vqgrasp_kinematics PRIVATE
+  affine_mapping.cpp
+  baxter_model.cpp
+  camera.cpp
+  csv_table.cpp
+  file_storage.cpp
+  grasp_target.cpp
+  ik.cpp
+  least_squares.cpp
+  mapping_file.cpp
+  observations.cpp
+  orientation.cpp
+  pose.cpp
+  rigid_mapping.cpp
+  synthetic_observations.cpp
+  trajectory.cpp)

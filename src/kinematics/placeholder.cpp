@@ -1,1 +1,0 @@
-namespace vqgrasp { int placeholder_kin() { return 0; } }

@@ -1,0 +1,123 @@
+// Planning the safe top-down grasp as sampled Cartesian segments solved by warm-started IK.
+#include "vqgrasp/kinematics/trajectory.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "vqgrasp/support/error.hpp"
+
+namespace vqgrasp::kinematics {
+namespace {
+
+class Planner {
+ public:
+  Planner(const ArmModel& model, const PlanOptions& options, GraspPlan& plan)
+      : model_(model), options_(options), plan_(plan) {}
+
+  void start(const JointVector& q) { push("home", q, 0.0); }
+
+  // Samples the straight segment from the last pose to `target` (slerp for the rotation).
+  void move_to(const std::string& phase, const Pose& target) {
+    const Waypoint& last = plan_.waypoints.back();
+    const Eigen::Quaterniond from(last.pose.rotation), to(target.rotation);
+    const double distance = (target.position - last.pose.position).norm();
+    const double angle = from.angularDistance(to);
+    const double seconds = std::max(distance / options_.linear_speed, angle / options_.angular_speed);
+    const int samples = std::max(1, static_cast<int>(std::ceil(seconds * options_.rate_hz)));
+    const Eigen::Vector3d origin = last.pose.position;
+    const double t0 = last.time_s;
+    for (int k = 1; k <= samples; ++k) {
+      const double s = static_cast<double>(k) / samples;
+      const Pose pose{origin + s * (target.position - origin),
+                      from.slerp(s, to).toRotationMatrix()};
+      const JointVector previous = plan_.waypoints.back().joints;
+      const JointVector q =
+          solve_ik_or_throw(model_, pose, plan_.frame, previous, options_.ik);
+      const double step = (q - previous).cwiseAbs().maxCoeff();
+      if (step > options_.max_joint_step_rad) {
+        char message[200];
+        std::snprintf(message, sizeof message,
+                      "plan: phase %s needs a joint step of %.3f rad at sample %d of %d (maximum "
+                      "%.3f rad)", phase.c_str(), step, k, samples, options_.max_joint_step_rad);
+        throw ValueError(message);
+      }
+      push(phase, q, t0 + s * seconds);
+    }
+  }
+
+  void dwell(const std::string& phase, double seconds, bool closed) {
+    const Waypoint last = plan_.waypoints.back();
+    push(phase, last.joints, last.time_s + seconds);
+    plan_.waypoints.back().gripper_closed = closed;
+  }
+
+  bool closed() const { return !plan_.waypoints.empty() && plan_.waypoints.back().gripper_closed; }
+
+ private:
+  void push(const std::string& phase, const JointVector& q, double time) {
+    Waypoint w;
+    w.time_s = time;
+    w.phase = phase;
+    w.joints = q;
+    w.pose = model_.forward(q, plan_.frame);
+    w.gripper_closed = closed();
+    plan_.waypoints.push_back(w);
+  }
+
+  const ArmModel& model_;
+  const PlanOptions& options_;
+  GraspPlan& plan_;
+};
+
+void check_options(const PlanOptions& o, double object_height) {
+  if (!(object_height > 0.0)) throw ValueError("plan: object height must be positive");
+  if (!(o.safe_height_m > 0.0)) throw ValueError("plan: safe height must be positive");
+  if (!(o.depth_fraction >= 0.0 && o.depth_fraction <= 1.0))
+    throw ValueError("plan: depth fraction must be in [0, 1]");
+  if (!(o.rate_hz > 0.0 && o.linear_speed > 0.0 && o.angular_speed > 0.0))
+    throw ValueError("plan: rate and speeds must be positive");
+}
+
+}  // namespace
+
+GraspPlan plan_grasp(const ArmModel& model, const Pose& grasp, double object_height,
+                     const PlanOptions& options) {
+  check_options(options, object_height);
+  GraspPlan plan;
+  plan.frame = options.frame.empty() ? model.default_frame() : options.frame;
+  plan.table_z = options.table_z.value_or(grasp.position.z() - object_height);
+  plan.safe_z = plan.table_z + options.safe_height_m;
+  plan.grasp_z = grasp.position.z() - options.depth_fraction * object_height;
+  if (plan.grasp_z < plan.table_z)
+    throw ValueError("plan: the grasp height " + std::to_string(plan.grasp_z) +
+                     " m is below the table at " + std::to_string(plan.table_z) + " m");
+  if (plan.grasp_z > plan.safe_z)
+    throw ValueError("plan: the grasp height " + std::to_string(plan.grasp_z) +
+                     " m is above the safe height " + std::to_string(plan.safe_z) + " m");
+
+  Planner planner(model, options, plan);
+  planner.start(model.neutral());
+  const Pose home = plan.waypoints.front().pose;
+  // Top-down with the home yaw while travelling; at the grasp, the jaw angle nearer that yaw.
+  const double home_yaw = std::atan2(home.rotation(1, 0), home.rotation(0, 0));
+  const Eigen::Matrix3d travel = rpy_to_rotation(Rpy{M_PI, 0.0, home_yaw});
+  double grasp_yaw = grasp_angle_of(grasp.rotation);
+  grasp_yaw += M_PI * std::round((home_yaw - grasp_yaw) / M_PI);
+  const Eigen::Matrix3d at_grasp = rpy_to_rotation(Rpy{M_PI, 0.0, grasp_yaw});
+  const Eigen::Vector3d above_home(home.position.x(), home.position.y(), plan.safe_z);
+  const Eigen::Vector3d above_grasp(grasp.position.x(), grasp.position.y(), plan.safe_z);
+
+  planner.move_to("raise", Pose{above_home, travel});
+  planner.move_to("above", Pose{above_grasp, travel});
+  planner.move_to("turn", Pose{above_grasp, at_grasp});
+  planner.move_to("descend",
+                  Pose{Eigen::Vector3d(grasp.position.x(), grasp.position.y(), plan.grasp_z),
+                       at_grasp});
+  planner.dwell("close", options.close_seconds, true);
+  planner.move_to("lift", Pose{above_grasp, at_grasp});
+  planner.move_to("return", Pose{above_home, travel});
+  planner.move_to("home", home);
+  return plan;
+}
+
+}  // namespace vqgrasp::kinematics
