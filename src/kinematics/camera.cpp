@@ -1,6 +1,7 @@
 // Camera intrinsics file I/O and pixel <-> camera-frame conversions.
 #include "vqgrasp/kinematics/camera.hpp"
 
+#include <Eigen/LU>
 #include <cmath>
 
 #include "file_storage.hpp"

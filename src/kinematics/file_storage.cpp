@@ -1,6 +1,7 @@
 // OpenCV FileStorage access with vqgrasp's file errors.
 #include "file_storage.hpp"
 
+#include <filesystem>
 #include <regex>
 
 #include "vqgrasp/support/error.hpp"
@@ -8,6 +9,7 @@
 namespace vqgrasp::kinematics::detail {
 
 cv::FileStorage open_for_reading(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw FileError(path, "no such file");
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) throw FileError(path, "cannot open for reading");

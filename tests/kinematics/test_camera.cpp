@@ -1,0 +1,100 @@
+// Camera files (the shipped D435 file, a written one, malformed ones) and pixel <-> camera XYZ
+// with distortion and crop offsets.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "vqgrasp/kinematics/camera.hpp"
+#include "vqgrasp/support/error.hpp"
+
+namespace vqgrasp::kinematics {
+namespace {
+
+std::string write_text(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(Camera, LoadsTheShippedD435File) {
+  const CameraModel c = load_camera(default_camera_file());
+  EXPECT_EQ(c.width, 640);
+  EXPECT_EQ(c.height, 480);
+  EXPECT_GT(c.fx, 500.0);
+  EXPECT_EQ(c.distortion.size(), 5u);
+}
+
+TEST(Camera, SaveLoadRoundTrip) {
+  CameraModel c{600.5, 601.5, 321.0, 239.0, {0.1, -0.05, 0.001, -0.002, 0.01}, 640, 480};
+  const std::string path = ::testing::TempDir() + "camera.yaml";
+  save_camera(c, path);
+  const CameraModel back = load_camera(path);
+  EXPECT_DOUBLE_EQ(back.fx, c.fx);
+  EXPECT_DOUBLE_EQ(back.cy, c.cy);
+  EXPECT_EQ(back.distortion, c.distortion);
+}
+
+TEST(Camera, PrincipalPointLiesOnTheAxis) {
+  const CameraModel c = load_camera(default_camera_file());
+  const Eigen::Vector3d p = pixel_to_camera(c, c.cx, c.cy, 0.7);
+  EXPECT_LT((p - Eigen::Vector3d(0, 0, 0.7)).norm(), 1e-12);
+  // One focal length to the right at depth d is d to the right (x right, y down, z forward).
+  EXPECT_NEAR(pixel_to_camera(c, c.cx + c.fx, c.cy, 0.5).x(), 0.5, 1e-12);
+  EXPECT_NEAR(pixel_to_camera(c, c.cx, c.cy + c.fy, 0.5).y(), 0.5, 1e-12);
+}
+
+TEST(Camera, DistortedRoundTripAndCropOffset) {
+  const CameraModel c{615.0, 612.0, 318.0, 243.0, {0.12, -0.25, 0.001, -0.0015, 0.1}, 640, 480};
+  const CropOffset crop = centre_crop(c, 300, 300);
+  EXPECT_EQ(crop.x, 170);
+  EXPECT_EQ(crop.y, 90);
+  for (double u : {0.0, 75.0, 150.0, 299.0})
+    for (double v : {0.0, 120.0, 299.0}) {
+      const Eigen::Vector3d p = pixel_to_camera(c, u, v, 0.8, crop);
+      const Eigen::Vector2d back = camera_to_pixel(c, p, crop);
+      EXPECT_NEAR(back.x(), u, 1e-6);
+      EXPECT_NEAR(back.y(), v, 1e-6);
+      // The crop offset is the same as asking for the full-image pixel.
+      EXPECT_LT((pixel_to_camera(c, u + crop.x, v + crop.y, 0.8) - p).norm(), 1e-12);
+    }
+  // With distortion the back-projection differs from the ideal pinhole one.
+  const Eigen::Vector3d corner = pixel_to_camera(c, 0.0, 0.0, 1.0);
+  EXPECT_GT(std::abs(corner.x() - (0.0 - c.cx) / c.fx), 1e-3);
+}
+
+TEST(Camera, RejectsBadDepth) {
+  const CameraModel c = load_camera(default_camera_file());
+  EXPECT_THROW(pixel_to_camera(c, 1, 1, 0.0), ValueError);
+  EXPECT_THROW(pixel_to_camera(c, 1, 1, std::nan("")), ValueError);
+  EXPECT_THROW(camera_to_pixel(c, Eigen::Vector3d(0, 0, -1)), ValueError);
+}
+
+TEST(Camera, MalformedYamlNamesFileAndLine) {
+  const std::string path = write_text("bad_camera.yaml",
+                                      "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+                                      "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
+                                      "   dt: d\n   data: [ 1, 2, [3 ]\nfoo: : :\n");
+  try {
+    load_camera(path);
+    FAIL() << "expected FileError";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.path(), path);
+    EXPECT_GT(e.line(), 0) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad_camera.yaml:"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Camera, MissingKeyIsNamed) {
+  const std::string path =
+      write_text("no_matrix.yaml", "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n");
+  try {
+    load_camera(path);
+    FAIL() << "expected FileError";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("camera_matrix"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(load_camera(::testing::TempDir() + "does_not_exist.yaml"), FileError);
+}
+
+}  // namespace
+}  // namespace vqgrasp::kinematics
