@@ -1,0 +1,173 @@
+"""The peer of vqgrasp_bench: the same four workloads in PyTorch (Debian's python3-torch), same
+architectures, batch, input size and thread count. Prints one JSON object on stdout.
+
+  /usr/bin/python3 benchmarks/peer/pytorch_workloads.py --model ggcnn2 --workload inference \
+      --batch 1 --size 300 --threads 2 --repetitions 20
+
+Peak memory is that of this whole Python process (interpreter and torch included).
+"""
+import argparse
+import json
+import resource
+import statistics
+import time
+
+import torch
+import torch.nn as nn
+import torch.nn.functional as F
+
+
+class GGCNN(nn.Module):
+    def __init__(self, channels=3):
+        super().__init__()
+        self.body = nn.Sequential(
+            nn.Conv2d(channels, 32, 9, stride=3, padding=3), nn.ReLU(),
+            nn.Conv2d(32, 16, 5, stride=2, padding=2), nn.ReLU(),
+            nn.Conv2d(16, 8, 3, stride=2, padding=1), nn.ReLU(),
+            nn.ConvTranspose2d(8, 8, 3, stride=2, padding=1, output_padding=1), nn.ReLU(),
+            nn.ConvTranspose2d(8, 16, 5, stride=2, padding=2, output_padding=1), nn.ReLU(),
+            nn.ConvTranspose2d(16, 32, 9, stride=3, padding=3, output_padding=1), nn.ReLU())
+        self.heads = nn.ModuleList(nn.Conv2d(32, 1, 2) for _ in range(4))
+
+    def forward(self, x):
+        x = self.body(x)
+        return [h(x) for h in self.heads]
+
+
+class GGCNN2(nn.Module):
+    def __init__(self, channels=3):
+        super().__init__()
+        up = lambda: nn.UpsamplingBilinear2d(scale_factor=2)
+        self.body = nn.Sequential(
+            nn.Conv2d(channels, 16, 11, padding=5), nn.ReLU(),
+            nn.Conv2d(16, 16, 5, padding=2), nn.ReLU(), nn.MaxPool2d(2),
+            nn.Conv2d(16, 16, 5, padding=2), nn.ReLU(),
+            nn.Conv2d(16, 16, 5, padding=2), nn.ReLU(), nn.MaxPool2d(2),
+            nn.Conv2d(16, 32, 5, dilation=2, padding=4), nn.ReLU(),
+            nn.Conv2d(32, 32, 5, dilation=4, padding=8), nn.ReLU(), up(),
+            nn.Conv2d(32, 16, 3, padding=1), nn.ReLU(), up(),
+            nn.Conv2d(16, 16, 3, padding=1), nn.ReLU())
+        self.heads = nn.ModuleList(nn.Conv2d(16, 1, 1) for _ in range(4))
+
+    def forward(self, x):
+        x = self.body(x)
+        return [h(x) for h in self.heads]
+
+
+class Residual(nn.Module):
+    def __init__(self, channels=128, hidden=32):
+        super().__init__()
+        self.block = nn.Sequential(nn.ReLU(), nn.Conv2d(channels, hidden, 3, padding=1, bias=False),
+                                   nn.ReLU(), nn.Conv2d(hidden, channels, 1, bias=False))
+
+    def forward(self, x):
+        return x + self.block(x)
+
+
+class VQVAE(nn.Module):
+    def __init__(self, codes=512, dim=64, beta=0.25):
+        super().__init__()
+        self.encoder = nn.Sequential(
+            nn.Conv2d(3, 64, 4, stride=2, padding=1), nn.ReLU(),
+            nn.Conv2d(64, 128, 4, stride=2, padding=1), nn.ReLU(),
+            nn.Conv2d(128, 128, 3, padding=1), Residual(), Residual(), nn.ReLU())
+        self.pre_quantization = nn.Conv2d(128, dim, 1)
+        self.codebook = nn.Embedding(codes, dim)
+        self.codebook.weight.data.uniform_(-1 / codes, 1 / codes)
+        self.decoder = nn.Sequential(
+            nn.Conv2d(dim, 128, 3, padding=1), Residual(), Residual(), nn.ReLU(),
+            nn.ConvTranspose2d(128, 64, 4, stride=2, padding=1), nn.ReLU(),
+            nn.ConvTranspose2d(64, 3, 4, stride=2, padding=1))
+        self.beta = beta
+
+    def quantize(self, z):
+        flat = z.permute(0, 2, 3, 1).reshape(-1, z.shape[1])
+        e = self.codebook.weight
+        distances = (flat ** 2).sum(1, keepdim=True) - 2 * flat @ e.t() + (e ** 2).sum(1)
+        q = e[distances.argmin(1)].view(z.shape[0], z.shape[2], z.shape[3], -1).permute(0, 3, 1, 2)
+        loss = F.mse_loss(q, z.detach()) + self.beta * F.mse_loss(z, q.detach())
+        return z + (q - z).detach(), loss
+
+    def forward(self, x):
+        q, loss = self.quantize(self.pre_quantization(self.encoder(x)))
+        return self.decoder(q), loss
+
+
+class RGGCNN2(nn.Module):
+    """Phase 2: frozen VQ-VAE encoder and codebook, a trained decoder feeding GGCNN2."""
+
+    def __init__(self):
+        super().__init__()
+        self.vqvae = VQVAE()
+        self.grasp = GGCNN2(3)
+        for module in (self.vqvae.encoder, self.vqvae.pre_quantization, self.vqvae.codebook):
+            for p in module.parameters():
+                p.requires_grad_(False)
+
+    def forward(self, x):
+        with torch.no_grad():
+            q, _ = self.vqvae.quantize(self.vqvae.pre_quantization(self.vqvae.encoder(x)))
+        return self.grasp(self.vqvae.decoder(q))
+
+
+def grasp_loss(outputs, targets):
+    return sum(F.mse_loss(o, t) for o, t in zip(outputs, targets))
+
+
+def make(model_name):
+    return {"ggcnn": GGCNN, "ggcnn2": GGCNN2, "vqvae": VQVAE, "rggcnn2": RGGCNN2}[model_name]()
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--model", required=True, choices=["ggcnn", "ggcnn2", "vqvae", "rggcnn2"])
+    parser.add_argument("--workload", required=True, choices=["inference", "train_step"])
+    parser.add_argument("--batch", type=int, default=1)
+    parser.add_argument("--size", type=int, default=300)
+    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--repetitions", type=int, default=20)
+    parser.add_argument("--warmup", type=int, default=2)
+    args = parser.parse_args()
+    torch.set_num_threads(args.threads)
+    torch.manual_seed(0)
+    model = make(args.model)
+    x = torch.rand(args.batch, 3, args.size, args.size) - 0.5
+    if args.workload == "inference":
+        model.eval()
+
+        def step():
+            with torch.no_grad():
+                model(x)
+    else:
+        model.train()
+        optimiser = torch.optim.Adam([p for p in model.parameters() if p.requires_grad], lr=1e-3)
+        targets = [torch.rand(args.batch, 1, args.size, args.size) for _ in range(4)]
+
+        def step():
+            optimiser.zero_grad()
+            if args.model == "vqvae":
+                reconstruction, vq_loss = model(x)
+                loss = F.mse_loss(reconstruction, x) + vq_loss
+            else:
+                loss = grasp_loss(model(x), targets)
+            loss.backward()
+            optimiser.step()
+
+    for _ in range(args.warmup):
+        step()
+    times = []
+    for _ in range(args.repetitions):
+        start = time.perf_counter()
+        step()
+        times.append((time.perf_counter() - start) * 1000.0 / args.batch)
+    print(json.dumps({
+        "model": args.model, "workload": args.workload, "batch": args.batch,
+        "threads": torch.get_num_threads(), "ms_per_image_min": min(times),
+        "ms_per_image_median": statistics.median(times), "runs_ms": times,
+        "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+        "torch": torch.__version__,
+        "config": torch.__config__.show(), "parallel": torch.__config__.parallel_info()}))
+
+
+if __name__ == "__main__":
+    main()
