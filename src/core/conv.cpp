@@ -74,6 +74,7 @@ Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
     throw ShapeError("conv2d: kernel larger than the padded input: " + geometry_text(x, weight));
   Tensor out = Tensor::empty({g.batch, g.column_channels, g.column_height, g.column_width});
   kernels::forward(g, x.data(), weight.data(), bias.defined() ? bias.data() : nullptr, out.data());
+  profiler::count_flops(2 * g.macs());
   return autograd::record(
       out, "conv2d", {x, weight, bias},
       [g, xd = x.detach(), wd = weight.detach()](const Tensor& grad, const auto& need) {
@@ -87,6 +88,7 @@ Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
           kernels::backward_weight(g, xd.data(), grad.data(), grads[1].data());
         }
         if (need[2]) grads[2] = channel_sums(grad);
+        profiler::count_flops(2 * g.macs() * ((need[0] ? 1 : 0) + (need[1] ? 1 : 0)));
         return grads;
       });
 }
@@ -125,6 +127,7 @@ Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bia
     throw ShapeError("conv_transpose2d: empty output for " + geometry_text(x, weight));
   Tensor out = Tensor::empty({g.batch, g.image_channels, g.image_height, g.image_width});
   kernels::backward_image(g, x.data(), weight.data(), out.data());
+  profiler::count_flops(2 * g.macs());
   if (bias.defined()) {
     const std::int64_t plane = g.image_height * g.image_width;
     for (std::int64_t n = 0; n < g.batch; ++n)
@@ -147,6 +150,7 @@ Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bia
           kernels::backward_weight(g, grad.data(), xd.data(), grads[1].data());
         }
         if (need[2]) grads[2] = channel_sums(grad);
+        profiler::count_flops(2 * g.macs() * ((need[0] ? 1 : 0) + (need[1] ? 1 : 0)));
         return grads;
       });
 }

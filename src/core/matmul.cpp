@@ -14,6 +14,7 @@ Tensor matmul(const Tensor& a, const Tensor& b) {
                      shape_string(b.shape()) + " do not multiply");
   Tensor out = Tensor::empty({a.size(0), b.size(1)});
   out.as_matrix().noalias() = a.as_matrix() * b.as_matrix();
+  profiler::count_flops(2.0 * a.size(0) * a.size(1) * b.size(1));
   return autograd::record(out, "matmul", {a, b},
                           [ad = a.detach(), bd = b.detach()](const Tensor& g, const auto& need) {
                             Tensor ga, gb;
@@ -25,6 +26,8 @@ Tensor matmul(const Tensor& a, const Tensor& b) {
                               gb = Tensor::empty(bd.shape());
                               gb.as_matrix().noalias() = ad.as_matrix().transpose() * g.as_matrix();
                             }
+                            profiler::count_flops(2.0 * ad.size(0) * ad.size(1) * bd.size(1) *
+                                                  ((need[0] ? 1 : 0) + (need[1] ? 1 : 0)));
                             return std::vector<Tensor>{ga, gb};
                           });
 }

@@ -21,6 +21,10 @@ TEST(Profiler, CountsOpsAndBackwardsOnce) {
   EXPECT_EQ(calls["conv2d backward"], 1);
   EXPECT_EQ(calls["relu backward"], 1);
   EXPECT_EQ(calls.count("backward"), 0u);  // the ops inside a backward are not counted again
+  // 2 flops per multiply-add: 3 filters x 8x8 outputs x 2x3x3 taps, forward, then both
+  // gradients in backward.
+  const double forward_flops = 2.0 * 3 * 64 * 18;
+  EXPECT_DOUBLE_EQ(profiler::total_flops(), 3 * forward_flops);
   const std::string table = profiler::table();
   EXPECT_NE(table.find("conv2d backward"), std::string::npos) << table;
   EXPECT_NE(table.find("total"), std::string::npos);

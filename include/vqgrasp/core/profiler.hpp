@@ -2,7 +2,8 @@
 // every backward function is timed under the op's name; table() prints calls, total and mean
 // time and share, heaviest first. Only the outermost timed scope of a thread counts, so an op
 // built from other ops (or a backward that calls ops) is not counted twice. Off by default; when
-// off an op pays one flag check.
+// off an op pays one flag check. Ops that do matrix work (convolutions, matmul) also count their
+// floating-point operations, so the table shows GFLOP/s and a benchmark can count a model's work.
 #pragma once
 
 #include <chrono>
@@ -16,6 +17,7 @@ struct OpStats {
   std::string name;  ///< "conv2d", "conv2d backward", ...
   std::int64_t calls = 0;
   double total_ms = 0.0;
+  double flops = 0.0;  ///< floating-point operations counted inside this op's calls
 };
 
 void enable(bool on = true);
@@ -25,6 +27,11 @@ void reset();
 std::vector<OpStats> snapshot();
 /// A text table: op, calls, total ms, mean ms, % of the profiled total.
 std::string table();
+
+/// Adds `flops` to the outermost open Scope of this thread (nothing when profiling is off).
+void count_flops(double flops);
+/// Sum of the flops of every op in the profile.
+double total_flops();
 
 /// Times its lifetime under `name` when profiling is enabled and no other Scope of this thread
 /// is open.
@@ -40,7 +47,9 @@ class Scope {
   bool nested_ = false;  ///< counted in this thread's depth
   bool active_ = false;  ///< the outermost scope: records its time
   std::string name_;
+  double flops_ = 0.0;
   std::chrono::steady_clock::time_point start_;
+  friend void count_flops(double);
 };
 
 }  // namespace vqgrasp::profiler
