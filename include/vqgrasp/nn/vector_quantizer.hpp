@@ -1,0 +1,56 @@
+// VectorQuantizer: the bottleneck of a VQ-VAE (van den Oord et al. 2017). Each D-dimensional
+// vector of the input [N, D, H, W] is replaced by its nearest code (squared Euclidean distance)
+// among K codes; the gradient passes straight through to the input. The loss is
+//   codebook term  mse(quantized, sg(z))  +  beta * commitment term  mse(sg(quantized), z);
+// in the EMA variant the codebook is a buffer updated by exponential moving averages of the
+// assigned vectors (with Laplace smoothing of the cluster sizes) and the loss is the commitment
+// term alone. Also reports perplexity and the fraction of codes in use.
+#pragma once
+
+#include "vqgrasp/nn/module.hpp"
+
+namespace vqgrasp::nn {
+
+struct VectorQuantizerOptions {
+  std::int64_t num_codes = 512;   ///< K
+  std::int64_t code_dim = 64;     ///< D
+  float commitment_cost = 0.25f;  ///< beta
+  bool ema = false;               ///< EMA codebook updates instead of the codebook loss
+  float decay = 0.99f;            ///< EMA decay
+  float epsilon = 1e-5f;          ///< Laplace smoothing of the EMA cluster sizes
+};
+
+struct VectorQuantizerOutput {
+  Tensor quantized;      ///< [N, D, H, W], straight-through: its gradient goes to the input
+  Tensor loss;           ///< 0-d
+  Tensor indices;        ///< [N, H, W], the chosen codes (float-valued integers)
+  float perplexity = 0;  ///< exp(entropy of the code usage in this batch)
+  float codes_used = 0;  ///< fraction of the K codes chosen at least once in this batch
+};
+
+class VectorQuantizer : public Module {
+ public:
+  /// Codebook drawn uniform(-1/K, 1/K), or (EMA) normal(0, 1) with ema_weight normal(0, 1).
+  VectorQuantizer(const VectorQuantizerOptions& options, Generator& gen);
+
+  /// In the EMA variant, a forward pass in training mode of a module that is not frozen
+  /// updates the buffers (after quantising with the codebook as it was).
+  VectorQuantizerOutput forward(const Tensor& z);
+
+  const VectorQuantizerOptions& options() const { return options_; }
+  /// [K, D]: a parameter, or in the EMA variant a buffer.
+  Tensor codebook() const { return codebook_; }
+
+ protected:
+  void reset_own_parameters(Generator& gen) override;
+
+ private:
+  void update_ema(const Tensor& flat, const Tensor& indices);
+
+  VectorQuantizerOptions options_;
+  Tensor codebook_;
+  Tensor ema_cluster_size_;  ///< [K], EMA only
+  Tensor ema_weight_;        ///< [K, D], EMA only
+};
+
+}  // namespace vqgrasp::nn

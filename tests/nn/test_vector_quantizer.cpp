@@ -1,0 +1,112 @@
+// VectorQuantizer: nearest code, straight-through gradient, loss terms, EMA updates with Laplace
+// smoothing, freezing, perplexity and code usage.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "vqgrasp/core/ops.hpp"
+#include "vqgrasp/core/random.hpp"
+#include "vqgrasp/nn/vector_quantizer.hpp"
+#include "vqgrasp/support/error.hpp"
+
+namespace vqgrasp::nn {
+namespace {
+
+// K = 3 codes in D = 2: (0, 0), (1, 0), (0, 1).
+void set_codebook(Tensor codebook) {
+  const float values[] = {0, 0, 1, 0, 0, 1};
+  for (int i = 0; i < 6; ++i) codebook.data()[i] = values[i];
+}
+
+// Input [1, 2, 1, 2]: vectors (0.9, 0.2) -> code 1 and (0.1, -0.1) -> code 0.
+Tensor two_vectors() {
+  return Tensor::from_vector({1, 2, 1, 2}, {0.9f, 0.1f, 0.2f, -0.1f}, true);
+}
+
+TEST(VectorQuantizer, PicksTheNearestCodeAndReportsUsage) {
+  Generator gen(1);
+  VectorQuantizer vq(VectorQuantizerOptions{3, 2}, gen);
+  set_codebook(vq.codebook());
+  const VectorQuantizerOutput out = vq.forward(two_vectors());
+  EXPECT_EQ(out.indices.to_vector(), (std::vector<float>{1, 0}));
+  EXPECT_EQ(out.quantized.to_vector(), (std::vector<float>{1, 0, 0, 0}));
+  EXPECT_NEAR(out.perplexity, 2.0f, 1e-5);  // two codes, equally used
+  EXPECT_NEAR(out.codes_used, 2.0f / 3.0f, 1e-6);
+}
+
+TEST(VectorQuantizer, LossIsCodebookPlusBetaCommitment) {
+  Generator gen(2);
+  VectorQuantizer vq(VectorQuantizerOptions{3, 2}, gen);
+  set_codebook(vq.codebook());
+  const VectorQuantizerOutput out = vq.forward(two_vectors());
+  // Squared errors: (0.1^2 + 0.2^2) + (0.1^2 + 0.1^2) = 0.07 over 4 elements.
+  const float mse = 0.07f / 4;
+  EXPECT_NEAR(out.loss.item(), mse * 1.25f, 1e-7);
+  out.loss.backward();
+  // d/dz of 0.25 mse(sg(q), z) = 0.25 * 2 (z - q) / 4; the codebook gets 2 (q - z) / 4.
+  const Tensor grad_code = vq.codebook().grad();
+  EXPECT_NEAR(grad_code.data()[2], 2 * (1 - 0.9f) / 4, 1e-7);  // code 1, x
+  EXPECT_NEAR(grad_code.data()[3], 2 * (0 - 0.2f) / 4, 1e-7);  // code 1, y
+  EXPECT_EQ(grad_code.data()[4], 0.0f);                        // code 2 unused
+}
+
+TEST(VectorQuantizer, GradientPassesStraightThrough) {
+  Generator gen(3);
+  VectorQuantizer vq(VectorQuantizerOptions{3, 2}, gen);
+  set_codebook(vq.codebook());
+  const Tensor z = two_vectors();
+  const Tensor r = Tensor::from_vector({1, 2, 1, 2}, {1, 2, 3, 4});
+  sum(vq.forward(z).quantized * r).backward();
+  EXPECT_EQ(z.grad().to_vector(), r.to_vector());
+  EXPECT_FALSE(vq.codebook().grad().defined());
+}
+
+TEST(VectorQuantizer, EmaUpdatesWithLaplaceSmoothing) {
+  Generator gen(4);
+  VectorQuantizerOptions o{3, 2};
+  o.ema = true;
+  VectorQuantizer vq(o, gen);
+  EXPECT_TRUE(vq.named_parameters().empty());
+  set_codebook(vq.codebook());
+  Tensor ema_w = vq.named_buffers()[2].second;
+  for (std::int64_t i = 0; i < ema_w.numel(); ++i) ema_w.data()[i] = 0;
+  const VectorQuantizerOutput out = vq.forward(two_vectors());
+  EXPECT_NEAR(out.loss.item(), 0.25f * 0.07f / 4, 1e-7);
+  // Cluster sizes 0.01 * (1, 1, 0), n = 0.02, smoothed (s + eps) / (n + 3 eps) * n.
+  const float eps = 1e-5f, n = 0.02f;
+  const std::vector<float> sizes = vq.named_buffers()[1].second.to_vector();
+  EXPECT_NEAR(sizes[0], (0.01f + eps) / (n + 3 * eps) * n, 1e-8);
+  EXPECT_NEAR(sizes[2], eps / (n + 3 * eps) * n, 1e-10);
+  // Code 1 moves to ema_w / size = 0.01 * (0.9, 0.2) / size[1].
+  const std::vector<float> code = vq.codebook().to_vector();
+  EXPECT_NEAR(code[2], 0.01f * 0.9f / sizes[1], 1e-5);
+  EXPECT_NEAR(code[3], 0.01f * 0.2f / sizes[1], 1e-5);
+  EXPECT_EQ(code[4], 0.0f);  // an unused code keeps ema_w / size = 0
+}
+
+TEST(VectorQuantizer, EmaBuffersStayWhenFrozenOrInEval) {
+  Generator gen(5);
+  VectorQuantizerOptions o{8, 2};
+  o.ema = true;
+  VectorQuantizer vq(o, gen);
+  const std::vector<float> before = vq.codebook().to_vector();
+  vq.set_frozen(true);
+  vq.forward(two_vectors());
+  EXPECT_EQ(vq.codebook().to_vector(), before);
+  vq.set_frozen(false);
+  vq.eval();
+  vq.forward(two_vectors());
+  EXPECT_EQ(vq.codebook().to_vector(), before);
+  vq.train();
+  vq.forward(two_vectors());
+  EXPECT_NE(vq.codebook().to_vector(), before);
+}
+
+TEST(VectorQuantizer, RejectsAWrongChannelCount) {
+  Generator gen(6);
+  VectorQuantizer vq(VectorQuantizerOptions{4, 3}, gen);
+  EXPECT_THROW(vq.forward(two_vectors()), ShapeError);
+}
+
+}  // namespace
+}  // namespace vqgrasp::nn
