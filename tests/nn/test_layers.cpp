@@ -16,7 +16,9 @@ namespace vqgrasp::nn {
 namespace {
 
 // Checks the gradients of the layer's output with respect to its input and all parameters.
-void expect_layer_gradients(Layer& layer, const Tensor& x, const GradcheckOptions& options = {}) {
+// At most 48 elements per tensor keep the test fast; they are spread over the whole tensor.
+void expect_layer_gradients(Layer& layer, const Tensor& x, GradcheckOptions options = {}) {
+  options.max_elements_per_input = 48;
   std::vector<Tensor> inputs = {x};
   for (const Tensor& p : layer.parameters()) inputs.push_back(p);
   const GradcheckResult r =

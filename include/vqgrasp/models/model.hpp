@@ -1,0 +1,52 @@
+// Model: a Module with a factory name, its options as JSON (stored in checkpoints) and a forward
+// pass whose outputs are named. GraspModel: a model that maps an image [N, C, H, W] to the four
+// grasp maps (quality, cos 2θ, sin 2θ, opening width), each [N, 1, H, W].
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "vqgrasp/nn/conv2d.hpp"
+#include "vqgrasp/nn/module.hpp"
+
+namespace vqgrasp::models {
+
+class Model : public nn::Module {
+ public:
+  using Module::Module;
+  /// The factory name: "ggcnn", "ggcnn2", "vqvae", "rggcnn" or "rggcnn2".
+  virtual std::string name() const = 0;
+  /// The options the model was built with, as a JSON object (make_model accepts it back).
+  virtual std::string options_json() const = 0;
+  virtual std::int64_t input_channels() const = 0;
+  /// Every output of a forward pass, by name.
+  virtual nn::NamedTensors forward_outputs(const Tensor& x) = 0;
+};
+
+/// Quality, cos 2θ, sin 2θ and opening width: each [N, 1, H, W].
+struct GraspMaps {
+  Tensor pos;
+  Tensor cos;
+  Tensor sin;
+  Tensor width;
+};
+
+class GraspModel : public Model {
+ public:
+  using Model::Model;
+  virtual GraspMaps forward(const Tensor& x) = 0;
+  /// {"pos", "cos", "sin", "width"}.
+  nn::NamedTensors forward_outputs(const Tensor& x) override;
+
+ protected:
+  /// Registers the four heads as children pos_output, cos_output, sin_output, width_output
+  /// (dougsm/ggcnn's names): convs channels -> 1 with `kernel` and no padding.
+  void register_heads(std::int64_t channels, std::int64_t kernel, nn::WeightInit init,
+                      Generator& gen);
+  GraspMaps apply_heads(const Tensor& features);
+
+ private:
+  std::shared_ptr<nn::Conv2d> pos_, cos_, sin_, width_;
+};
+
+}  // namespace vqgrasp::models

@@ -1,0 +1,2 @@
+target_sources(vqgrasp PRIVATE cascade.cpp factory.cpp ggcnn.cpp ggcnn2.cpp model.cpp
+                               options_json.cpp summary.cpp vqvae.cpp)

@@ -1,0 +1,27 @@
+// GraspModel's shared heads and named outputs.
+#include "vqgrasp/models/model.hpp"
+
+namespace vqgrasp::models {
+
+nn::NamedTensors GraspModel::forward_outputs(const Tensor& x) {
+  GraspMaps maps = forward(x);
+  return {{"pos", maps.pos}, {"cos", maps.cos}, {"sin", maps.sin}, {"width", maps.width}};
+}
+
+void GraspModel::register_heads(std::int64_t channels, std::int64_t kernel, nn::WeightInit init,
+                                Generator& gen) {
+  const auto head = [&](const char* name) {
+    return register_module(name, std::make_shared<nn::Conv2d>(
+                                     nn::Conv2dOptions(channels, 1, kernel).with_init(init), gen));
+  };
+  pos_ = head("pos_output");
+  cos_ = head("cos_output");
+  sin_ = head("sin_output");
+  width_ = head("width_output");
+}
+
+GraspMaps GraspModel::apply_heads(const Tensor& features) {
+  return {(*pos_)(features), (*cos_)(features), (*sin_)(features), (*width_)(features)};
+}
+
+}  // namespace vqgrasp::models

@@ -1,0 +1,1 @@
+target_sources(vqgrasp PRIVATE adam.cpp optimizer.cpp sgd.cpp)

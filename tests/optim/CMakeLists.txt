@@ -1,0 +1,1 @@
+vqg_add_test(test_optim SOURCES test_optimizers.cpp LIBS vqgrasp::vqgrasp)
