@@ -1,2 +1,2 @@
-target_sources(vqgrasp PRIVATE cascade.cpp factory.cpp ggcnn.cpp ggcnn2.cpp model.cpp
+target_sources(vqgrasp PRIVATE cascade.cpp checkpoint.cpp factory.cpp ggcnn.cpp ggcnn2.cpp model.cpp
                                options_json.cpp summary.cpp vqvae.cpp)

@@ -4,8 +4,10 @@
 
 #include <cmath>
 
+#include "nn/pytorch_fixture.hpp"
 #include "vqgrasp/core/ops.hpp"
 #include "vqgrasp/core/random.hpp"
+#include "vqgrasp/nn/state_dict.hpp"
 #include "vqgrasp/nn/vector_quantizer.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -100,6 +102,49 @@ TEST(VectorQuantizer, EmaBuffersStayWhenFrozenOrInEval) {
   vq.train();
   vq.forward(two_vectors());
   EXPECT_NE(vq.codebook().to_vector(), before);
+}
+
+// Fixture vq_case: K = 16, D = 8, z [2, 8, 3, 3]; gradients of sum(quantized * r) + loss.
+TEST(VectorQuantizer, MatchesPyTorch) {
+  using testing::expect_allclose;
+  using testing::fixture_tensor;
+  const io::SafetensorsContents f = testing::load_model_fixture("vq_case");
+  Generator gen(7);
+  VectorQuantizer vq(VectorQuantizerOptions{16, 8}, gen);
+  load_state(vq, {{"codebook", fixture_tensor(f, "codebook")}}, "vq_case");
+  Tensor z = fixture_tensor(f, "z").clone();
+  z.set_requires_grad(true);
+  const VectorQuantizerOutput out = vq.forward(z);
+  expect_allclose(out.quantized, fixture_tensor(f, "quantized"), "quantized");
+  expect_allclose(reshape(out.loss, {1}), fixture_tensor(f, "loss"), "loss");
+  EXPECT_EQ(out.indices.to_vector(), fixture_tensor(f, "indices").to_vector());
+  EXPECT_NEAR(out.perplexity, fixture_tensor(f, "perplexity").item(), 1e-4);
+  EXPECT_NEAR(out.codes_used, fixture_tensor(f, "codes_used").item(), 1e-7);
+  (sum(out.quantized * fixture_tensor(f, "r")) + out.loss).backward();
+  expect_allclose(z.grad(), fixture_tensor(f, "grad.z"), "gradient of z");
+  expect_allclose(vq.codebook().grad(), fixture_tensor(f, "grad.codebook"), "codebook gradient");
+}
+
+// Fixture vq_ema_case: one EMA training step (decay 0.99, eps 1e-5) from given buffers.
+TEST(VectorQuantizer, EmaStepMatchesPyTorch) {
+  using testing::expect_allclose;
+  using testing::fixture_tensor;
+  const io::SafetensorsContents f = testing::load_model_fixture("vq_ema_case");
+  Generator gen(8);
+  VectorQuantizerOptions o{16, 8};
+  o.ema = true;
+  VectorQuantizer vq(o, gen);
+  load_state(vq,
+             {{"codebook", fixture_tensor(f, "codebook")},
+              {"ema_cluster_size", fixture_tensor(f, "ema_cluster_size")},
+              {"ema_weight", fixture_tensor(f, "ema_weight")}},
+             "vq_ema_case");
+  const VectorQuantizerOutput out = vq.forward(fixture_tensor(f, "z"));
+  expect_allclose(out.quantized, fixture_tensor(f, "quantized"), "quantized");
+  expect_allclose(reshape(out.loss, {1}), fixture_tensor(f, "loss"), "loss");
+  EXPECT_EQ(out.indices.to_vector(), fixture_tensor(f, "indices").to_vector());
+  for (const auto& [name, buffer] : vq.named_buffers())
+    expect_allclose(buffer, fixture_tensor(f, "new." + name), "updated " + name);
 }
 
 TEST(VectorQuantizer, RejectsAWrongChannelCount) {

@@ -1,0 +1,16 @@
+vqg_add_test(test_models SOURCES test_models.cpp test_pytorch_models.cpp test_checkpoint.cpp
+             LIBS vqgrasp::vqgrasp)
+
+# The tool's summary and its refusal of everything else (training is not built yet).
+add_test(NAME tools.train_rggcnn2_describe_ggcnn
+         COMMAND train_rggcnn2 --describe ggcnn)
+set_tests_properties(tools.train_rggcnn2_describe_ggcnn PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\ntotal parameters: 67604\n$")
+add_test(NAME tools.train_rggcnn2_describe_ggcnn2_json
+         COMMAND train_rggcnn2 --describe ggcnn2 --json)
+set_tests_properties(tools.train_rggcnn2_describe_ggcnn2_json PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\"total_parameters\":70548}")
+add_test(NAME tools.train_rggcnn2_refuses_training
+         COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:train_rggcnn2> -DEXPECTED_EXIT=2
+                 -DEXPECTED_TEXT=training\ is\ not\ built\ yet
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)

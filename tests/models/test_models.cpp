@@ -1,0 +1,118 @@
+// The five models: parameter counts, 300x300 output shapes, the factory and its options, and the
+// cascade's phase-2 operations (freezing the representation, re-initialising the decoder).
+#include <gtest/gtest.h>
+
+#include "vqgrasp/core/ops.hpp"
+#include "vqgrasp/core/random.hpp"
+#include "vqgrasp/models/cascade.hpp"
+#include "vqgrasp/models/factory.hpp"
+#include "vqgrasp/models/ggcnn2.hpp"
+#include "vqgrasp/models/summary.hpp"
+#include "vqgrasp/nn/state_dict.hpp"
+#include "vqgrasp/support/error.hpp"
+
+namespace vqgrasp::models {
+namespace {
+
+const nn::TracedCall& traced(const ModelSummary& s, const std::string& path) {
+  for (const nn::TracedCall& c : s.layers)
+    if (c.path == path) return c;
+  throw Error("no traced call " + path);
+}
+
+TEST(Models, ParameterCounts) {
+  EXPECT_EQ(make_model("ggcnn")->parameter_count(), 67604);
+  EXPECT_EQ(make_model("ggcnn2")->parameter_count(), 70548);
+  EXPECT_EQ(make_model("ggcnn2", R"({"upsampling": "transposed"})")->parameter_count(), 70548);
+  EXPECT_EQ(make_model("vqvae")->parameter_count(), 694851);
+  EXPECT_EQ(make_model("rggcnn")->parameter_count(), 694851 + 67604);
+  EXPECT_EQ(make_model("rggcnn2")->parameter_count(), 694851 + 70548);
+  EXPECT_EQ(make_model("ggcnn", R"({"input_channels": 1})")->parameter_count(),
+            67604 - 2 * 81 * 32);
+}
+
+TEST(Models, GgcnnKeeps300x300) {
+  const ModelSummary s = summarize(*make_model("ggcnn"));
+  EXPECT_EQ(traced(s, "convt3").output_shape, (Shape{1, 32, 301, 301}));
+  EXPECT_EQ(traced(s, "width_output").output_shape, (Shape{1, 1, 300, 300}));
+  EXPECT_EQ(s.total_parameters, 67604);
+}
+
+TEST(Models, Rggcnn2LatentAndMaps) {
+  const ModelSummary s = summarize(*make_model("rggcnn2"));
+  EXPECT_EQ(traced(s, "vqvae.vq").output_shape, (Shape{1, 64, 75, 75}));
+  EXPECT_EQ(traced(s, "vqvae.decoder").output_shape, (Shape{1, 3, 300, 300}));
+  EXPECT_EQ(traced(s, "grasp.features.13").output_shape, (Shape{1, 32, 75, 75}));
+  EXPECT_EQ(traced(s, "grasp.pos_output").output_shape, (Shape{1, 1, 300, 300}));
+  std::int64_t sum_of_rows = 0;
+  for (const nn::TracedCall& c : s.layers) sum_of_rows += c.parameters;
+  EXPECT_EQ(sum_of_rows, s.total_parameters);
+  const std::string text = format_summary(s);
+  EXPECT_NE(text.find("\ntotal parameters: 765399\n"), std::string::npos);
+}
+
+TEST(Models, SummaryRestoresTrainingMode) {
+  auto model = make_model("ggcnn");
+  summarize(*model, 60, 60);
+  EXPECT_TRUE(model->is_training());
+}
+
+TEST(Factory, OptionsRoundTripAndSeeds) {
+  for (const std::string& name : model_names()) {
+    auto a = make_model(name, "{}", 3);
+    auto b = make_model(name, a->options_json(), 3);
+    EXPECT_EQ(a->options_json(), b->options_json()) << name;
+    EXPECT_EQ(a->name(), name);
+    EXPECT_EQ(a->parameters()[0].to_vector(), b->parameters()[0].to_vector()) << name;
+  }
+  EXPECT_NE(make_model("ggcnn", "{}", 1)->parameters()[0].to_vector(),
+            make_model("ggcnn", "{}", 2)->parameters()[0].to_vector());
+}
+
+TEST(Factory, RejectsUnknownNamesAndOptions) {
+  EXPECT_THROW(make_model("resnet"), ValueError);
+  try {
+    make_model("ggcnn2", R"({"filter": [1, 2, 3, 4]})");
+    FAIL();
+  } catch (const ValueError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown option 'filter'"), std::string::npos);
+  }
+  EXPECT_THROW(make_model("ggcnn2", R"({"upsampling": "nearest"})"), ValueError);
+  EXPECT_THROW(make_model("rggcnn2", R"({"ggcnn": {}})"), ValueError);
+  EXPECT_THROW(make_model("vqvae", "{not json"), ValueError);
+  EXPECT_THROW(make_model("rggcnn2", R"({"ggcnn2": {"input_channels": 1}})"), ValueError);
+}
+
+TEST(Cascade, Phase2FreezesTheRepresentationAndReinitialisesTheDecoder) {
+  auto model = std::dynamic_pointer_cast<Cascade>(
+      make_model("rggcnn2", R"({"vqvae": {"hidden_channels": 8, "residual_hidden_channels": 4,
+                                           "num_codes": 16, "code_dim": 4, "ema": true}})",
+                 5));
+  ASSERT_TRUE(model);
+  // A phase-1 VQ-VAE loads under the prefix "vqvae.".
+  auto phase1 = make_model("vqvae", model->vqvae().options_json(), 6);
+  nn::load_state(model->vqvae(), phase1->state(), "phase 1");
+  const std::vector<float> encoder_weight = model->vqvae().encoder().parameters()[0].to_vector();
+  const std::vector<float> codebook = model->vqvae().quantizer().codebook().to_vector();
+  const std::vector<float> decoder_weight = model->vqvae().decoder().parameters()[0].to_vector();
+  EXPECT_EQ(encoder_weight, phase1->parameters()[0].to_vector());
+
+  model->freeze_representation();
+  Generator gen(7);
+  model->reinitialise_decoder(gen);
+  EXPECT_NE(model->vqvae().decoder().parameters()[0].to_vector(), decoder_weight);
+  EXPECT_EQ(model->vqvae().encoder().parameters()[0].to_vector(), encoder_weight);
+
+  model->train();
+  const GraspMaps maps = model->forward(Tensor::uniform({1, 3, 16, 16}, 0, 1, gen));
+  sum(maps.pos + maps.cos + maps.sin + maps.width).backward();
+  for (const auto& [name, p] : model->named_parameters()) {
+    const bool representation =
+        name.rfind("vqvae.decoder.", 0) != 0 && name.rfind("grasp.", 0) != 0;
+    EXPECT_EQ(p.grad().defined(), !representation) << name;
+  }
+  EXPECT_EQ(model->vqvae().quantizer().codebook().to_vector(), codebook);  // EMA frozen
+}
+
+}  // namespace
+}  // namespace vqgrasp::models

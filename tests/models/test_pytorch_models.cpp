@@ -1,0 +1,62 @@
+// GGCNN2 and the VQ-VAE against PyTorch with the same weights (fixtures ggcnn2_* and vqvae_*,
+// whose checkpoints were written by a json + struct script): outputs, the input gradient and
+// every parameter gradient, within rtol 1e-4 + atol 1e-5.
+#include <gtest/gtest.h>
+
+#include "nn/pytorch_fixture.hpp"
+#include "vqgrasp/core/ops.hpp"
+#include "vqgrasp/models/checkpoint.hpp"
+#include "vqgrasp/models/vqvae.hpp"
+
+namespace vqgrasp::models {
+namespace {
+using testing::expect_allclose;
+using testing::fixture_tensor;
+
+void expect_parameter_gradients(const Model& model, const io::SafetensorsContents& f) {
+  for (const auto& [name, p] : model.named_parameters())
+    expect_allclose(p.grad(), fixture_tensor(f, "grad." + name), "gradient of " + name);
+}
+
+TEST(PyTorchParity, Ggcnn2ForwardAndBackward) {
+  CheckpointInfo info;
+  auto model = load_model(testing::model_fixture_path("ggcnn2_checkpoint"), &info);
+  EXPECT_EQ(info.model, "ggcnn2");
+  const io::SafetensorsContents f = testing::load_model_fixture("ggcnn2_case");
+  Tensor x = fixture_tensor(f, "input").clone();
+  x.set_requires_grad(true);
+  const nn::NamedTensors maps = model->forward_outputs(x);
+  Tensor loss;
+  for (const auto& [name, map] : maps) {
+    expect_allclose(map, fixture_tensor(f, "out." + name), "map " + name);
+    const Tensor term = mse_loss(map, fixture_tensor(f, "target." + name));
+    loss = loss.defined() ? loss + term : term;
+  }
+  expect_allclose(reshape(loss, {1}), fixture_tensor(f, "loss"), "loss");
+  loss.backward();
+  expect_allclose(x.grad(), fixture_tensor(f, "grad.input"), "input gradient");
+  expect_parameter_gradients(*model, f);
+}
+
+TEST(PyTorchParity, VqvaeForwardAndBackward) {
+  auto model =
+      std::dynamic_pointer_cast<VQVAE>(load_model(testing::model_fixture_path("vqvae_checkpoint")));
+  ASSERT_TRUE(model);
+  const io::SafetensorsContents f = testing::load_model_fixture("vqvae_case");
+  Tensor x = fixture_tensor(f, "input").clone();
+  x.set_requires_grad(true);
+  const VQVAEOutput out = model->forward(x);
+  expect_allclose(out.reconstruction, fixture_tensor(f, "reconstruction"), "reconstruction");
+  expect_allclose(reshape(out.vq.loss, {1}), fixture_tensor(f, "vq_loss"), "vq loss");
+  EXPECT_EQ(out.vq.indices.to_vector(), fixture_tensor(f, "indices").to_vector());
+  EXPECT_NEAR(out.vq.perplexity, fixture_tensor(f, "perplexity").item(), 1e-4);
+  EXPECT_NEAR(out.vq.codes_used, fixture_tensor(f, "codes_used").item(), 1e-7);
+  const Tensor loss = mse_loss(out.reconstruction, x) + out.vq.loss;
+  expect_allclose(reshape(loss, {1}), fixture_tensor(f, "loss"), "loss");
+  loss.backward();
+  expect_allclose(x.grad(), fixture_tensor(f, "grad.input"), "input gradient");
+  expect_parameter_gradients(*model, f);
+}
+
+}  // namespace
+}  // namespace vqgrasp::models
