@@ -14,3 +14,14 @@ add_test(NAME tools.train_rggcnn2_refuses_training
          COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:train_rggcnn2> -DEXPECTED_EXIT=2
                  -DEXPECTED_TEXT=training\ is\ not\ built\ yet
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+
+# The PyTorch converter, end to end (skipped when /usr/bin/python3 has no torch).
+if(EXISTS /usr/bin/python3)
+  add_test(NAME tools.convert_pytorch_checkpoint
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_converter.py
+                   ${PROJECT_SOURCE_DIR}/tools/convert_pytorch_checkpoint.py
+                   $<TARGET_FILE:test_models> ${CMAKE_CURRENT_BINARY_DIR}/converter)
+  set_tests_properties(tools.convert_pytorch_checkpoint PROPERTIES SKIP_RETURN_CODE 77)
+else()
+  message(STATUS "No /usr/bin/python3: the PyTorch converter test is not added")
+endif()
