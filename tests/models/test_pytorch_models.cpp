@@ -1,0 +1,79 @@
+// GGCNN2, the VQ-VAE and converted dougsm/ggcnn weights against PyTorch: fixtures ggcnn2_* and
+// vqvae_* (checkpoints written by a json + struct script) for outputs, the input gradient and
+// every parameter gradient, within rtol 1e-4 + atol 1e-5.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "nn/pytorch_fixture.hpp"
+#include "vqgrasp/core/ops.hpp"
+#include "vqgrasp/models/checkpoint.hpp"
+#include "vqgrasp/models/vqvae.hpp"
+
+namespace vqgrasp::models {
+namespace {
+using testing::expect_allclose;
+using testing::fixture_tensor;
+
+void expect_parameter_gradients(const Model& model, const io::SafetensorsContents& f) {
+  for (const auto& [name, p] : model.named_parameters())
+    expect_allclose(p.grad(), fixture_tensor(f, "grad." + name), "gradient of " + name);
+}
+
+TEST(PyTorchParity, Ggcnn2ForwardAndBackward) {
+  CheckpointInfo info;
+  auto model = load_model(testing::model_fixture_path("ggcnn2_checkpoint"), &info);
+  EXPECT_EQ(info.model, "ggcnn2");
+  const io::SafetensorsContents f = testing::load_model_fixture("ggcnn2_case");
+  Tensor x = fixture_tensor(f, "input").clone();
+  x.set_requires_grad(true);
+  const nn::NamedTensors maps = model->forward_outputs(x);
+  Tensor loss;
+  for (const auto& [name, map] : maps) {
+    expect_allclose(map, fixture_tensor(f, "out." + name), "map " + name);
+    const Tensor term = mse_loss(map, fixture_tensor(f, "target." + name));
+    loss = loss.defined() ? loss + term : term;
+  }
+  expect_allclose(reshape(loss, {1}), fixture_tensor(f, "loss"), "loss");
+  loss.backward();
+  expect_allclose(x.grad(), fixture_tensor(f, "grad.input"), "input gradient");
+  expect_parameter_gradients(*model, f);
+}
+
+TEST(PyTorchParity, VqvaeForwardAndBackward) {
+  auto model =
+      std::dynamic_pointer_cast<VQVAE>(load_model(testing::model_fixture_path("vqvae_checkpoint")));
+  ASSERT_TRUE(model);
+  const io::SafetensorsContents f = testing::load_model_fixture("vqvae_case");
+  Tensor x = fixture_tensor(f, "input").clone();
+  x.set_requires_grad(true);
+  const VQVAEOutput out = model->forward(x);
+  expect_allclose(out.reconstruction, fixture_tensor(f, "reconstruction"), "reconstruction");
+  expect_allclose(reshape(out.vq.loss, {1}), fixture_tensor(f, "vq_loss"), "vq loss");
+  EXPECT_EQ(out.vq.indices.to_vector(), fixture_tensor(f, "indices").to_vector());
+  EXPECT_NEAR(out.vq.perplexity, fixture_tensor(f, "perplexity").item(), 1e-4);
+  EXPECT_NEAR(out.vq.codes_used, fixture_tensor(f, "codes_used").item(), 1e-7);
+  const Tensor loss = mse_loss(out.reconstruction, x) + out.vq.loss;
+  expect_allclose(reshape(loss, {1}), fixture_tensor(f, "loss"), "loss");
+  loss.backward();
+  expect_allclose(x.grad(), fixture_tensor(f, "grad.input"), "input gradient");
+  expect_parameter_gradients(*model, f);
+}
+
+// Run by the ctest tools.convert_pytorch_checkpoint (tests/models/test_converter.py), which
+// converts randomly initialised dougsm/ggcnn models and records PyTorch's outputs.
+TEST(Converter, ConvertedDougsmWeightsGivePyTorchOutputs) {
+  const char* dir = std::getenv("VQG_CONVERTER_DIR");
+  if (!dir) GTEST_SKIP() << "runs under the ctest tools.convert_pytorch_checkpoint";
+  for (const std::string name : {"ggcnn", "ggcnn2"}) {
+    const std::filesystem::path folder(dir);
+    auto model = load_model(folder / (name + ".safetensors"));
+    const io::SafetensorsContents f = io::load_safetensors(folder / (name + "_case.safetensors"));
+    for (const auto& [map, value] : model->forward_outputs(fixture_tensor(f, "input")))
+      expect_allclose(value, fixture_tensor(f, "out." + map), name + " map " + map);
+  }
+}
+
+}  // namespace
+}  // namespace vqgrasp::models
