@@ -97,3 +97,28 @@ TEST(SamplePrep, LabelledSampleHasTargetsOnTheGraspsAndUnlabelledOnlyTheImage) {
 }
 
 }  // namespace vqgrasp::data
+
+namespace vqgrasp::data {
+
+TEST(SamplePrep, RealSampleAugmentedKeepsItsGraspsOnTheCrop) {
+  const std::filesystem::path root = testing::shared_cornell_dir();
+  if (root.empty()) GTEST_SKIP() << "shared Cornell samples not found under " VQG_SHARED_DATA_DIR;
+  const CornellDataset d(root / "01");
+  SampleOptions options;
+  options.crop.random_rotate = true;
+  options.crop.random_zoom = true;
+  Generator rng(5);
+  for (std::size_t i : {std::size_t{0}, std::size_t{11}}) {  // pcd0100 and pcd0132 (NaN rows)
+    const PreparedSample s = prepare_sample(d[i], options, true, rng);
+    ASSERT_EQ(s.positives.size(), d[i].positives.size());
+    // The grasps' mean centre stays at the middle of the 300 x 300 crop whatever the augmentation.
+    const cv::Point2d c = grasp::mean_center(s.positives);
+    EXPECT_NEAR(c.x, 149.5, 2.0) << d[i].id;
+    EXPECT_NEAR(c.y, 149.5, 2.0) << d[i].id;
+    EXPECT_GT(cv::countNonZero(s.targets.quality), 50) << d[i].id;
+    EXPECT_NEAR(s.positives[0].opening(), d[i].positives[0].opening() * s.transform.length_scale(),
+                1e-6);
+  }
+}
+
+}  // namespace vqgrasp::data
