@@ -4,3 +4,13 @@ find_package(benchmark REQUIRED)
 add_executable(bench_conv_layers bench_conv_layers.cpp)
 target_link_libraries(bench_conv_layers PRIVATE vqgrasp::vqgrasp benchmark::benchmark)
 vqg_configure_executable(bench_conv_layers)
+
+# vqgrasp_bench shares the tools' command-line handling, so it needs VQG_BUILD_TOOLS.
+if(NOT TARGET vqgrasp_tool_common)
+  return()
+endif()
+add_executable(vqgrasp_bench vqgrasp_bench.cpp)
+target_link_libraries(vqgrasp_bench PRIVATE vqgrasp::vqgrasp vqgrasp_tool_common
+                                            nlohmann_json::nlohmann_json)
+vqg_configure_executable(vqgrasp_bench)
+install(TARGETS vqgrasp_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -14,6 +14,6 @@ function(vqg_add_tool name)
 endfunction()
 
 vqg_add_tool(vqgrasp_build_info LIBS vqgrasp::support)
-vqg_add_tool(train_rggcnn2 LIBS vqgrasp::vqgrasp)
+vqg_add_tool(train_rggcnn2 LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json)
 vqg_add_tool(cornell_info LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json)
 vqg_add_tool(make_synthetic_cornell LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json)

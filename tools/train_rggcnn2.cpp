@@ -1,38 +1,163 @@
-// train_rggcnn2: the two-phase trainer's command line. For now only `--describe NAME [--json]`,
-// which prints a model's summary (each layer's output shape for a 300x300 input and its
-// parameters, then "total parameters: N"); training itself is not built yet.
+// train_rggcnn2: trains RGGCNN2 (or RGGCNN, GGCNN, GGCNN2) on a Cornell-format folder, the
+// built-in synthetic set by default: phase 1 pretrains the VQ-VAE on every training image, phase 2
+// trains decoder + grasp network on the labelled share of them (--labelled-ratio). Writes the
+// checkpoint (with the split and held-out ids, for evaluate_iou), the loss history as JSON and a
+// loss-curve PNG into --out. `--describe NAME` prints a model's summary instead.
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "tool_app.hpp"
+#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/split_spec.hpp"
+#include "vqgrasp/data/synthetic_dataset.hpp"
+#include "vqgrasp/io/line_chart.hpp"
+#include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/models/summary.hpp"
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/progress.hpp"
+#include "vqgrasp/support/version.hpp"
+#include "vqgrasp/train/two_phase.hpp"
+
+namespace {
+using namespace vqgrasp;
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+int describe(const std::string& name, const std::string& options, bool json) {
+  std::shared_ptr<models::Model> model;
+  try {
+    model = models::make_model(name, options);
+  } catch (const ValueError& e) {
+    throw UsageError(e.what());  // a bad model name or option is the caller's
+  }
+  const auto summary = models::summarize(*model);
+  std::cout << (json ? models::summary_json(summary) + "\n" : models::format_summary(summary));
+  return 0;
+}
+
+fs::path default_data() {
+  const data::SyntheticOptions options = data::default_synthetic_options();
+  std::unique_ptr<ProgressLine> progress;
+  const fs::path dir = data::synthetic_dataset(options, [&](int done) {
+    if (!progress) progress = std::make_unique<ProgressLine>("synthetic data", options.count);
+    progress->update(done);
+  });
+  std::cerr << "train_rggcnn2: data: built-in synthetic set " << dir.string() << "\n";
+  return dir;
+}
+
+void write_loss_chart(const fs::path& path, const std::vector<train::EpochRecord>& history,
+                      const std::string& model, double ratio) {
+  std::vector<io::Series> series;
+  for (const std::string phase : {"pretrain", "grasp"}) {
+    io::Series s{phase == "pretrain" ? "phase 1: VQ-VAE" : "phase 2: grasp", {}, {}};
+    for (const auto& r : history)
+      if (r.phase == phase && r.mean_loss > 0) {
+        s.x.push_back(r.epoch);
+        s.y.push_back(r.mean_loss);
+      }
+    if (!s.x.empty()) series.push_back(s);
+  }
+  char title[128];
+  std::snprintf(title, sizeof title, "%s training loss (labelled ratio %.2f)", model.c_str(),
+                ratio);
+  io::save_line_chart(path, series, {title, "epoch", "mean loss (log)", 800, 500, true});
+}
+}  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Train RGGCNN2 and its baselines (for now: describe a model)", "train_rggcnn2"};
-  std::string describe;
-  std::string options = "{}";
-  bool json = false;
-  app.add_option("--describe", describe,
-                 "Print the summary of a model: ggcnn, ggcnn2, vqvae, rggcnn or rggcnn2");
-  app.add_option("--options", options, "Model options as a JSON object (with --describe)");
-  app.add_flag("--json", json, "With --describe, print one JSON object");
-  app.allow_extras();
-  return vqgrasp::tools::run_tool(app, argc, argv, [&] {
-    if (describe.empty() || !app.remaining().empty())
-      throw vqgrasp::UsageError(
-          "training is not built yet; only --describe NAME [--options JSON] [--json] works");
-    std::shared_ptr<vqgrasp::models::Model> model;
+  CLI::App app{"Train RGGCNN2 and its baselines on Cornell-format data", "train_rggcnn2"};
+  std::string describe_name, model_options = "{}", data_dir, out_dir = "runs/rggcnn2",
+                             split = "image", input = "rgb";
+  bool json = false, augment = false;
+  train::TrainOptions options;
+  app.add_option("--describe", describe_name,
+                 "print the summary of a model (ggcnn, ggcnn2, vqvae, rggcnn, rggcnn2) and exit");
+  app.add_option("--options", model_options, "model options as a JSON object");
+  app.add_option("--model", options.model, "the model to train")
+      ->check(CLI::IsMember({"rggcnn2", "rggcnn", "ggcnn2", "ggcnn"}));
+  app.add_option("--data", data_dir, "Cornell-format folder (default: the built-in synthetic set)");
+  app.add_option("--split", split, "all, image, object or kfold:K:I (training part is used)");
+  app.add_option("--labelled-ratio", options.labelled_ratio,
+                 "share of the training images whose labels phase 2 uses, in (0, 1]")
+      ->check(CLI::Range(1e-9, 1.0));
+  app.add_option("--pretrain-epochs", options.pretrain_epochs, "phase 1 epochs (cascades only)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--epochs", options.grasp_epochs, "phase 2 epochs")->check(CLI::PositiveNumber);
+  app.add_option("--batch", options.batch_size, "batch size")->check(CLI::PositiveNumber);
+  app.add_option("--lr", options.grasp_learning_rate, "phase 2 learning rate (Adam)");
+  app.add_option("--pretrain-lr", options.pretrain_learning_rate, "phase 1 learning rate (Adam)");
+  app.add_option("--crop", options.sample.crop.crop_size, "side of the crop about the grasps")
+      ->check(CLI::Range(32, 4096));
+  app.add_option("--size", options.sample.crop.output_size,
+                 "network input side (default: the crop side)")
+      ->check(CLI::Range(0, 4096));
+  app.add_option("--input", input, "rgb (the paper's), depth or rgbd")
+      ->check(CLI::IsMember({"rgb", "depth", "rgbd"}));
+  app.add_flag("--augment", augment, "random 90-degree rotations and zoom in [0.5, 1]");
+  app.add_option("--workers", options.workers, "loader threads")->check(CLI::PositiveNumber);
+  app.add_option("--seed", options.seed, "seed of the partition, initialisation and order");
+  app.add_option("--out", out_dir, "folder for the checkpoint, history and pictures");
+  app.add_flag("--json", json, "print one JSON object (or the summary with --describe)");
+  return tools::run_tool(app, argc, argv, [&] {
+    if (!describe_name.empty()) return describe(describe_name, model_options, json);
+    options.model_options = model_options;
+    options.sample.input = data::parse_input_kind(input);
+    options.sample.crop.random_rotate = options.sample.crop.random_zoom = augment;
+    const fs::path data_path = data_dir.empty() ? default_data() : fs::path(data_dir);
+    const data::CornellDataset dataset(data_path);
+    if (dataset.size() == 0) throw FileError(data_path.string(), "no Cornell samples found");
+    data::Split parts;
     try {
-      model = vqgrasp::models::make_model(describe, options);
-    } catch (const vqgrasp::ValueError& e) {
-      throw vqgrasp::UsageError(e.what());  // a bad model name or option is the caller's
+      parts = data::make_split(dataset, split);
+    } catch (const ValueError& e) {
+      throw UsageError(e.what());
     }
-    const auto summary = vqgrasp::models::summarize(*model);
+    fs::create_directories(out_dir);
+    std::cerr << "train_rggcnn2: " << options.model << " on " << parts.train.size()
+              << " training images (" << dataset.incomplete().size()
+              << " incomplete samples skipped), labelled ratio " << options.labelled_ratio << "\n";
+
+    models::CheckpointInfo info;
+    info.labelled_ratio = options.labelled_ratio;
+    info.split = Json{{"spec", split}, {"data", fs::absolute(data_path).string()}}.dump();
+    for (std::size_t i : parts.test) info.held_out.push_back("pcd" + dataset[i].id);
+    const fs::path checkpoint = fs::path(out_dir) / (options.model + ".safetensors");
+    const train::TrainingRun run = train::train_two_phase(
+        dataset, parts.train, options, [&](const train::EpochRecord& record, models::Model& m) {
+          info.phase = record.phase;
+          info.epoch = record.epoch;
+          models::save_checkpoint(checkpoint, m, info);
+        });
+    info.extra["labelled_images"] = std::to_string(run.partition.labelled.size());
+    info.extra["unlabelled_images"] = std::to_string(run.partition.unlabelled.size());
+    models::save_checkpoint(checkpoint, *run.model, info);
+
+    Json history = Json::array();
+    for (const auto& r : run.history)
+      history.push_back({{"phase", r.phase},
+                         {"epoch", r.epoch},
+                         {"mean_loss", r.mean_loss},
+                         {"images", r.images},
+                         {"seconds", r.seconds}});
+    std::ofstream(fs::path(out_dir) / "history.json") << history.dump(2) << "\n";
+    write_loss_chart(fs::path(out_dir) / "loss.png", run.history, options.model,
+                     options.labelled_ratio);
+    const Json summary = {{"checkpoint", checkpoint.string()},
+                          {"model", options.model},
+                          {"labelled_ratio", options.labelled_ratio},
+                          {"labelled_images", run.partition.labelled.size()},
+                          {"unlabelled_images", run.partition.unlabelled.size()},
+                          {"held_out_images", parts.test.size()},
+                          {"history", history}};
     if (json)
-      std::cout << vqgrasp::models::summary_json(summary) << "\n";
+      std::cout << summary.dump() << "\n";
     else
-      std::cout << vqgrasp::models::format_summary(summary);
+      std::cout << "checkpoint: " << checkpoint.string()
+                << "\nloss curve: " << (fs::path(out_dir) / "loss.png").string() << "\n";
     return 0;
   });
 }

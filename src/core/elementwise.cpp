@@ -11,7 +11,9 @@
 
 namespace vqgrasp {
 namespace {
-constexpr std::int64_t kParallelMin = 1 << 15;
+// Below this many elements a parallel region costs more than it saves (these ops are
+// memory-bound, and on a busy machine a barrier can wait a whole time slice).
+constexpr std::int64_t kParallelMin = 1 << 20;
 
 template <typename F>
 Tensor binary_map(const Tensor& a, const Tensor& b, const char* op, F f) {

@@ -1,1 +1,1 @@
-target_sources(vqgrasp PRIVATE safetensors.cpp)
+target_sources(vqgrasp PRIVATE line_chart.cpp safetensors.cpp)

@@ -55,7 +55,8 @@ void ProgressLine::update(std::int64_t done, const std::string& extra) {
   done_ = done;
   const auto now = Clock::now();
   const double since_print = std::chrono::duration<double>(now - last_print_).count();
-  if (since_print < (terminal_ ? 0.2 : 5.0) && done != total_) return;
+  // The last line is finish()'s, so reaching the total prints nothing extra here.
+  if (since_print < (terminal_ ? 0.2 : 5.0) || done == total_) return;
   last_print_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   if (terminal_)

@@ -29,6 +29,7 @@ TEST(Progress, FinishWritesOneLine) {
   const std::string text = out.str();
   EXPECT_NE(text.find("load 3/3 (100%)"), std::string::npos) << text;
   EXPECT_EQ(text.back(), '\n');
+  EXPECT_EQ(text.find("load 3/3"), text.rfind("load 3/3")) << "final line printed twice: " << text;
 }
 
 TEST(Progress, DurationFormat) {

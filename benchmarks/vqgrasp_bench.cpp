@@ -1,0 +1,221 @@
+// vqgrasp_bench: per model at 300x300 RGB, inference (batch 1) and a training step (batch 8,
+// forward + backward + Adam) for GGCNN, GGCNN2, the VQ-VAE (phase 1) and RGGCNN2 (phase 2: frozen
+// encoder and quantizer, trained decoder and GGCNN2), in ms per image and GFLOP/s, with peak
+// memory, beside the machine's Eigen float matrix-multiply rate (2048^3, same threads) measured
+// in the same run. Each workload runs in a child process of its own, so its peak RSS is its own.
+//
+//   vqgrasp_bench [--model M] [--workload inference|train_step] [--batch B] [--size S]
+//                 [--repetitions R] [--threads T] [--profile] [--json]
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "tool_app.hpp"
+#include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/profiler.hpp"
+#include "vqgrasp/core/random.hpp"
+#include "vqgrasp/models/cascade.hpp"
+#include "vqgrasp/models/factory.hpp"
+#include "vqgrasp/optim/adam.hpp"
+#include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/threads.hpp"
+#include "vqgrasp/train/losses.hpp"
+
+namespace {
+using namespace vqgrasp;
+using Json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+const std::vector<std::string> kModels = {"ggcnn", "ggcnn2", "vqvae", "rggcnn2"};
+const std::vector<std::string> kWorkloads = {"inference", "train_step"};
+
+struct Settings {
+  std::string model, workload;
+  int batch = 0;  // 0: 1 for inference, 8 for a training step
+  int size = 300;
+  int repetitions = 10;
+  bool profile = false;
+  bool json = false;
+};
+
+double matmul_gflops() {
+  const int n = 2048;
+  Eigen::setNbThreads(num_threads());
+  Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n), b = Eigen::MatrixXf::Random(n, n), c(n, n);
+  c.noalias() = a * b;  // warm-up
+  double best = 1e30;
+  for (int r = 0; r < 3; ++r) {
+    const auto start = Clock::now();
+    c.noalias() = a * b;
+    best = std::min(best, std::chrono::duration<double>(Clock::now() - start).count());
+  }
+  return 2.0 * n * n * n / best * 1e-9;
+}
+
+double peak_rss_mib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
+// One step of the workload, ready to be called repeatedly.
+std::function<void()> make_step(const Settings& s, int batch) {
+  Generator gen(1);
+  auto model = models::make_model(s.model, "{}", 1);
+  if (s.model == "rggcnn2") {
+    auto& cascade = dynamic_cast<models::Cascade&>(*model);
+    cascade.freeze_representation();
+  }
+  const Tensor x = Tensor::uniform({batch, 3, s.size, s.size}, -0.5f, 0.5f, gen);
+  if (s.workload == "inference") {
+    model->eval();
+    return [model, x] {
+      autograd::NoGradGuard no_grad;
+      model->forward_outputs(x);
+    };
+  }
+  model->train();
+  nn::NamedTensors trainable;
+  for (const auto& [name, p] : model->named_parameters())
+    if (p.requires_grad()) trainable.emplace_back(name, p);
+  auto adam = std::make_shared<optim::Adam>(trainable);
+  if (s.model == "vqvae") {
+    auto vqvae = std::dynamic_pointer_cast<models::VQVAE>(model);
+    return [vqvae, adam, x] {
+      adam->zero_grad();
+      train::vqvae_loss(vqvae->forward(x), x).total.backward();
+      adam->step();
+    };
+  }
+  auto grasp = std::dynamic_pointer_cast<models::GraspModel>(model);
+  models::GraspMaps targets;
+  for (Tensor* t : {&targets.pos, &targets.cos, &targets.sin, &targets.width})
+    *t = Tensor::uniform({batch, 1, s.size, s.size}, 0.0f, 1.0f, gen);
+  return [grasp, adam, x, targets] {
+    adam->zero_grad();
+    train::grasp_loss(grasp->forward(x), targets).total.backward();
+    adam->step();
+  };
+}
+
+// Measures one workload in this process.
+Json measure(const Settings& s, double matmul) {
+  const int batch = s.batch > 0 ? s.batch : (s.workload == "inference" ? 1 : 8);
+  const auto step = make_step(s, batch);
+  profiler::reset();
+  profiler::enable();
+  step();  // counts the work and warms up
+  profiler::enable(false);
+  const double flops = profiler::total_flops();
+  std::vector<double> runs;
+  for (int r = 0; r < s.repetitions; ++r) {
+    const auto start = Clock::now();
+    step();
+    runs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count() / batch);
+  }
+  std::vector<double> sorted = runs;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  const double gflop_per_image = flops / batch * 1e-9;
+  const double gflops = gflop_per_image / (median / 1000.0);
+  if (s.profile) {
+    profiler::reset();
+    profiler::enable();
+    step();
+    profiler::enable(false);
+    std::cerr << "profile of one " << s.model << " " << s.workload << " (batch " << batch << "):\n"
+              << profiler::table() << "\n";
+  }
+  return {{"model", s.model},
+          {"workload", s.workload},
+          {"batch", batch},
+          {"ms_per_image", median},
+          {"ms_per_image_min", sorted.front()},
+          {"ms_per_image_runs", runs},
+          {"gflop_per_image", gflop_per_image},
+          {"gflops", gflops},
+          {"fraction_of_matmul", gflops / matmul},
+          {"peak_rss_mib", peak_rss_mib()}};
+}
+
+// Runs this executable again for one workload and returns its JSON result.
+Json run_child(const Settings& s, const std::string& model, const std::string& workload) {
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n <= 0) throw Error("vqgrasp_bench: cannot find its own executable");
+  exe[n] = '\0';
+  std::string command = std::string(exe) + " --json --model " + model + " --workload " + workload +
+                        " --size " + std::to_string(s.size) + " --repetitions " +
+                        std::to_string(s.repetitions) + " --threads " +
+                        std::to_string(num_threads());
+  if (s.batch > 0) command += " --batch " + std::to_string(s.batch);
+  if (s.profile) command += " --profile";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) throw Error("vqgrasp_bench: cannot start " + command);
+  std::string out;
+  char buffer[4096];
+  while (std::size_t got = fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, got);
+  const int status = pclose(pipe);
+  if (status != 0) throw Error("vqgrasp_bench: child for " + model + " " + workload + " failed");
+  return Json::parse(out).at("results").at(0);
+}
+
+void print_table(const Json& report) {
+  std::printf("matmul (2048^3, %d threads): %.1f GFLOP/s\n", report["threads"].get<int>(),
+              report["matmul_gflops"].get<double>());
+  std::printf("%-8s %-11s %5s %12s %12s %9s %9s %10s\n", "model", "workload", "batch", "ms/image",
+              "min ms", "GFLOP/s", "of matmul", "peak MiB");
+  for (const Json& r : report["results"])
+    std::printf("%-8s %-11s %5d %12.2f %12.2f %9.1f %8.0f%% %10.0f\n",
+                r["model"].get<std::string>().c_str(), r["workload"].get<std::string>().c_str(),
+                r["batch"].get<int>(), r["ms_per_image"].get<double>(),
+                r["ms_per_image_min"].get<double>(), r["gflops"].get<double>(),
+                100 * r["fraction_of_matmul"].get<double>(), r["peak_rss_mib"].get<double>());
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Time inference and training steps of the vqgrasp models", "vqgrasp_bench"};
+  Settings s;
+  app.add_option("--model", s.model, "one model (default: all)")->check(CLI::IsMember(kModels));
+  app.add_option("--workload", s.workload, "one workload (default: both)")
+      ->check(CLI::IsMember(kWorkloads));
+  app.add_option("--batch", s.batch, "batch size (default: 1 for inference, 8 for training)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--size", s.size, "input height and width")->check(CLI::Range(32, 2048));
+  app.add_option("--repetitions", s.repetitions, "timed runs per workload")
+      ->check(CLI::Range(1, 10000));
+  app.add_flag("--profile", s.profile, "print a per-op time profile of one step to stderr");
+  app.add_flag("--json", s.json, "one JSON object on stdout");
+  return tools::run_tool(app, argc, argv, [&] {
+    const double matmul = matmul_gflops();
+    Json report = {
+        {"matmul_gflops", matmul}, {"threads", num_threads()}, {"results", Json::array()}};
+    if (!s.model.empty() && !s.workload.empty()) {
+      report["results"].push_back(measure(s, matmul));
+    } else {
+      for (const std::string& model : kModels)
+        for (const std::string& workload : kWorkloads) {
+          if ((!s.model.empty() && model != s.model) ||
+              (!s.workload.empty() && workload != s.workload))
+            continue;
+          std::cerr << "vqgrasp_bench: " << model << " " << workload << "\n";
+          Json result = run_child(s, model, workload);
+          result["fraction_of_matmul"] = result["gflops"].get<double>() / matmul;
+          report["results"].push_back(result);
+        }
+    }
+    if (s.json)
+      std::cout << report.dump() << "\n";
+    else
+      print_table(report);
+    return 0;
+  });
+}

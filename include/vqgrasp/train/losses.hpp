@@ -1,0 +1,27 @@
+// The training objectives: the grasp loss of GGCNN/GGCNN2 (the sum of the mean squared errors of
+// the four maps, as dougsm/ggcnn's compute_loss) and the VQ-VAE's (reconstruction MSE plus the
+// quantizer's codebook and commitment terms).
+#pragma once
+
+#include "vqgrasp/models/model.hpp"
+#include "vqgrasp/models/vqvae.hpp"
+
+namespace vqgrasp::train {
+
+struct GraspLoss {
+  Tensor total;  ///< 0-d, differentiable
+  float pos = 0, cos = 0, sin = 0, width = 0;
+};
+
+/// mse(pos) + mse(cos) + mse(sin) + mse(width); each target [N, 1, H, W] like its prediction.
+GraspLoss grasp_loss(const models::GraspMaps& prediction, const models::GraspMaps& target);
+
+struct VQVAELoss {
+  Tensor total;  ///< 0-d, differentiable
+  float reconstruction = 0, quantizer = 0;
+};
+
+/// mse(reconstruction, image) + the quantizer's loss.
+VQVAELoss vqvae_loss(const models::VQVAEOutput& output, const Tensor& image);
+
+}  // namespace vqgrasp::train

@@ -1,0 +1,62 @@
+// The two-phase training of the RGGCNN papers. Phase 1 (cascades only): the VQ-VAE learns to
+// reconstruct every training image, labelled or not. Phase 2: the encoder, pre-quantisation conv
+// and quantizer are frozen, the decoder is re-initialised, and decoder + grasp network learn the
+// grasp maps from the labelled images only. The plain GGCNN and GGCNN2 baselines run phase 2
+// alone, on the same labelled images.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/sample_prep.hpp"
+#include "vqgrasp/data/splits.hpp"
+#include "vqgrasp/models/model.hpp"
+
+namespace vqgrasp::train {
+
+struct TrainOptions {
+  std::string model = "rggcnn2";  ///< ggcnn, ggcnn2, rggcnn or rggcnn2
+  std::string model_options = "{}";
+  double labelled_ratio = 1.0;  ///< n1 / (n1 + n2) of the training images, in (0, 1]
+  int pretrain_epochs = 10;     ///< phase 1 (cascades only)
+  int grasp_epochs = 20;        ///< phase 2
+  double pretrain_learning_rate = 1e-3;
+  double grasp_learning_rate = 1e-3;
+  int batch_size = 8;
+  int workers = 2;  ///< loader threads
+  data::SampleOptions sample;
+  std::uint64_t seed = 0;
+};
+
+/// One finished epoch: phase "pretrain" or "grasp", mean loss over its batches.
+struct EpochRecord {
+  std::string phase;
+  int epoch = 0;
+  double mean_loss = 0.0;
+  std::size_t images = 0;
+  double seconds = 0.0;
+};
+
+struct TrainingRun {
+  std::shared_ptr<models::Model> model;
+  data::Partition partition;  ///< which training images were labelled
+  std::vector<EpochRecord> history;
+};
+
+/// Called after each epoch (for checkpoints, logs or plots).
+using EpochCallback = std::function<void(const EpochRecord&, models::Model&)>;
+
+/// Trains on the samples `train` of `dataset`. A progress line per epoch goes to stderr.
+/// Throws ValueError for an unknown model name or a ratio outside (0, 1].
+TrainingRun train_two_phase(const data::CornellDataset& dataset,
+                            const std::vector<std::size_t>& train, const TrainOptions& options,
+                            const EpochCallback& on_epoch = {});
+
+/// True for the cascades (rggcnn, rggcnn2), which have a phase 1.
+bool has_pretraining(const std::string& model);
+
+}  // namespace vqgrasp::train

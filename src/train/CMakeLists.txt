@@ -1,0 +1,1 @@
+target_sources(vqgrasp PRIVATE losses.cpp two_phase.cpp)

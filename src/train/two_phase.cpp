@@ -1,0 +1,116 @@
+// Phase 1 and phase 2 training loops over the batch loader, with Adam.
+#include "vqgrasp/train/two_phase.hpp"
+
+#include <chrono>
+#include <cstdio>
+
+#include "vqgrasp/data/loader.hpp"
+#include "vqgrasp/models/cascade.hpp"
+#include "vqgrasp/models/factory.hpp"
+#include "vqgrasp/optim/adam.hpp"
+#include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/progress.hpp"
+#include "vqgrasp/train/losses.hpp"
+
+namespace vqgrasp::train {
+namespace {
+using Clock = std::chrono::steady_clock;
+
+nn::NamedTensors trainable(const nn::Module& module) {
+  nn::NamedTensors out;
+  for (const auto& [name, p] : module.named_parameters())
+    if (p.requires_grad()) out.emplace_back(name, p);
+  return out;
+}
+
+data::LoaderOptions loader_options(const TrainOptions& options, std::uint64_t seed) {
+  data::LoaderOptions l;
+  l.batch_size = options.batch_size;
+  l.seed = seed;
+  l.workers = options.workers;
+  l.sample = options.sample;
+  return l;
+}
+
+// Runs `epochs` epochs of `step` (which returns the batch loss) over `loader`.
+void run_phase(const std::string& phase, int epochs, data::BatchLoader& loader,
+               models::Model& model, const std::function<float(const data::Batch&)>& step,
+               TrainingRun& run, const EpochCallback& on_epoch) {
+  for (int epoch = 1; epoch <= epochs; ++epoch) {
+    const auto start = Clock::now();
+    loader.start_epoch(epoch);
+    ProgressLine progress(phase + " epoch " + std::to_string(epoch) + "/" + std::to_string(epochs),
+                          static_cast<std::int64_t>(loader.batches_per_epoch()));
+    double total = 0.0;
+    std::size_t images = 0, batches = 0;
+    while (auto batch = loader.next()) {
+      total += step(*batch);
+      images += batch->indices.size();
+      char extra[48];
+      std::snprintf(extra, sizeof extra, "loss %.4f", total / static_cast<double>(++batches));
+      progress.update(static_cast<std::int64_t>(batches), extra);
+    }
+    progress.finish();
+    EpochRecord record{phase, epoch, batches > 0 ? total / static_cast<double>(batches) : 0.0,
+                       images, std::chrono::duration<double>(Clock::now() - start).count()};
+    run.history.push_back(record);
+    if (on_epoch) on_epoch(record, model);
+  }
+}
+}  // namespace
+
+bool has_pretraining(const std::string& model) {
+  return model == "rggcnn" || model == "rggcnn2";
+}
+
+TrainingRun train_two_phase(const data::CornellDataset& dataset,
+                            const std::vector<std::size_t>& train, const TrainOptions& options,
+                            const EpochCallback& on_epoch) {
+  if (options.model != "ggcnn" && options.model != "ggcnn2" && !has_pretraining(options.model))
+    throw ValueError("train: model '" + options.model +
+                     "' is not a grasp model (ggcnn, ggcnn2, rggcnn, rggcnn2)");
+  TrainingRun run;
+  run.partition = data::partition_labelled(train, options.labelled_ratio, options.seed);
+  run.model = models::make_model(options.model, options.model_options, options.seed);
+  run.model->train();
+  Generator gen(options.seed + 1);
+
+  if (has_pretraining(options.model)) {
+    auto& cascade = dynamic_cast<models::Cascade&>(*run.model);
+    // Phase 1: every training image, its labels unused.
+    data::BatchLoader images(dataset, train, false, loader_options(options, options.seed + 2));
+    optim::Adam adam(trainable(cascade.vqvae()), {options.pretrain_learning_rate});
+    run_phase(
+        "pretrain", options.pretrain_epochs, images, *run.model,
+        [&](const data::Batch& batch) {
+          adam.zero_grad();
+          const VQVAELoss loss = vqvae_loss(cascade.vqvae().forward(batch.input), batch.input);
+          loss.total.backward();
+          adam.step();
+          return loss.total.item();
+        },
+        run, on_epoch);
+    cascade.freeze_representation();
+    cascade.reinitialise_decoder(gen);
+  }
+
+  // Phase 2: the labelled images only.
+  auto& model = dynamic_cast<models::GraspModel&>(*run.model);
+  data::BatchLoader labelled(dataset, run.partition.labelled, true,
+                             loader_options(options, options.seed + 3));
+  optim::Adam adam(trainable(model), {options.grasp_learning_rate});
+  run_phase(
+      "grasp", options.grasp_epochs, labelled, *run.model,
+      [&](const data::Batch& batch) {
+        adam.zero_grad();
+        const models::GraspMaps target{batch.quality, batch.cos2, batch.sin2, batch.width};
+        const GraspLoss loss = grasp_loss(model.forward(batch.input), target);
+        loss.total.backward();
+        adam.step();
+        return loss.total.item();
+      },
+      run, on_epoch);
+  return run;
+}
+
+}  // namespace vqgrasp::train

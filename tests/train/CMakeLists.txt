@@ -1,0 +1,1 @@
+vqg_add_test(test_train SOURCES test_losses.cpp test_two_phase.cpp LIBS vqgrasp::vqgrasp)

@@ -1,0 +1,39 @@
+// The grasp loss is the sum of the four maps' mean squared errors, with gradients to each map.
+#include <gtest/gtest.h>
+
+#include "vqgrasp/core/gradcheck.hpp"
+#include "vqgrasp/core/random.hpp"
+#include "vqgrasp/train/losses.hpp"
+
+namespace vqgrasp::train {
+
+TEST(GraspLoss, SumOfFourMeanSquaredErrors) {
+  const Shape s{2, 1, 3, 3};
+  models::GraspMaps prediction{Tensor::full(s, 1.0f), Tensor::full(s, 2.0f), Tensor::zeros(s),
+                               Tensor::full(s, 0.5f)};
+  models::GraspMaps target{Tensor::zeros(s), Tensor::zeros(s), Tensor::zeros(s), Tensor::zeros(s)};
+  const GraspLoss loss = grasp_loss(prediction, target);
+  EXPECT_FLOAT_EQ(loss.pos, 1.0f);
+  EXPECT_FLOAT_EQ(loss.cos, 4.0f);
+  EXPECT_FLOAT_EQ(loss.sin, 0.0f);
+  EXPECT_FLOAT_EQ(loss.width, 0.25f);
+  EXPECT_FLOAT_EQ(loss.total.item(), 5.25f);
+}
+
+TEST(GraspLoss, GradientsReachEveryMap) {
+  Generator gen(3);
+  const Shape s{1, 1, 4, 4};
+  std::vector<Tensor> inputs;
+  for (int i = 0; i < 4; ++i) inputs.push_back(Tensor::uniform(s, -1, 1, gen, true));
+  const models::GraspMaps target{Tensor::uniform(s, -1, 1, gen), Tensor::uniform(s, -1, 1, gen),
+                                 Tensor::uniform(s, -1, 1, gen), Tensor::uniform(s, -1, 1, gen)};
+  const GradcheckResult r = gradcheck(
+      [&](const std::vector<Tensor>& in) {
+        return grasp_loss({in[0], in[1], in[2], in[3]}, target).total;
+      },
+      inputs);
+  EXPECT_TRUE(r.ok) << r.report;
+  EXPECT_EQ(r.checked, 64);
+}
+
+}  // namespace vqgrasp::train

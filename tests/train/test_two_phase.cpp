@@ -1,0 +1,88 @@
+// Two-phase training on a small synthetic Cornell-format set: phase 1 trains the whole VQ-VAE,
+// phase 2 leaves the encoder and codebook exactly as phase 1 left them, starts from a fresh
+// decoder, uses only the labelled share, and lowers the grasp loss.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "vqgrasp/data/synthetic_dataset.hpp"
+#include "vqgrasp/models/cascade.hpp"
+#include "vqgrasp/support/error.hpp"
+#include "vqgrasp/train/two_phase.hpp"
+
+namespace vqgrasp::train {
+namespace {
+namespace fs = std::filesystem;
+
+const data::CornellDataset& small_dataset() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / ("vqg_train_test_" + std::to_string(getpid()));
+    fs::remove_all(d);
+    data::write_synthetic_dataset(d, {5, 10});
+    return d;
+  }();
+  static const data::CornellDataset dataset(dir);
+  return dataset;
+}
+
+TrainOptions small_options() {
+  TrainOptions o;
+  o.batch_size = 4;
+  o.workers = 1;
+  o.sample.crop.crop_size = 240;
+  o.sample.crop.output_size = 64;
+  o.pretrain_epochs = 1;
+  o.grasp_epochs = 6;
+  o.grasp_learning_rate = 3e-3;
+  o.labelled_ratio = 0.5;
+  o.seed = 3;
+  return o;
+}
+
+std::vector<float> values_of(const nn::Module& m) {
+  std::vector<float> all;
+  for (const auto& [name, t] : m.state())
+    for (float v : t.to_vector()) all.push_back(v);
+  return all;
+}
+}  // namespace
+
+TEST(TwoPhase, FreezesTheRepresentationAndTrainsOnTheLabelledShare) {
+  const data::CornellDataset& dataset = small_dataset();
+  ASSERT_EQ(dataset.size(), 10u);
+  std::vector<std::size_t> train(8);
+  for (std::size_t i = 0; i < train.size(); ++i) train[i] = i;
+  std::vector<float> encoder_after_phase1, decoder_after_phase1;
+  const TrainingRun run = train_two_phase(
+      dataset, train, small_options(), [&](const EpochRecord& record, models::Model& m) {
+        auto& cascade = dynamic_cast<models::Cascade&>(m);
+        if (record.phase == "pretrain") {
+          encoder_after_phase1 = values_of(cascade.vqvae().submodule("encoder"));
+          decoder_after_phase1 = values_of(cascade.vqvae().submodule("decoder"));
+        }
+      });
+  ASSERT_EQ(run.history.size(), 7u);
+  EXPECT_EQ(run.history.front().phase, "pretrain");
+  EXPECT_EQ(run.history.front().images, 8u);  // phase 1 sees every training image
+  EXPECT_EQ(run.history.back().phase, "grasp");
+  EXPECT_EQ(run.history.back().images, 4u);  // phase 2 only the labelled half
+  EXPECT_EQ(run.partition.labelled.size(), 4u);
+  auto& cascade = dynamic_cast<models::Cascade&>(*run.model);
+  EXPECT_EQ(values_of(cascade.vqvae().submodule("encoder")), encoder_after_phase1);
+  EXPECT_NE(values_of(cascade.vqvae().submodule("decoder")), decoder_after_phase1);
+  EXPECT_LT(run.history.back().mean_loss, run.history[1].mean_loss);
+}
+
+TEST(TwoPhase, BaselinesSkipPretrainingAndUnknownModelsAreRefused) {
+  TrainOptions o = small_options();
+  o.model = "ggcnn2";
+  o.grasp_epochs = 1;
+  const TrainingRun run = train_two_phase(small_dataset(), {0, 1, 2, 3}, o);
+  ASSERT_EQ(run.history.size(), 1u);
+  EXPECT_EQ(run.history[0].phase, "grasp");
+  o.model = "vqvae";
+  EXPECT_THROW(train_two_phase(small_dataset(), {0, 1}, o), Error);
+}
+
+}  // namespace vqgrasp::train
