@@ -10,11 +10,6 @@ add_test(NAME tools.train_rggcnn2_describe_ggcnn2_json
          COMMAND train_rggcnn2 --describe ggcnn2 --json)
 set_tests_properties(tools.train_rggcnn2_describe_ggcnn2_json PROPERTIES
                      PASS_REGULAR_EXPRESSION "\"total_parameters\":70548}")
-add_test(NAME tools.train_rggcnn2_refuses_training
-         COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:train_rggcnn2> -DEXPECTED_EXIT=2
-                 -DEXPECTED_TEXT=training\ is\ not\ built\ yet
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
-
 # The PyTorch converter, end to end (skipped when /usr/bin/python3 has no torch).
 if(EXISTS /usr/bin/python3)
   add_test(NAME tools.convert_pytorch_checkpoint
