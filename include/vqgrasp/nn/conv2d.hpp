@@ -1,8 +1,7 @@
 // Conv2d layer, as torch.nn.Conv2d (groups 1, zero padding): weight [out, in, k, k], bias [out].
 #pragma once
 
-#include "vqgrasp/nn/init.hpp"
-#include "vqgrasp/nn/module.hpp"
+#include "vqgrasp/nn/conv_layer.hpp"
 
 namespace vqgrasp::nn {
 
@@ -40,25 +39,16 @@ struct Conv2dOptions {
   WeightInit init = WeightInit::kKaimingUniform;
 };
 
-class Conv2d : public Layer {
+class Conv2d : public ConvLayer {
  public:
   /// Draws the initial weights from `gen`.
   Conv2d(const Conv2dOptions& options, Generator& gen);
   /// x [N, in, H, W] -> [N, out, Ho, Wo].
   Tensor forward(const Tensor& x) override;
-
   const Conv2dOptions& options() const { return options_; }
-  Tensor weight() const { return weight_; }
-  Tensor bias() const { return bias_; }  ///< undefined without bias
-
- protected:
-  void reset_own_parameters(Generator& gen) override;
 
  private:
   Conv2dOptions options_;
-  Tensor weight_;
-  Tensor bias_;
-  Tensor no_bias_;  ///< zeros standing in for a missing bias (see the .cpp)
 };
 
 }  // namespace vqgrasp::nn

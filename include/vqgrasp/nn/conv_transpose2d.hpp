@@ -2,8 +2,7 @@
 // bias [out]; output size (H - 1) s - 2p + d (k - 1) + output_padding + 1.
 #pragma once
 
-#include "vqgrasp/nn/init.hpp"
-#include "vqgrasp/nn/module.hpp"
+#include "vqgrasp/nn/conv_layer.hpp"
 
 namespace vqgrasp::nn {
 
@@ -46,24 +45,16 @@ struct ConvTranspose2dOptions {
   WeightInit init = WeightInit::kKaimingUniform;
 };
 
-class ConvTranspose2d : public Layer {
+class ConvTranspose2d : public ConvLayer {
  public:
+  /// Draws the initial weights from `gen`.
   ConvTranspose2d(const ConvTranspose2dOptions& options, Generator& gen);
   /// x [N, in, H, W] -> [N, out, Ho, Wo].
   Tensor forward(const Tensor& x) override;
-
   const ConvTranspose2dOptions& options() const { return options_; }
-  Tensor weight() const { return weight_; }
-  Tensor bias() const { return bias_; }
-
- protected:
-  void reset_own_parameters(Generator& gen) override;
 
  private:
   ConvTranspose2dOptions options_;
-  Tensor weight_;
-  Tensor bias_;
-  Tensor no_bias_;  ///< zeros standing in for a missing bias (see the .cpp)
 };
 
 }  // namespace vqgrasp::nn
