@@ -29,7 +29,7 @@ TEST(Init, FansFollowPyTorch) {
 
 TEST(Init, Conv2dDefaultIsUniformOneOverSqrtFanIn) {
   Generator gen(1);
-  Conv2d conv(Conv2dOptions(8, 32, 3), gen);
+  Conv2d conv(Conv2dOptions(8, 256, 3), gen);  // 256 biases: enough draws to reach the bound
   expect_fills_bound(conv.weight(), 1.0 / std::sqrt(72.0));
   expect_fills_bound(conv.bias(), 1.0 / std::sqrt(72.0));
 }
@@ -43,8 +43,8 @@ TEST(Init, ConvTransposeFanInCountsOutputChannels) {
 
 TEST(Init, XavierUniformBound) {
   Generator gen(3);
-  Conv2d conv(Conv2dOptions(16, 32, 5).with_init(WeightInit::kXavierUniform), gen);
-  expect_fills_bound(conv.weight(), std::sqrt(6.0 / (16 * 25 + 32 * 25)));
+  Conv2d conv(Conv2dOptions(16, 256, 5).with_init(WeightInit::kXavierUniform), gen);
+  expect_fills_bound(conv.weight(), std::sqrt(6.0 / (16 * 25 + 256 * 25)));
   expect_fills_bound(conv.bias(), 1.0 / std::sqrt(16.0 * 25));
 }
 

@@ -1,1 +1,1 @@
-vqg_add_test(test_optim SOURCES test_optimizers.cpp LIBS vqgrasp::vqgrasp)
+vqg_add_test(test_optim SOURCES test_optimizers.cpp LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json)
