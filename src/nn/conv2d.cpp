@@ -11,7 +11,7 @@ Conv2d::Conv2d(const Conv2dOptions& o, Generator& gen)
       options_(o) {}
 
 Tensor Conv2d::forward(const Tensor& x) {
-  return conv2d(x, weight(), op_bias(),
+  return conv2d(x, weight(), bias(),
                 vqgrasp::Conv2dOptions{options_.stride, options_.padding, options_.dilation});
 }
 

@@ -13,11 +13,7 @@ ConvLayer::ConvLayer(const std::string& type_name, const Shape& weight_shape,
       throw ValueError(type_name + ": channels and kernel size must be positive, not weight " +
                        shape_string(weight_shape));
   weight_ = register_parameter("weight", Tensor::zeros(weight_shape));
-  if (bias)
-    bias_ = register_parameter("bias", Tensor::zeros({out_channels}));
-  else  // Workaround: the core's backward walk dereferences an undefined (null) op input, so a
-        // layer without bias passes constant zeros instead of none (reported to the core's owner).
-    no_bias_ = Tensor::zeros({out_channels});
+  if (bias) bias_ = register_parameter("bias", Tensor::zeros({out_channels}));
   reset_own_parameters(gen);
 }
 

@@ -12,7 +12,7 @@ ConvTranspose2d::ConvTranspose2d(const ConvTranspose2dOptions& o, Generator& gen
 
 Tensor ConvTranspose2d::forward(const Tensor& x) {
   return conv_transpose2d(
-      x, weight(), op_bias(),
+      x, weight(), bias(),
       vqgrasp::ConvTranspose2dOptions{options_.stride, options_.padding, options_.output_padding,
                                       options_.dilation});
 }

@@ -17,14 +17,11 @@ class ConvLayer : public Layer {
   ConvLayer(const std::string& type_name, const Shape& weight_shape, std::int64_t out_channels,
             bool bias, WeightInit init, Generator& gen);
   void reset_own_parameters(Generator& gen) override;
-  /// The bias to pass to the op: the parameter, or zeros without one (see the .cpp).
-  const Tensor& op_bias() const { return bias_.defined() ? bias_ : no_bias_; }
 
  private:
   WeightInit init_;
   Tensor weight_;
   Tensor bias_;
-  Tensor no_bias_;
 };
 
 }  // namespace vqgrasp::nn
