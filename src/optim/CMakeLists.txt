@@ -1,1 +1,1 @@
-target_sources(vqgrasp PRIVATE adam.cpp optimizer.cpp sgd.cpp)
+target_sources(vqgrasp PRIVATE adam.cpp factory.cpp optimizer.cpp sgd.cpp)

@@ -12,6 +12,7 @@
 #include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/optim/adam.hpp"
+#include "vqgrasp/optim/factory.hpp"
 #include "vqgrasp/optim/sgd.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -64,8 +65,12 @@ TEST_F(Checkpoint, RoundTripWithMetadataAndOptimiserState) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
 
   auto other = make_model("ggcnn2", R"({"input_channels": 1})", 9);
-  optim::Adam other_adam(other->named_parameters());
-  const CheckpointInfo back = load_checkpoint(file("a.safetensors"), *other, &other_adam);
+  // Resuming: the optimiser is rebuilt from the checkpoint's name and options, then loaded.
+  const CheckpointInfo header = read_checkpoint_info(file("a.safetensors"));
+  const auto other_adam =
+      optim::make_optimizer(header.optimizer, other->named_parameters(), header.optimizer_options);
+  EXPECT_EQ(other_adam->options_json(), adam.options_json());
+  const CheckpointInfo back = load_checkpoint(file("a.safetensors"), *other, other_adam.get());
   EXPECT_EQ(back.format_version, kCheckpointFormatVersion);
   EXPECT_EQ(back.model, "ggcnn2");
   EXPECT_EQ(back.options, model->options_json());
@@ -80,7 +85,7 @@ TEST_F(Checkpoint, RoundTripWithMetadataAndOptimiserState) {
   for (std::size_t i = 0; i < model->state().size(); ++i)
     EXPECT_EQ(other->state()[i].second.to_vector(), model->state()[i].second.to_vector());
   for (std::size_t i = 0; i < adam.state().size(); ++i)
-    EXPECT_EQ(other_adam.state()[i].second.to_vector(), adam.state()[i].second.to_vector());
+    EXPECT_EQ(other_adam->state()[i].second.to_vector(), adam.state()[i].second.to_vector());
 
   auto rebuilt = load_model(file("a.safetensors"));
   EXPECT_EQ(rebuilt->forward_outputs(x)[3].second.to_vector(),

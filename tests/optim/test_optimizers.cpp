@@ -12,6 +12,7 @@
 #include "vqgrasp/nn/sequential.hpp"
 #include "vqgrasp/nn/state_dict.hpp"
 #include "vqgrasp/optim/adam.hpp"
+#include "vqgrasp/optim/factory.hpp"
 #include "vqgrasp/optim/sgd.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -107,6 +108,23 @@ TEST(Optimizer, RejectsInvalidOptions) {
   EXPECT_THROW(Adam(model->named_parameters(), AdamOptions{1e-3, 1.0}), ValueError);
   EXPECT_THROW(SGD(model->named_parameters(), SGDOptions{1e-2, 0.0, 0.0, 0.0, true}), ValueError);
   EXPECT_EQ(nlohmann::json::parse(Adam(model->named_parameters()).options_json())["lr"], 1e-3);
+}
+
+TEST(Optimizer, FactoryRebuildsFromNameAndOptions) {
+  auto model = small_conv_model();
+  Adam adam(model->named_parameters(), AdamOptions{2e-3, 0.8, 0.99, 1e-6, 1e-4});
+  SGD sgd(model->named_parameters(), SGDOptions{0.1, 0.9, 0.0, 1e-4, true});
+  for (const Optimizer* original :
+       {static_cast<const Optimizer*>(&adam), static_cast<const Optimizer*>(&sgd)}) {
+    const auto rebuilt =
+        make_optimizer(original->name(), model->named_parameters(), original->options_json());
+    EXPECT_EQ(rebuilt->name(), original->name());
+    EXPECT_EQ(rebuilt->options_json(), original->options_json());
+  }
+  EXPECT_EQ(make_optimizer("sgd", model->named_parameters())->learning_rate(), 1e-2);
+  EXPECT_THROW(make_optimizer("rmsprop", model->named_parameters()), ValueError);
+  EXPECT_THROW(make_optimizer("adam", model->named_parameters(), R"({"beta": 0.9})"), ValueError);
+  EXPECT_THROW(make_optimizer("sgd", model->named_parameters(), R"({"lr": "fast"})"), ValueError);
 }
 
 }  // namespace
