@@ -1,6 +1,7 @@
 // The model factory: name + JSON options -> model.
 #include "vqgrasp/models/factory.hpp"
 
+#include "../nn/json_options.hpp"
 #include "options_json.hpp"
 #include "vqgrasp/core/random.hpp"
 #include "vqgrasp/models/cascade.hpp"
@@ -23,18 +24,13 @@ const std::vector<std::string>& model_names() {
 
 std::shared_ptr<Model> make_model(const std::string& name, const std::string& options_json,
                                   std::uint64_t seed) {
-  json j;
-  try {
-    j = json::parse(options_json.empty() ? "{}" : options_json);
-  } catch (const json::exception& e) {
-    throw ValueError("options for model '" + name + "' are not valid JSON: " + e.what());
-  }
+  const json j = detail::parse_options(options_json, "options for model '" + name + "'");
   Generator gen(seed);
   if (name == "ggcnn" || name == "ggcnn2") return make_grasp(name, j, gen);
   if (name == "vqvae") return std::make_shared<VQVAE>(vqvae_options(j, "vqvae options"), gen);
   if (name == "rggcnn" || name == "rggcnn2") {
     const std::string grasp = name.substr(1);
-    check_keys(j, {"vqvae", grasp}, name + " options");
+    detail::check_keys(j, {"vqvae", grasp}, name + " options");
     const VQVAEOptions vqvae = vqvae_options(j.value("vqvae", json::object()), "vqvae options");
     return std::make_shared<Cascade>(vqvae, make_grasp(grasp, j.value(grasp, json::object()), gen),
                                      gen);

@@ -19,8 +19,4 @@ GGCNNOptions ggcnn_options(const nlohmann::json& j, const std::string& what);
 GGCNN2Options ggcnn2_options(const nlohmann::json& j, const std::string& what);
 VQVAEOptions vqvae_options(const nlohmann::json& j, const std::string& what);
 
-/// Throws ValueError if `j` is not an object or has a key outside `allowed`.
-void check_keys(const nlohmann::json& j, const std::vector<std::string>& allowed,
-                const std::string& what);
-
 }  // namespace vqgrasp::models
