@@ -7,6 +7,7 @@
 #include "vqgrasp/nn/relu.hpp"
 #include "vqgrasp/nn/residual_block.hpp"
 #include "vqgrasp/nn/sequential.hpp"
+#include "vqgrasp/nn/trace.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::nn {
@@ -83,6 +84,24 @@ TEST(Module, SameSeedSameWeights) {
   Generator a(5), b(5);
   TwoStage ma(a), mb(b);
   EXPECT_EQ(ma.stem->weight().to_vector(), mb.stem->weight().to_vector());
+}
+
+TEST(ShapeTrace, RecordsEveryLayerCallInOutputOrder) {
+  Generator gen(6);
+  TwoStage m(gen);
+  const Tensor x = Tensor::zeros({1, 2, 5, 5});
+  m(x);  // no trace active: nothing is recorded anywhere
+  ShapeTrace trace;
+  EXPECT_THROW(ShapeTrace(), Error);
+  m(x);
+  std::vector<std::string> paths;
+  for (const TracedCall& c : trace.calls()) paths.push_back(c.path);
+  const std::vector<std::string> expected = {
+      "stem", "body.0", "body.1.0.conv1", "body.1.0.conv2", "body.1.0", "body.1", "body", ""};
+  EXPECT_EQ(paths, expected);
+  EXPECT_EQ(trace.calls()[0].output_shape, (Shape{1, 4, 5, 5}));
+  EXPECT_EQ(trace.calls()[0].parameters, 4 * 2 * 9 + 4);
+  EXPECT_EQ(trace.calls()[4].type, "ResidualBlock");
 }
 
 }  // namespace
