@@ -1,7 +1,7 @@
 vqg_add_test(test_models SOURCES test_models.cpp test_pytorch_models.cpp test_checkpoint.cpp
              LIBS vqgrasp::vqgrasp)
 
-# The tool's summary and its refusal of everything else (training is not built yet).
+# The tool's model summary (training itself is tested in tests/train).
 add_test(NAME tools.train_rggcnn2_describe_ggcnn
          COMMAND train_rggcnn2 --describe ggcnn)
 set_tests_properties(tools.train_rggcnn2_describe_ggcnn PROPERTIES
