@@ -14,3 +14,4 @@ function(vqg_add_tool name)
 endfunction()
 
 vqg_add_tool(vqgrasp_build_info LIBS vqgrasp::support)
+vqg_add_tool(evaluate_iou LIBS vqgrasp::vqgrasp)

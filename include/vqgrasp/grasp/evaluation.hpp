@@ -1,0 +1,63 @@
+// Scoring a detector over a Cornell dataset with the rectangle metric: the one loop both
+// evaluate_iou paths share (a folder of prediction files, a checkpoint), its per-image results
+// and their JSON and CSV forms.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/grasp/metric.hpp"
+#include "vqgrasp/grasp/post_process.hpp"
+
+namespace vqgrasp::grasp {
+
+/// What a detector says about one image: rectangles in the image's coordinates, best first,
+/// and, for a network, the maps they were read from (empty otherwise).
+struct ImagePrediction {
+  std::vector<GraspRectangle> grasps;
+  GraspMaps maps;
+  cv::Matx23d image_to_maps = cv::Matx23d(1, 0, 0, 0, 1, 0);  ///< where the maps sit
+};
+
+struct ImageResult {
+  std::string id;        ///< "pcd0100"
+  std::string folder;    ///< the dataset subfolder ("01"), or ""
+  bool missing = false;  ///< no prediction for this image (scored as a failure)
+  ImageScore score;
+};
+
+struct Evaluation {
+  std::vector<ImageResult> images;
+  AccuracySummary summary;
+  std::vector<std::string> missing;  ///< ids of the images without a prediction
+  MetricOptions options;
+};
+
+/// The detector: the prediction for a sample, or nullopt when it has none.
+using Predictor = std::function<std::optional<ImagePrediction>(const data::Sample&)>;
+/// Called after each image is scored (for overlays, say).
+using ImageCallback = std::function<void(const data::Sample&, const ImagePrediction*,
+                                         const ImageResult&, std::size_t position)>;
+
+/// Scores the samples at `indices` (positions in dataset.samples()) against their positive
+/// rectangles, in order, with a progress line on stderr.
+Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::size_t>& indices,
+                    const Predictor& predict, const MetricOptions& options = {},
+                    const ImageCallback& on_image = {});
+
+/// {"accuracy", "ci95": [low, high], "images", "successes", "missing": [ids], "top_n", "iou",
+///  "per_image": [{"id", "success", "best_iou", "angle_error_deg" (null when undefined),
+///  "missing"}]}, compact when indent < 0.
+std::string to_json(const Evaluation& evaluation, int indent = -1);
+
+/// "id,folder,success,best_iou,angle_error_deg,missing" rows (an empty angle when undefined).
+std::string to_csv(const Evaluation& evaluation);
+
+/// "accuracy 85.0% (95% CI 64.0%-94.8%) over 20 images" and, when some are missing, their ids.
+std::string describe(const Evaluation& evaluation);
+
+}  // namespace vqgrasp::grasp

@@ -1,0 +1,209 @@
+// evaluate_iou end to end on the real Cornell samples (../shared/data/cornell/01), with the
+// ground-truth positives given back as predictions: as they are, turned by 45 degrees, shifted
+// along the grasp axis by half the opening (checked against OpenCV's convex intersection), with a
+// file missing; exit codes, --json and --out.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "tool_runner.hpp"
+#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/rectangle_file.hpp"
+
+namespace vqgrasp {
+namespace {
+namespace fs = std::filesystem;
+using grasp::GraspRectangle;
+using Json = nlohmann::json;
+constexpr double kPi = 3.14159265358979323846;
+
+const fs::path kCornell = fs::path(VQG_SHARED_DATA_DIR) / "cornell" / "01";
+
+class EvaluateIou : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::is_directory(kCornell))
+      GTEST_SKIP() << "the real Cornell samples are not at " << kCornell;
+    dir_ = fs::temp_directory_path() /
+           ("vqg_evaluate_iou_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "predictions");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Writes every sample's positives, each changed by `change`, as its prediction file.
+  template <typename Change>
+  void write_predictions(const data::CornellDataset& dataset, Change change) {
+    for (const data::Sample& s : dataset.samples()) {
+      std::vector<GraspRectangle> out;
+      for (const GraspRectangle& r : s.positives) out.push_back(change(r));
+      data::write_rectangle_file(dir_ / "predictions" / ("pcd" + s.id + "grasps.txt"), out);
+    }
+  }
+
+  testing::ToolRun evaluate(const std::string& extra = "--json") {
+    return testing::run_tool("evaluate_iou", "--data '" + kCornell.string() + "' --predictions '" +
+                                                 (dir_ / "predictions").string() + "' " + extra);
+  }
+
+  fs::path dir_;
+};
+
+// Independent of the library's clipping: OpenCV's intersectConvexConvex.
+double opencv_iou(const GraspRectangle& a, const GraspRectangle& b) {
+  auto points = [](const GraspRectangle& r) {
+    std::vector<cv::Point2f> p;
+    for (const cv::Point2d& c : r.corners()) p.emplace_back(c);
+    return p;
+  };
+  std::vector<cv::Point2f> overlap;
+  const double inter = cv::intersectConvexConvex(points(a), points(b), overlap);
+  return inter / (a.area() + b.area() - inter);
+}
+
+double angle_gap_degrees(const GraspRectangle& a, const GraspRectangle& b) {
+  double d = std::fmod(std::abs(a.angle() - b.angle()), kPi);
+  return std::min(d, kPi - d) * 180 / kPi;
+}
+
+TEST_F(EvaluateIou, GroundTruthAsPredictionsScoresEverything) {
+  const data::CornellDataset dataset(kCornell);
+  write_predictions(dataset, [](const GraspRectangle& r) { return r; });
+  const testing::ToolRun run = evaluate();
+  ASSERT_EQ(run.status, 0) << run.err;
+  const Json j = Json::parse(run.out);
+  EXPECT_DOUBLE_EQ(j["accuracy"].get<double>(), 1.0);
+  EXPECT_EQ(j["images"].get<int>(), 20);
+  EXPECT_EQ(j["per_image"].size(), 20u);
+  EXPECT_LT(j["ci95"][0].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["ci95"][1].get<double>(), 1.0);
+  EXPECT_EQ(j["per_image"][0]["id"], "pcd0100");
+  for (const Json& row : j["per_image"]) {
+    EXPECT_TRUE(row["success"].get<bool>()) << row;
+    EXPECT_NEAR(row["best_iou"].get<double>(), 1.0, 1e-9);
+    EXPECT_NEAR(row["angle_error_deg"].get<double>(), 0.0, 1e-9);
+  }
+}
+
+TEST_F(EvaluateIou, EveryPredictionTurnedBy45DegreesScoresNothing) {
+  const data::CornellDataset dataset(kCornell);
+  for (const double sense : {1.0, -1.0}) {
+    write_predictions(
+        dataset, [&](const GraspRectangle& r) { return r.rotated(sense * kPi / 4, r.center()); });
+    const testing::ToolRun run = evaluate();
+    ASSERT_EQ(run.status, 0) << run.err;
+    const Json j = Json::parse(run.out);
+    EXPECT_DOUBLE_EQ(j["accuracy"].get<double>(), 0.0) << "sense " << sense << "\n" << j.dump(1);
+  }
+}
+
+TEST_F(EvaluateIou, ShiftAlongTheGraspAxisMatchesAnIndependentComputation) {
+  const data::CornellDataset dataset(kCornell);
+  auto shift = [](const GraspRectangle& r) {
+    const cv::Point2d axis = r.corner(1) - r.corner(0);
+    return r.translated(axis * 0.5);  // half the opening along the axis
+  };
+  write_predictions(dataset, shift);
+  const testing::ToolRun run = evaluate();
+  ASSERT_EQ(run.status, 0) << run.err;
+  const Json j = Json::parse(run.out);
+  ASSERT_EQ(j["per_image"].size(), dataset.size());
+  int successes = 0;
+  for (std::size_t i = 0; i < dataset.size(); ++i) {
+    const data::Sample& s = dataset[i];
+    // The prediction as the tool reads it (the file keeps three decimals).
+    const GraspRectangle top =
+        data::read_rectangle_file(dir_ / "predictions" / ("pcd" + s.id + "grasps.txt"))
+            .rectangles.front();
+    EXPECT_NEAR(cv::norm(top.center() - shift(s.positives.front()).center()), 0.0, 1e-3);
+    double best = 0, gap = 1e9;
+    for (const GraspRectangle& t : s.positives) {
+      const double g = angle_gap_degrees(top, t);
+      gap = std::min(gap, g);
+      if (g <= 30) best = std::max(best, opencv_iou(top, t));
+    }
+    const Json& row = j["per_image"][i];
+    EXPECT_EQ(row["id"], "pcd" + s.id);
+    EXPECT_NEAR(row["best_iou"].get<double>(), best, 1e-4) << s.id;
+    EXPECT_NEAR(row["angle_error_deg"].get<double>(), gap, 1e-6) << s.id;
+    EXPECT_EQ(row["success"].get<bool>(), best > 0.25) << s.id;
+    successes += best > 0.25;
+  }
+  EXPECT_NEAR(j["accuracy"].get<double>(), successes / 20.0, 1e-12);
+}
+
+TEST_F(EvaluateIou, MissingPredictionFileIsAListedFailure) {
+  const data::CornellDataset dataset(kCornell);
+  write_predictions(dataset, [](const GraspRectangle& r) { return r; });
+  fs::remove(dir_ / "predictions" / "pcd0103grasps.txt");
+  const testing::ToolRun run = evaluate();
+  ASSERT_EQ(run.status, 0) << run.err;
+  const Json j = Json::parse(run.out);
+  EXPECT_NEAR(j["accuracy"].get<double>(), 19.0 / 20.0, 1e-12);
+  EXPECT_EQ(j["missing"], Json::array({"pcd0103"}));
+  EXPECT_FALSE(j["per_image"][3]["success"].get<bool>());
+  EXPECT_TRUE(j["per_image"][3]["missing"].get<bool>());
+  const testing::ToolRun text = evaluate("");
+  EXPECT_NE(text.out.find("pcd0103"), std::string::npos) << text.out;
+}
+
+TEST_F(EvaluateIou, PredictionsMayMirrorTheDatasetFolders) {
+  // The positives as predictions under predictions/01/, the dataset read from its parent.
+  const data::CornellDataset dataset(kCornell.parent_path());
+  fs::create_directories(dir_ / "predictions" / "01");
+  for (const data::Sample& s : dataset.samples())
+    data::write_rectangle_file(dir_ / "predictions" / "01" / ("pcd" + s.id + "grasps.txt"),
+                               s.positives);
+  const testing::ToolRun run = testing::run_tool(
+      "evaluate_iou", "--data '" + kCornell.parent_path().string() + "' --predictions '" +
+                          (dir_ / "predictions").string() + "' --json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_DOUBLE_EQ(Json::parse(run.out)["accuracy"].get<double>(), 1.0);
+}
+
+TEST_F(EvaluateIou, OutWritesCsvJsonAndOverlays) {
+  const data::CornellDataset dataset(kCornell);
+  write_predictions(dataset, [](const GraspRectangle& r) { return r.translated({15, 0}); });
+  const testing::ToolRun run =
+      evaluate("--json --out '" + (dir_ / "out").string() + "' --overlays 3 --split kfold:5:0");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const Json printed = Json::parse(run.out);
+  std::ifstream file(dir_ / "out" / "results.json");
+  EXPECT_EQ(Json::parse(file), printed);
+  std::ifstream csv(dir_ / "out" / "results.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "id,folder,success,best_iou,angle_error_deg,missing");
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 4);  // fold 0 of 5 over 20 images
+  for (const char* id : {"pcd0100", "pcd0101", "pcd0102"}) {
+    const cv::Mat png =
+        cv::imread((dir_ / "out" / "overlays" / (std::string(id) + ".png")).string());
+    EXPECT_EQ(png.size(), cv::Size(640, 480)) << id;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "overlays" / "pcd0103.png"));
+}
+
+TEST_F(EvaluateIou, ExitCodes) {
+  EXPECT_EQ(testing::run_tool("evaluate_iou", "--help").status, 0);
+  EXPECT_EQ(testing::run_tool("evaluate_iou", "--version").status, 0);
+  const testing::ToolRun usage = evaluate("--split sideways");
+  EXPECT_EQ(usage.status, 2);
+  EXPECT_NE(usage.err.find("sideways"), std::string::npos) << usage.err;
+  EXPECT_EQ(evaluate("--no-such-option").status, 2);
+  const testing::ToolRun missing = testing::run_tool(
+      "evaluate_iou", "--data '" + (dir_ / "nothing").string() + "' --predictions '" +
+                          (dir_ / "predictions").string() + "'");
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_NE(missing.err.find("nothing"), std::string::npos) << missing.err;
+}
+
+}  // namespace
+}  // namespace vqgrasp

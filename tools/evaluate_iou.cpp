@@ -1,0 +1,95 @@
+// evaluate_iou: scores grasp predictions on a Cornell folder with the rectangle metric (IoU > 0.25
+// within 30 degrees), from a folder of prediction files or a checkpoint, and reports accuracy
+// with a Wilson 95% interval; --out writes per-image CSV/JSON and overlay PNGs.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <opencv2/imgcodecs.hpp>
+
+#include "tool_app.hpp"
+#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/grasp/evaluation.hpp"
+#include "vqgrasp/grasp/image_selection.hpp"
+#include "vqgrasp/grasp/overlay.hpp"
+#include "vqgrasp/grasp/prediction_files.hpp"
+#include "vqgrasp/support/error.hpp"
+
+namespace fs = std::filesystem;
+using namespace vqgrasp;
+
+namespace {
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw FileError(path.string(), "cannot write");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Score grasp predictions on a Cornell folder with the rectangle metric",
+               "evaluate_iou"};
+  std::string data_dir, predictions_dir, split, out_dir, iou_name = "exact";
+  int top_n = 1, overlays = 10;
+  bool json = false;
+  app.add_option("--data", data_dir, "Cornell folder (pcdNNNNr.png, pcdNNNNcpos.txt, ...)")
+      ->required();
+  app.add_option("--predictions", predictions_dir,
+                 "folder of pcdNNNNgrasps.txt files (best grasp first), flat or mirroring --data")
+      ->required();
+  app.add_option("--split", split, "all | image | object | kfold:K:I (default: all)");
+  app.add_option("--top-n", top_n, "an image succeeds when any of its first N grasps is correct")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--iou", iou_name, "exact (polygon clipping) or rasterised (GGCNN's pixels)")
+      ->check(CLI::IsMember({"exact", "rasterised"}));
+  app.add_option("--out", out_dir, "write results.csv, results.json and overlays/ here");
+  app.add_option("--overlays", overlays, "overlay PNGs of the first N images with --out")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--json", json, "print one JSON object on stdout");
+  return tools::run_tool(app, argc, argv, [&] {
+    const data::CornellDataset dataset(data_dir);
+    const std::vector<std::size_t> images =
+        grasp::select_images(dataset, split.empty() ? "all" : split);
+    grasp::MetricOptions options;
+    options.top_n = top_n;
+    options.iou_method =
+        iou_name == "exact" ? grasp::IouMethod::exact : grasp::IouMethod::rasterised;
+
+    const grasp::PredictionFolder folder(predictions_dir);
+    const grasp::Predictor predict =
+        [&](const data::Sample& s) -> std::optional<grasp::ImagePrediction> {
+      auto rectangles = folder.read(s.id, s.folder);
+      if (!rectangles) return std::nullopt;
+      grasp::ImagePrediction p;
+      p.grasps = std::move(*rectangles);
+      return p;
+    };
+
+    grasp::ImageCallback on_image;
+    if (!out_dir.empty()) {
+      fs::create_directories(fs::path(out_dir) / "overlays");
+      on_image = [&](const data::Sample& s, const grasp::ImagePrediction* p,
+                     const grasp::ImageResult& r, std::size_t position) {
+        if (static_cast<int>(position) >= overlays) return;
+        const cv::Mat panel = grasp::overlay_panel(
+            data::load_image(s), s.positives, p ? p->grasps : std::vector<grasp::GraspRectangle>{},
+            p ? p->maps : grasp::GraspMaps{});
+        const fs::path png = fs::path(out_dir) / "overlays" / (r.id + ".png");
+        if (!cv::imwrite(png.string(), panel)) throw FileError(png.string(), "cannot write");
+      };
+    }
+
+    const grasp::Evaluation evaluation =
+        grasp::evaluate(dataset, images, predict, options, on_image);
+    if (!out_dir.empty()) {
+      write_text(fs::path(out_dir) / "results.csv", grasp::to_csv(evaluation));
+      write_text(fs::path(out_dir) / "results.json", grasp::to_json(evaluation, 2) + "\n");
+    }
+    if (json)
+      std::cout << grasp::to_json(evaluation) << "\n";
+    else
+      std::cout << grasp::describe(evaluation) << "\n";
+    return 0;
+  });
+}
