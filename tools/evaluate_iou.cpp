@@ -1,13 +1,17 @@
 // evaluate_iou: scores grasp predictions on a Cornell folder with the rectangle metric (IoU > 0.25
 // within 30 degrees), from a folder of prediction files or a checkpoint, and reports accuracy
-// with a Wilson 95% interval; --out writes per-image CSV/JSON and overlay PNGs.
+// with a Wilson 95% interval; --out writes per-image CSV/JSON and overlay PNGs (and, for a
+// checkpoint, its grasps as prediction files that --predictions can score again).
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 
 #include "tool_app.hpp"
 #include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/rectangle_file.hpp"
+#include "vqgrasp/grasp/detector.hpp"
 #include "vqgrasp/grasp/evaluation.hpp"
 #include "vqgrasp/grasp/image_selection.hpp"
 #include "vqgrasp/grasp/overlay.hpp"
@@ -30,15 +34,20 @@ void write_text(const fs::path& path, const std::string& text) {
 int main(int argc, char** argv) {
   CLI::App app{"Score grasp predictions on a Cornell folder with the rectangle metric",
                "evaluate_iou"};
-  std::string data_dir, predictions_dir, split, out_dir, iou_name = "exact";
+  std::string data_dir, checkpoint, predictions_dir, split, out_dir, iou_name = "exact";
   int top_n = 1, overlays = 10;
   bool json = false;
   app.add_option("--data", data_dir, "Cornell folder (pcdNNNNr.png, pcdNNNNcpos.txt, ...)")
       ->required();
-  app.add_option("--predictions", predictions_dir,
-                 "folder of pcdNNNNgrasps.txt files (best grasp first), flat or mirroring --data")
-      ->required();
-  app.add_option("--split", split, "all | image | object | kfold:K:I (default: all)");
+  auto* source = app.add_option_group("source", "what to score (one of them)");
+  source->add_option("--checkpoint", checkpoint, "a grasp model checkpoint (.safetensors)");
+  source->add_option("--predictions", predictions_dir,
+                     "folder of pcdNNNNgrasps.txt files (best grasp first), flat or mirroring "
+                     "--data");
+  source->require_option(1);
+  app.add_option("--split", split,
+                 "all | image | object | kfold:K:I (default: a checkpoint's held-out images, "
+                 "else all)");
   app.add_option("--top-n", top_n, "an image succeeds when any of its first N grasps is correct")
       ->check(CLI::PositiveNumber);
   app.add_option("--iou", iou_name, "exact (polygon clipping) or rasterised (GGCNN's pixels)")
@@ -49,28 +58,47 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "print one JSON object on stdout");
   return tools::run_tool(app, argc, argv, [&] {
     const data::CornellDataset dataset(data_dir);
-    const std::vector<std::size_t> images =
-        grasp::select_images(dataset, split.empty() ? "all" : split);
     grasp::MetricOptions options;
     options.top_n = top_n;
     options.iou_method =
         iou_name == "exact" ? grasp::IouMethod::exact : grasp::IouMethod::rasterised;
 
-    const grasp::PredictionFolder folder(predictions_dir);
-    const grasp::Predictor predict =
-        [&](const data::Sample& s) -> std::optional<grasp::ImagePrediction> {
-      auto rectangles = folder.read(s.id, s.folder);
-      if (!rectangles) return std::nullopt;
-      grasp::ImagePrediction p;
-      p.grasps = std::move(*rectangles);
-      return p;
-    };
+    std::vector<std::size_t> images;
+    grasp::Predictor predict;
+    std::optional<grasp::PredictionFolder> folder;
+    std::optional<grasp::GraspDetector> detector;
+    if (!checkpoint.empty()) {
+      grasp::DetectorOptions detector_options;
+      detector_options.peaks.max_peaks = top_n;
+      detector.emplace(checkpoint, detector_options);
+      const std::vector<std::string>& held_out = detector->info().held_out;
+      if (split.empty() && held_out.empty())
+        std::cerr << "evaluate_iou: the checkpoint lists no held-out images; scoring all\n";
+      images = split.empty() && !held_out.empty()
+                   ? grasp::select_ids(dataset, held_out)
+                   : grasp::select_images(dataset, split.empty() ? "all" : split);
+      predict = [&](const data::Sample& s) { return grasp::detect_sample(*detector, s); };
+    } else {
+      images = grasp::select_images(dataset, split.empty() ? "all" : split);
+      folder.emplace(predictions_dir);
+      predict = [&](const data::Sample& s) -> std::optional<grasp::ImagePrediction> {
+        auto rectangles = folder->read(s.id, s.folder);
+        if (!rectangles) return std::nullopt;
+        grasp::ImagePrediction p;
+        p.grasps = std::move(*rectangles);
+        return p;
+      };
+    }
 
     grasp::ImageCallback on_image;
     if (!out_dir.empty()) {
       fs::create_directories(fs::path(out_dir) / "overlays");
+      if (detector) fs::create_directories(fs::path(out_dir) / "predictions");
       on_image = [&](const data::Sample& s, const grasp::ImagePrediction* p,
                      const grasp::ImageResult& r, std::size_t position) {
+        if (detector && p)
+          data::write_rectangle_file(
+              fs::path(out_dir) / "predictions" / grasp::prediction_file_name(s.id), p->grasps);
         if (static_cast<int>(position) >= overlays) return;
         const cv::Mat panel = grasp::overlay_panel(
             data::load_image(s), s.positives, p ? p->grasps : std::vector<grasp::GraspRectangle>{},

@@ -1,0 +1,74 @@
+// GraspDetector: a trained grasp network behind one call. It loads a checkpoint, crops a square
+// window from an image (its centre, a given region of interest, or a given centre point),
+// normalises it as in training, runs the network, post-processes the four maps as GGCNN does and
+// returns the best grasps in the image's own coordinates.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "vqgrasp/data/crop.hpp"
+#include "vqgrasp/data/inputs.hpp"
+#include "vqgrasp/grasp/detect.hpp"
+#include "vqgrasp/grasp/evaluation.hpp"
+#include "vqgrasp/grasp/post_process.hpp"
+#include "vqgrasp/models/checkpoint.hpp"
+#include "vqgrasp/models/model.hpp"
+
+namespace vqgrasp::grasp {
+
+struct DetectorOptions {
+  int crop_size = 300;   ///< side of the square window taken from the image
+  int input_size = 300;  ///< side of the network input the window is resized to
+  PostProcessOptions post_process;
+  PeakOptions peaks;  ///< peaks.max_peaks is the number of grasps returned
+};
+
+/// One image's detection.
+struct Detection {
+  std::vector<DetectedGrasp> grasps;  ///< in image coordinates, best first
+  GraspMaps maps;                     ///< post-processed, input_size x input_size
+  cv::Matx23d image_to_maps;          ///< image pixels -> map pixels (the crop transform)
+};
+
+class GraspDetector {
+ public:
+  /// Loads a checkpoint of a grasp model (ggcnn, ggcnn2, rggcnn, rggcnn2). FileError or
+  /// ValueError naming the file when it cannot be read or is not a grasp model.
+  explicit GraspDetector(const std::filesystem::path& checkpoint,
+                         const DetectorOptions& options = {});
+  /// Uses `model` as it is (put in evaluation mode).
+  explicit GraspDetector(std::shared_ptr<models::GraspModel> model,
+                         const DetectorOptions& options = {});
+
+  /// rgb, depth or rgbd, from the model's input channels (3, 1, 4).
+  data::InputKind input() const { return input_; }
+  const DetectorOptions& options() const { return options_; }
+  /// The checkpoint's metadata (default values for a model given directly).
+  const models::CheckpointInfo& info() const { return info_; }
+
+  /// `bgr` is CV_8UC3 as OpenCV reads it; `depth` (CV_32FC1 metres) is needed for depth and
+  /// rgbd models only. The window of crop_size is centred on the image.
+  Detection detect(const cv::Mat& bgr, const cv::Mat& depth = {}) const;
+  /// The window is the square about the centre of `roi` whose side is roi's larger side.
+  Detection detect(const cv::Mat& bgr, const cv::Mat& depth, const cv::Rect2d& roi) const;
+  /// The window of crop_size about `centre` (clamped to the image, as in training).
+  Detection detect_at(const cv::Mat& bgr, const cv::Mat& depth, const cv::Point2d& centre) const;
+
+ private:
+  void adopt(std::shared_ptr<models::GraspModel> model);
+  Detection run(const cv::Mat& bgr, const cv::Mat& depth, const data::CropTransform& crop) const;
+
+  std::shared_ptr<models::GraspModel> model_;
+  data::InputKind input_ = data::InputKind::rgb;
+  DetectorOptions options_;
+  models::CheckpointInfo info_;
+};
+
+/// The detector's prediction for a Cornell sample as GGCNN evaluates it: the window about the
+/// mean centre of the sample's positive rectangles (the image centre when it has none).
+ImagePrediction detect_sample(const GraspDetector& detector, const data::Sample& sample);
+
+}  // namespace vqgrasp::grasp

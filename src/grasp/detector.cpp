@@ -1,0 +1,124 @@
+// The detector: crop, normalise, run the network, post-process, detect.
+#include "vqgrasp/grasp/detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/tensor.hpp"
+#include "vqgrasp/grasp/grasp_report.hpp"
+#include "vqgrasp/support/error.hpp"
+
+namespace vqgrasp::grasp {
+namespace {
+
+data::InputKind input_kind_of(std::int64_t channels) {
+  switch (channels) {
+    case 1:
+      return data::InputKind::depth;
+    case 3:
+      return data::InputKind::rgb;
+    case 4:
+      return data::InputKind::rgbd;
+    default:
+      throw ValueError("GraspDetector: a model with " + std::to_string(channels) +
+                       " input channels takes none of rgb (3), depth (1) or rgbd (4)");
+  }
+}
+
+std::shared_ptr<models::GraspModel> grasp_model(const std::filesystem::path& path,
+                                                models::CheckpointInfo& info) {
+  std::shared_ptr<models::Model> model = models::load_model(path, &info);
+  auto grasp = std::dynamic_pointer_cast<models::GraspModel>(model);
+  if (!grasp)
+    throw ValueError(path.string() + ": a '" + model->name() +
+                     "' model predicts no grasp maps (expected ggcnn, ggcnn2, rggcnn or rggcnn2)");
+  return grasp;
+}
+
+// A [1, 1, H, W] tensor as a CV_32FC1 image (copied).
+cv::Mat to_mat(const Tensor& t) {
+  const Shape& s = t.shape();
+  if (s.size() != 4 || s[0] != 1 || s[1] != 1)
+    throw ShapeError("GraspDetector: expected a [1, 1, H, W] map, got " + shape_string(s));
+  return cv::Mat(static_cast<int>(s[2]), static_cast<int>(s[3]), CV_32FC1,
+                 const_cast<float*>(t.data()))
+      .clone();
+}
+
+}  // namespace
+
+GraspDetector::GraspDetector(const std::filesystem::path& checkpoint,
+                             const DetectorOptions& options)
+    : options_(options) {
+  adopt(grasp_model(checkpoint, info_));
+}
+
+GraspDetector::GraspDetector(std::shared_ptr<models::GraspModel> model,
+                             const DetectorOptions& options)
+    : options_(options) {
+  adopt(std::move(model));
+}
+
+void GraspDetector::adopt(std::shared_ptr<models::GraspModel> model) {
+  if (!model) throw ValueError("GraspDetector: no model");
+  input_ = input_kind_of(model->input_channels());
+  model_ = std::move(model);
+  model_->eval();
+}
+
+Detection GraspDetector::detect(const cv::Mat& bgr, const cv::Mat& depth) const {
+  return detect_at(bgr, depth, {(bgr.cols - 1) / 2.0, (bgr.rows - 1) / 2.0});
+}
+
+Detection GraspDetector::detect(const cv::Mat& bgr, const cv::Mat& depth,
+                                const cv::Rect2d& roi) const {
+  if (roi.width <= 0 || roi.height <= 0)
+    throw ValueError("GraspDetector: the region of interest is empty");
+  data::CropOptions crop;
+  crop.crop_size = static_cast<int>(std::lround(std::max(roi.width, roi.height)));
+  crop.output_size = options_.input_size;
+  const cv::Point2d centre(roi.x + (roi.width - 1) / 2, roi.y + (roi.height - 1) / 2);
+  return run(bgr, depth, data::CropTransform(centre, bgr.size(), crop));
+}
+
+Detection GraspDetector::detect_at(const cv::Mat& bgr, const cv::Mat& depth,
+                                   const cv::Point2d& centre) const {
+  data::CropOptions crop;
+  crop.crop_size = options_.crop_size;
+  crop.output_size = options_.input_size;
+  return run(bgr, depth, data::CropTransform(centre, bgr.size(), crop));
+}
+
+Detection GraspDetector::run(const cv::Mat& bgr, const cv::Mat& depth,
+                             const data::CropTransform& crop) const {
+  if (bgr.type() != CV_8UC3) throw ValueError("GraspDetector: the image must be CV_8UC3 (BGR)");
+  if (data::needs_depth(input_) && depth.empty())
+    throw ValueError("GraspDetector: a " + data::to_string(input_) + " model needs a depth image");
+  const int size = crop.output_size();
+  cv::Mat rgb, d;
+  if (data::needs_rgb(input_)) rgb = data::normalise_rgb(crop.warp(bgr));
+  if (data::needs_depth(input_)) d = data::normalise_depth(crop.warp(depth));
+  Tensor x = Tensor::empty({1, data::input_channels(input_), size, size});
+  data::write_planes(input_, rgb, d, x.data());
+  autograd::NoGradGuard no_grad;
+  const models::GraspMaps out = model_->forward(x);
+  Detection detection;
+  detection.maps =
+      post_process({to_mat(out.pos), to_mat(out.cos), to_mat(out.sin), to_mat(out.width)},
+                   options_.post_process);
+  detection.image_to_maps = crop.matrix();
+  detection.grasps = detect_grasps(detection.maps, options_.peaks, crop.matrix());
+  return detection;
+}
+
+ImagePrediction detect_sample(const GraspDetector& detector, const data::Sample& sample) {
+  const cv::Mat image = data::load_image(sample);
+  const cv::Mat depth = data::needs_depth(detector.input()) ? data::load_depth(sample) : cv::Mat();
+  const Detection d = sample.positives.empty()
+                          ? detector.detect(image, depth)
+                          : detector.detect_at(image, depth, mean_center(sample.positives));
+  return {rectangles_of(d.grasps), d.maps, d.image_to_maps};
+}
+
+}  // namespace vqgrasp::grasp

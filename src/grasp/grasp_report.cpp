@@ -1,0 +1,50 @@
+// Text and JSON forms of detected grasps.
+#include "vqgrasp/grasp/grasp_report.hpp"
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+namespace vqgrasp::grasp {
+namespace {
+constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
+}
+
+std::string grasps_text(const std::vector<DetectedGrasp>& grasps) {
+  std::string text;
+  char line[200];
+  for (std::size_t i = 0; i < grasps.size(); ++i) {
+    const Grasp& g = grasps[i].grasp;
+    std::snprintf(line, sizeof line,
+                  "%zu: centre (%.1f, %.1f) angle %.1f deg opening %.1f jaw %.1f quality %.3f\n",
+                  i + 1, g.center.x, g.center.y, g.angle * kDegreesPerRadian, g.opening, g.jaw,
+                  grasps[i].quality);
+    text += line;
+  }
+  return text;
+}
+
+std::string grasps_json(const std::vector<DetectedGrasp>& grasps) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const DetectedGrasp& d : grasps) {
+    const Grasp& g = d.grasp;
+    nlohmann::ordered_json corners = nlohmann::ordered_json::array();
+    const GraspRectangle rectangle = g.as_rectangle();
+    for (const cv::Point2d& c : rectangle.corners()) corners.push_back({c.x, c.y});
+    out.push_back({{"center", {g.center.x, g.center.y}},
+                   {"angle", g.angle},
+                   {"angle_deg", g.angle * kDegreesPerRadian},
+                   {"opening", g.opening},
+                   {"jaw", g.jaw},
+                   {"quality", d.quality},
+                   {"corners", corners}});
+  }
+  return out.dump();
+}
+
+std::vector<GraspRectangle> rectangles_of(const std::vector<DetectedGrasp>& grasps) {
+  std::vector<GraspRectangle> out;
+  for (const DetectedGrasp& d : grasps) out.push_back(d.grasp.as_rectangle());
+  return out;
+}
+
+}  // namespace vqgrasp::grasp

@@ -1,0 +1,114 @@
+// GraspDetector on a GGCNN2 whose weights come from PyTorch (tests/fixtures/models): grasps come
+// back in the image's own coordinates, whichever way the window is chosen.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include "vqgrasp/grasp/detector.hpp"
+#include "vqgrasp/models/factory.hpp"
+#include "vqgrasp/support/error.hpp"
+
+namespace vqgrasp::grasp {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kCheckpoint = fs::path(VQG_FIXTURE_DIR) / "models" / "ggcnn2_checkpoint.safetensors";
+const fs::path kImage = fs::path(VQG_SHARED_DATA_DIR) / "cornell" / "01" / "pcd0100r.png";
+
+DetectorOptions five_grasps() {
+  DetectorOptions options;
+  options.peaks.max_peaks = 5;
+  return options;
+}
+
+class Detector : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(kImage)) GTEST_SKIP() << "the real Cornell samples are not at " << kImage;
+    image_ = cv::imread(kImage.string(), cv::IMREAD_COLOR);
+    ASSERT_FALSE(image_.empty());
+  }
+  cv::Mat image_;
+  GraspDetector detector_{kCheckpoint, five_grasps()};
+};
+
+void expect_same_grasps(const Detection& a, const Detection& b, const cv::Point2d& offset) {
+  ASSERT_EQ(a.grasps.size(), b.grasps.size());
+  for (std::size_t i = 0; i < a.grasps.size(); ++i) {
+    EXPECT_NEAR(cv::norm(a.grasps[i].grasp.center + offset - b.grasps[i].grasp.center), 0, 1e-6);
+    EXPECT_NEAR(a.grasps[i].grasp.angle, b.grasps[i].grasp.angle, 1e-6);
+    EXPECT_NEAR(a.grasps[i].grasp.opening, b.grasps[i].grasp.opening, 1e-4);
+    EXPECT_NEAR(a.grasps[i].quality, b.grasps[i].quality, 1e-6);
+  }
+}
+
+}  // namespace
+
+TEST_F(Detector, LoadsTheCheckpointAndFindsGraspsInTheCentreWindow) {
+  EXPECT_EQ(detector_.input(), data::InputKind::rgb);
+  EXPECT_EQ(detector_.info().model, "ggcnn2");
+  const Detection d = detector_.detect(image_);
+  EXPECT_EQ(d.maps.quality.size(), cv::Size(300, 300));
+  ASSERT_FALSE(d.grasps.empty());
+  EXPECT_LE(d.grasps.size(), 5u);
+  for (std::size_t i = 0; i < d.grasps.size(); ++i) {
+    const Grasp& g = d.grasps[i].grasp;
+    // The centre window of a 640 x 480 image is [169.5, 469.5] x [89.5, 389.5].
+    EXPECT_GT(g.center.x, 169.5 + 20);
+    EXPECT_LT(g.center.x, 469.5 - 20);
+    EXPECT_GT(g.center.y, 89.5 + 20);
+    EXPECT_LT(g.center.y, 389.5 - 20);
+    EXPECT_GT(d.grasps[i].quality, 0.2);
+    EXPECT_DOUBLE_EQ(g.jaw, g.opening / 2);
+    if (i > 0) {
+      EXPECT_LE(d.grasps[i].quality, d.grasps[i - 1].quality);
+    }
+  }
+}
+
+TEST_F(Detector, GraspsMoveWithTheImage) {
+  // The same pixels at an offset in a larger canvas, windowed about the moved centre.
+  const cv::Point offset(57, 31);
+  cv::Mat canvas(700, 800, CV_8UC3, cv::Scalar(90, 90, 90));
+  image_.copyTo(canvas(cv::Rect(offset, image_.size())));
+  const cv::Point2d centre(330, 250);
+  const Detection a = detector_.detect_at(image_, {}, centre);
+  const Detection b = detector_.detect_at(canvas, {}, centre + cv::Point2d(offset));
+  ASSERT_FALSE(a.grasps.empty());
+  expect_same_grasps(a, b, cv::Point2d(offset));
+}
+
+TEST_F(Detector, RegionOfInterestChoosesTheWindow) {
+  // A 300 x 300 region is the same window as detect_at its centre.
+  const Detection a = detector_.detect(image_, {}, cv::Rect2d(150, 100, 300, 300));
+  const Detection b = detector_.detect_at(image_, {}, {299.5, 249.5});
+  expect_same_grasps(a, b, {0, 0});
+  // A smaller region is magnified to the network input: grasps stay inside it, openings shrink.
+  const Detection small = detector_.detect(image_, {}, cv::Rect2d(250, 180, 150, 150));
+  EXPECT_EQ(small.maps.quality.size(), cv::Size(300, 300));
+  for (const DetectedGrasp& g : small.grasps) {
+    EXPECT_GT(g.grasp.center.x, 250);
+    EXPECT_LT(g.grasp.center.x, 400);
+    EXPECT_GT(g.grasp.center.y, 180);
+    EXPECT_LT(g.grasp.center.y, 330);
+  }
+  EXPECT_THROW(detector_.detect(image_, {}, cv::Rect2d(0, 0, 0, 10)), ValueError);
+}
+
+TEST(DetectorErrors, RefusesModelsWithoutGraspMapsAndMissingDepth) {
+  EXPECT_THROW(GraspDetector(fs::path(VQG_FIXTURE_DIR) / "models" / "vqvae_checkpoint.safetensors"),
+               ValueError);
+  EXPECT_THROW(GraspDetector(fs::path("/nonexistent/model.safetensors")), Error);
+  auto depth_model = std::dynamic_pointer_cast<models::GraspModel>(
+      models::make_model("ggcnn2", R"({"input_channels": 1})"));
+  ASSERT_TRUE(depth_model);
+  const GraspDetector detector(depth_model);
+  EXPECT_EQ(detector.input(), data::InputKind::depth);
+  const cv::Mat image(480, 640, CV_8UC3, cv::Scalar(0));
+  EXPECT_THROW(detector.detect(image), ValueError);
+  const cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(0.7));
+  EXPECT_NO_THROW(detector.detect(image, depth));
+}
+
+}  // namespace vqgrasp::grasp

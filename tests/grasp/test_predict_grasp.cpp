@@ -1,0 +1,141 @@
+// predict_grasp and evaluate_iou --checkpoint with a GGCNN2 whose weights come from PyTorch
+// (tests/fixtures/models): predict_grasp returns the grasps evaluate_iou detects for the same
+// image and window, and its overlay draws them; the docs' example program runs.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "tool_runner.hpp"
+#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/rectangle_file.hpp"
+
+namespace vqgrasp {
+namespace {
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+const fs::path kCornell = fs::path(VQG_SHARED_DATA_DIR) / "cornell" / "01";
+const fs::path kCheckpoint = fs::path(VQG_FIXTURE_DIR) / "models" / "ggcnn2_checkpoint.safetensors";
+
+std::string quoted(const fs::path& p) {
+  return "'" + p.string() + "'";
+}
+
+class CheckpointTools : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::is_directory(kCornell))
+      GTEST_SKIP() << "the real Cornell samples are not at " << kCornell;
+    dir_ = fs::temp_directory_path() /
+           ("vqg_predict_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+}  // namespace
+
+TEST_F(CheckpointTools, PredictGraspReturnsWhatEvaluateIouDetects) {
+  // Two images (fold 0 of 10), three grasps each.
+  const testing::ToolRun evaluation = testing::run_tool(
+      "evaluate_iou", "--data " + quoted(kCornell) + " --checkpoint " + quoted(kCheckpoint) +
+                          " --split kfold:10:0 --top-n 3 --json --out " + quoted(dir_ / "out"));
+  ASSERT_EQ(evaluation.status, 0) << evaluation.err;
+  const Json summary = Json::parse(evaluation.out);
+  ASSERT_EQ(summary["images"].get<int>(), 2);
+  EXPECT_EQ(summary["missing"].size(), 0u);
+  // Overlays carry the three heat maps beside the image.
+  const cv::Mat overlay = cv::imread((dir_ / "out" / "overlays" / "pcd0100.png").string());
+  EXPECT_EQ(overlay.size(), cv::Size(640 + 3 * 480, 480));
+
+  const data::CornellDataset dataset(kCornell);
+  int compared = 0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const data::Sample& s = dataset[i];
+    const std::vector<grasp::GraspRectangle> detected =
+        data::read_rectangle_file(dir_ / "out" / "predictions" / ("pcd" + s.id + "grasps.txt"))
+            .rectangles;
+    // evaluate_iou windows the image about the mean centre of its positive rectangles.
+    const cv::Point2d centre = grasp::mean_center(s.positives);
+    const fs::path png = dir_ / ("overlay" + s.id + ".png");
+    const testing::ToolRun run = testing::run_tool(
+        "predict_grasp", quoted(s.files.rgb) + " --checkpoint " + quoted(kCheckpoint) +
+                             " --grasps 3 --json --center " + std::to_string(centre.x) + "," +
+                             std::to_string(centre.y) + " --overlay " + quoted(png));
+    ASSERT_EQ(run.status, 0) << run.err;
+    const Json grasps = Json::parse(run.out)["grasps"];
+    ASSERT_EQ(grasps.size(), detected.size()) << s.id;
+    const cv::Mat drawn = cv::imread(png.string());
+    const cv::Mat original = cv::imread(s.files.rgb.string());
+    for (std::size_t g = 0; g < detected.size(); ++g) {
+      for (int c = 0; c < 4; ++c) {
+        EXPECT_NEAR(grasps[g]["corners"][c][0].get<double>(), detected[g].corner(c).x, 2e-3);
+        EXPECT_NEAR(grasps[g]["corners"][c][1].get<double>(), detected[g].corner(c).y, 2e-3);
+      }
+      EXPECT_DOUBLE_EQ(grasps[g]["jaw"].get<double>(), grasps[g]["opening"].get<double>() / 2);
+      ++compared;
+    }
+    if (!detected.empty()) {
+      // The best grasp is drawn in red: the middle of its first finger edge (corners 1-2).
+      const cv::Point2d mid = (detected[0].corner(1) + detected[0].corner(2)) * 0.5;
+      const cv::Vec3b px = drawn.at<cv::Vec3b>(cvRound(mid.y), cvRound(mid.x));
+      EXPECT_GT(px[2], 180) << s.id;
+      EXPECT_LT(px[1], 100) << s.id;
+      EXPECT_NE(px, original.at<cv::Vec3b>(cvRound(mid.y), cvRound(mid.x)));
+    }
+  }
+  EXPECT_GT(compared, 0) << "the fixture found no grasp at all: the comparison checked nothing";
+}
+
+TEST_F(CheckpointTools, PredictGraspTextAndErrors) {
+  const std::string image = quoted(kCornell / "pcd0101r.png");
+  const testing::ToolRun text =
+      testing::run_tool("predict_grasp", image + " --checkpoint " + quoted(kCheckpoint));
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("1: centre ("), std::string::npos) << text.out;
+  const testing::ToolRun roi =
+      testing::run_tool("predict_grasp", image + " --checkpoint " + quoted(kCheckpoint) +
+                                             " --roi 200,150,200,200 --json");
+  ASSERT_EQ(roi.status, 0) << roi.err;
+  for (const Json& g : Json::parse(roi.out)["grasps"]) {
+    EXPECT_GE(g["center"][0].get<double>(), 200);
+    EXPECT_LE(g["center"][0].get<double>(), 400);
+  }
+  EXPECT_EQ(testing::run_tool("predict_grasp",
+                              image + " --checkpoint " + quoted(kCheckpoint) + " --roi 1,2,3")
+                .status,
+            2);
+  EXPECT_EQ(testing::run_tool("predict_grasp", image).status, 2);  // no checkpoint
+  const testing::ToolRun bad = testing::run_tool(
+      "predict_grasp", image + " --checkpoint " + quoted(kCornell / "pcd0100cpos.txt"));
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("pcd0100cpos.txt"), std::string::npos) << bad.err;
+}
+
+TEST_F(CheckpointTools, EvaluateIouNeedsExactlyOneSource) {
+  EXPECT_EQ(testing::run_tool("evaluate_iou", "--data " + quoted(kCornell)).status, 2);
+  EXPECT_EQ(
+      testing::run_tool("evaluate_iou", "--data " + quoted(kCornell) + " --checkpoint " +
+                                            quoted(kCheckpoint) + " --predictions " + quoted(dir_))
+          .status,
+      2);
+}
+
+TEST_F(CheckpointTools, DocumentationExampleRuns) {
+  const std::string command = std::string(VQG_BINARY_DIR) + "/examples/example_detect_grasps " +
+                              quoted(kCheckpoint) + " " + quoted(kCornell / "pcd0100r.png") + " 2";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char buffer[512];
+  std::string out;
+  while (fgets(buffer, sizeof buffer, pipe)) out += buffer;
+  EXPECT_EQ(pclose(pipe), 0);
+  EXPECT_NE(out.find("centre ["), std::string::npos) << out;
+}
+
+}  // namespace vqgrasp
