@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -22,20 +23,14 @@ using grasp::GraspRectangle;
 using Json = nlohmann::json;
 constexpr double kPi = 3.14159265358979323846;
 
-const fs::path kCornell = fs::path(VQG_SHARED_DATA_DIR) / "cornell" / "01";
+const fs::path kCornell = testing::cornell_dir();
 
-class EvaluateIou : public ::testing::Test {
+class EvaluateIou : public testing::CornellToolTest {
  protected:
   void SetUp() override {
-    if (!fs::is_directory(kCornell))
-      GTEST_SKIP() << "the real Cornell samples are not at " << kCornell;
-    dir_ = fs::temp_directory_path() /
-           ("vqg_evaluate_iou_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_ / "predictions");
+    CornellToolTest::SetUp();
+    if (!IsSkipped()) fs::create_directories(dir_ / "predictions");
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // Writes every sample's positives, each changed by `change`, as its prediction file.
   template <typename Change>
@@ -51,8 +46,6 @@ class EvaluateIou : public ::testing::Test {
     return testing::run_tool("evaluate_iou", "--data '" + kCornell.string() + "' --predictions '" +
                                                  (dir_ / "predictions").string() + "' " + extra);
   }
-
-  fs::path dir_;
 };
 
 // Independent of the library's clipping: OpenCV's intersectConvexConvex.
@@ -151,6 +144,25 @@ TEST_F(EvaluateIou, MissingPredictionFileIsAListedFailure) {
   EXPECT_TRUE(j["per_image"][3]["missing"].get<bool>());
   const testing::ToolRun text = evaluate("");
   EXPECT_NE(text.out.find("pcd0103"), std::string::npos) << text.out;
+}
+
+TEST_F(EvaluateIou, NanRowsAreDroppedAsTheReaderDropsThem) {
+  const data::CornellDataset dataset(kCornell);
+  write_predictions(dataset, [](const GraspRectangle& r) { return r; });
+  // pcd0100: a NaN rectangle first, then a far-away one, then the ground truth.
+  const fs::path file = dir_ / "predictions" / "pcd0100grasps.txt";
+  std::ofstream out(file, std::ios::binary);
+  out << "nan 1\r\n2 3\r\n4 5\r\n6 7\r\n"
+      << "600 10\n610 10\n610 20\n600 20\n";
+  out.close();
+  const testing::ToolRun run = evaluate();
+  ASSERT_EQ(run.status, 0) << run.err;
+  const Json j = Json::parse(run.out);
+  EXPECT_FALSE(j["per_image"][0]["success"].get<bool>());  // the far-away one is now top-1
+  EXPECT_FALSE(j["per_image"][0]["missing"].get<bool>());
+  EXPECT_NEAR(j["accuracy"].get<double>(), 19.0 / 20.0, 1e-12);
+  const testing::ToolRun top2 = evaluate("--json --top-n 2");
+  EXPECT_NEAR(Json::parse(top2.out)["accuracy"].get<double>(), 19.0 / 20.0, 1e-12);
 }
 
 TEST_F(EvaluateIou, PredictionsMayMirrorTheDatasetFolders) {

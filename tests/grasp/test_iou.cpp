@@ -3,16 +3,14 @@
 
 #include <cmath>
 
+#include "box.hpp"
 #include "vqgrasp/grasp/iou.hpp"
 
 namespace vqgrasp::grasp {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-GraspRectangle box(double x0, double y0, double x1, double y1) {
-  return GraspRectangle(
-      {cv::Point2d(x0, y0), cv::Point2d(x1, y0), cv::Point2d(x1, y1), cv::Point2d(x0, y1)});
-}
+using test::box;
 }  // namespace
 
 TEST(IouExact, IdenticalIsOneWhicheverTheCornerOrder) {

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "box.hpp"
 #include "vqgrasp/grasp/metric.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -11,10 +12,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegree = kPi / 180;
 
-GraspRectangle box(double x0, double y0, double x1, double y1) {
-  return GraspRectangle(
-      {cv::Point2d(x0, y0), cv::Point2d(x1, y0), cv::Point2d(x1, y1), cv::Point2d(x0, y1)});
-}
+using test::box;
 }  // namespace
 
 TEST(AngleDifference, IsModuloHalfATurn) {

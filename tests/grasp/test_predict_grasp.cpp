@@ -10,33 +10,18 @@
 #include "tool_runner.hpp"
 #include "vqgrasp/data/cornell.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
+#include "vqgrasp/models/checkpoint.hpp"
 
 namespace vqgrasp {
 namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-const fs::path kCornell = fs::path(VQG_SHARED_DATA_DIR) / "cornell" / "01";
+using testing::quoted;
+const fs::path kCornell = testing::cornell_dir();
 const fs::path kCheckpoint = fs::path(VQG_FIXTURE_DIR) / "models" / "ggcnn2_checkpoint.safetensors";
 
-std::string quoted(const fs::path& p) {
-  return "'" + p.string() + "'";
-}
-
-class CheckpointTools : public ::testing::Test {
- protected:
-  void SetUp() override {
-    if (!fs::is_directory(kCornell))
-      GTEST_SKIP() << "the real Cornell samples are not at " << kCornell;
-    dir_ = fs::temp_directory_path() /
-           ("vqg_predict_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
+using CheckpointTools = testing::CornellToolTest;
 
 }  // namespace
 
@@ -90,6 +75,22 @@ TEST_F(CheckpointTools, PredictGraspReturnsWhatEvaluateIouDetects) {
     }
   }
   EXPECT_GT(compared, 0) << "the fixture found no grasp at all: the comparison checked nothing";
+}
+
+TEST_F(CheckpointTools, EvaluateIouScoresTheCheckpointsHeldOutImages) {
+  models::CheckpointInfo info;
+  const std::shared_ptr<models::Model> model = models::load_model(kCheckpoint, &info);
+  info.held_out = {"0150", "0101"};
+  const fs::path checkpoint = dir_ / "held_out.safetensors";
+  models::save_checkpoint(checkpoint, *model, info);
+  const testing::ToolRun run =
+      testing::run_tool("evaluate_iou", "--data " + quoted(kCornell) + " --checkpoint " +
+                                            quoted(checkpoint) + " --json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const Json j = Json::parse(run.out);
+  ASSERT_EQ(j["images"].get<int>(), 2);
+  EXPECT_EQ(j["per_image"][0]["id"], "pcd0150");
+  EXPECT_EQ(j["per_image"][1]["id"], "pcd0101");
 }
 
 TEST_F(CheckpointTools, PredictGraspTextAndErrors) {
