@@ -11,12 +11,14 @@
 #include "tool_app.hpp"
 #include "vqgrasp/data/cornell.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
+#include "vqgrasp/data/synthetic_dataset.hpp"
 #include "vqgrasp/grasp/detector.hpp"
 #include "vqgrasp/grasp/evaluation.hpp"
 #include "vqgrasp/grasp/image_selection.hpp"
 #include "vqgrasp/grasp/overlay.hpp"
 #include "vqgrasp/grasp/prediction_files.hpp"
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/progress.hpp"
 
 namespace fs = std::filesystem;
 using namespace vqgrasp;
@@ -37,8 +39,9 @@ int main(int argc, char** argv) {
   std::string data_dir, checkpoint, predictions_dir, split, out_dir, iou_name = "exact";
   int top_n = 1, overlays = 10;
   bool json = false;
-  app.add_option("--data", data_dir, "Cornell folder (pcdNNNNr.png, pcdNNNNcpos.txt, ...)")
-      ->required();
+  app.add_option("--data", data_dir,
+                 "Cornell folder (pcdNNNNr.png, pcdNNNNcpos.txt, ...); default: the built-in "
+                 "synthetic dataset");
   auto* source = app.add_option_group("source", "what to score (one of them)");
   source->add_option("--checkpoint", checkpoint, "a grasp model checkpoint (.safetensors)");
   source->add_option("--predictions", predictions_dir,
@@ -57,7 +60,13 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--json", json, "print one JSON object on stdout");
   return tools::run_tool(app, argc, argv, [&] {
-    const data::CornellDataset dataset(data_dir);
+    std::optional<ProgressLine> generating;  // only while the built-in data is first written
+    const data::SyntheticOptions synthetic = data::default_synthetic_options();
+    const data::CornellDataset dataset(
+        !data_dir.empty() ? fs::path(data_dir) : data::synthetic_dataset(synthetic, [&](int done) {
+          if (!generating) generating.emplace("synthetic images", synthetic.count);
+          generating->update(done);
+        }));
     grasp::MetricOptions options;
     options.top_n = top_n;
     options.iou_method =
@@ -65,7 +74,6 @@ int main(int argc, char** argv) {
 
     std::vector<std::size_t> images;
     grasp::Predictor predict;
-    std::optional<grasp::PredictionFolder> folder;
     std::optional<grasp::GraspDetector> detector;
     if (!checkpoint.empty()) {
       grasp::DetectorOptions detector_options;
@@ -80,14 +88,7 @@ int main(int argc, char** argv) {
       predict = [&](const data::Sample& s) { return grasp::detect_sample(*detector, s); };
     } else {
       images = grasp::select_images(dataset, split.empty() ? "all" : split);
-      folder.emplace(predictions_dir);
-      predict = [&](const data::Sample& s) -> std::optional<grasp::ImagePrediction> {
-        auto rectangles = folder->read(s.id, s.folder);
-        if (!rectangles) return std::nullopt;
-        grasp::ImagePrediction p;
-        p.grasps = std::move(*rectangles);
-        return p;
-      };
+      predict = grasp::file_predictor(grasp::PredictionFolder(predictions_dir));
     }
 
     grasp::ImageCallback on_image;

@@ -19,6 +19,16 @@ std::string percent(double fraction) {
 }
 }  // namespace
 
+Predictor file_predictor(const PredictionFolder& folder) {
+  return [folder](const data::Sample& s) -> std::optional<ImagePrediction> {
+    std::optional<std::vector<GraspRectangle>> rectangles = folder.read(s.id, s.folder);
+    if (!rectangles) return std::nullopt;
+    ImagePrediction p;
+    p.grasps = std::move(*rectangles);
+    return p;
+  };
+}
+
 Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::size_t>& indices,
                     const Predictor& predict, const MetricOptions& options,
                     const ImageCallback& on_image) {

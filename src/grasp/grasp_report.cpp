@@ -11,14 +11,21 @@ constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
 
 std::string grasps_text(const std::vector<DetectedGrasp>& grasps) {
   std::string text;
-  char line[200];
+  char part[200];
   for (std::size_t i = 0; i < grasps.size(); ++i) {
     const Grasp& g = grasps[i].grasp;
-    std::snprintf(line, sizeof line,
-                  "%zu: centre (%.1f, %.1f) angle %.1f deg opening %.1f jaw %.1f quality %.3f\n",
+    std::snprintf(part, sizeof part,
+                  "%zu: centre (%.1f, %.1f) angle %.1f deg opening %.1f jaw %.1f quality %.3f "
+                  "corners",
                   i + 1, g.center.x, g.center.y, g.angle * kDegreesPerRadian, g.opening, g.jaw,
                   grasps[i].quality);
-    text += line;
+    text += part;
+    const GraspRectangle rectangle = g.as_rectangle();
+    for (const cv::Point2d& c : rectangle.corners()) {
+      std::snprintf(part, sizeof part, " (%.1f, %.1f)", c.x, c.y);
+      text += part;
+    }
+    text += "\n";
   }
   return text;
 }

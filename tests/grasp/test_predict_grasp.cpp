@@ -99,6 +99,7 @@ TEST_F(CheckpointTools, PredictGraspTextAndErrors) {
       testing::run_tool("predict_grasp", image + " --checkpoint " + quoted(kCheckpoint));
   ASSERT_EQ(text.status, 0) << text.err;
   EXPECT_NE(text.out.find("1: centre ("), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find(" corners ("), std::string::npos) << text.out;
   const testing::ToolRun roi =
       testing::run_tool("predict_grasp", image + " --checkpoint " + quoted(kCheckpoint) +
                                              " --roi 200,150,200,200 --json");

@@ -12,6 +12,7 @@
 #include "vqgrasp/data/cornell.hpp"
 #include "vqgrasp/grasp/metric.hpp"
 #include "vqgrasp/grasp/post_process.hpp"
+#include "vqgrasp/grasp/prediction_files.hpp"
 
 namespace vqgrasp::grasp {
 
@@ -39,6 +40,9 @@ struct Evaluation {
 
 /// The detector: the prediction for a sample, or nullopt when it has none.
 using Predictor = std::function<std::optional<ImagePrediction>(const data::Sample&)>;
+/// The predictor of a folder of prediction files: the file's rectangles, nullopt when missing.
+Predictor file_predictor(const PredictionFolder& folder);
+
 /// Called after each image is scored (for overlays, say).
 using ImageCallback = std::function<void(const data::Sample&, const ImagePrediction*,
                                          const ImageResult&, std::size_t position)>;

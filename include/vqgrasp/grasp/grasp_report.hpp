@@ -9,7 +9,8 @@
 
 namespace vqgrasp::grasp {
 
-/// "1: centre (312.0, 244.0) angle 12.3 deg opening 48.2 jaw 24.1 quality 0.873" lines.
+/// "1: centre (312.0, 244.0) angle 12.3 deg opening 48.2 jaw 24.1 quality 0.873 corners (x, y)
+/// (x, y) (x, y) (x, y)" lines.
 std::string grasps_text(const std::vector<DetectedGrasp>& grasps);
 
 /// A JSON array, compact.
