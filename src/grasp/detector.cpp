@@ -118,7 +118,7 @@ ImagePrediction detect_sample(const GraspDetector& detector, const data::Sample&
   const Detection d = sample.positives.empty()
                           ? detector.detect(image, depth)
                           : detector.detect_at(image, depth, mean_center(sample.positives));
-  return {rectangles_of(d.grasps), d.maps, d.image_to_maps};
+  return {rectangles_of(d.grasps), d.maps};
 }
 
 }  // namespace vqgrasp::grasp

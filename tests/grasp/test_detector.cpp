@@ -2,9 +2,11 @@
 // back in the image's own coordinates, whichever way the window is chosen.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
+#include "vqgrasp/grasp/affine.hpp"
 #include "vqgrasp/grasp/detector.hpp"
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/support/error.hpp"
@@ -61,6 +63,10 @@ TEST_F(Detector, LoadsTheCheckpointAndFindsGraspsInTheCentreWindow) {
     EXPECT_LT(g.center.y, 389.5 - 20);
     EXPECT_GT(d.grasps[i].quality, 0.2);
     EXPECT_DOUBLE_EQ(g.jaw, g.opening / 2);
+    // The centre maps back onto the map pixel the quality was read from.
+    const cv::Point2d m = apply_affine(d.image_to_maps, g.center);
+    EXPECT_NEAR(m.x, std::round(m.x), 1e-6);
+    EXPECT_NEAR(d.maps.quality.at<float>(cvRound(m.y), cvRound(m.x)), d.grasps[i].quality, 1e-6);
     if (i > 0) {
       EXPECT_LE(d.grasps[i].quality, d.grasps[i - 1].quality);
     }

@@ -21,7 +21,6 @@ namespace vqgrasp::grasp {
 struct ImagePrediction {
   std::vector<GraspRectangle> grasps;
   GraspMaps maps;
-  cv::Matx23d image_to_maps = cv::Matx23d(1, 0, 0, 0, 1, 0);  ///< where the maps sit
 };
 
 struct ImageResult {
