@@ -1,0 +1,124 @@
+// evaluate_iou: scores grasp predictions on a Cornell folder with the rectangle metric (IoU > 0.25
+// within 30 degrees), from a folder of prediction files or a checkpoint, and reports accuracy
+// with a Wilson 95% interval; --out writes per-image CSV/JSON and overlay PNGs (and, for a
+// checkpoint, its grasps as prediction files that --predictions can score again).
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <opencv2/imgcodecs.hpp>
+#include <optional>
+
+#include "tool_app.hpp"
+#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/rectangle_file.hpp"
+#include "vqgrasp/data/synthetic_dataset.hpp"
+#include "vqgrasp/grasp/detector.hpp"
+#include "vqgrasp/grasp/evaluation.hpp"
+#include "vqgrasp/grasp/image_selection.hpp"
+#include "vqgrasp/grasp/overlay.hpp"
+#include "vqgrasp/grasp/prediction_files.hpp"
+#include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/progress.hpp"
+
+namespace fs = std::filesystem;
+using namespace vqgrasp;
+
+namespace {
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw FileError(path.string(), "cannot write");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Score grasp predictions on a Cornell folder with the rectangle metric",
+               "evaluate_iou"};
+  std::string data_dir, checkpoint, predictions_dir, split, out_dir, iou_name = "exact";
+  int top_n = 1, overlays = 10;
+  bool json = false;
+  app.add_option("--data", data_dir,
+                 "Cornell folder (pcdNNNNr.png, pcdNNNNcpos.txt, ...); default: the built-in "
+                 "synthetic dataset");
+  auto* source = app.add_option_group("source", "what to score (one of them)");
+  source->add_option("--checkpoint", checkpoint, "a grasp model checkpoint (.safetensors)");
+  source->add_option("--predictions", predictions_dir,
+                     "folder of pcdNNNNgrasps.txt files (best grasp first), flat or mirroring "
+                     "--data");
+  source->require_option(1);
+  app.add_option("--split", split,
+                 "all | image | object | kfold:K:I (default: a checkpoint's held-out images, "
+                 "else all)");
+  app.add_option("--top-n", top_n, "an image succeeds when any of its first N grasps is correct")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--iou", iou_name, "exact (polygon clipping) or rasterised (GGCNN's pixels)")
+      ->check(CLI::IsMember({"exact", "rasterised"}));
+  app.add_option("--out", out_dir, "write results.csv, results.json and overlays/ here");
+  app.add_option("--overlays", overlays, "overlay PNGs of the first N images with --out")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--json", json, "print one JSON object on stdout");
+  return tools::run_tool(app, argc, argv, [&] {
+    std::optional<ProgressLine> generating;  // only while the built-in data is first written
+    const data::SyntheticOptions synthetic = data::default_synthetic_options();
+    const data::CornellDataset dataset(
+        !data_dir.empty() ? fs::path(data_dir) : data::synthetic_dataset(synthetic, [&](int done) {
+          if (!generating) generating.emplace("synthetic images", synthetic.count);
+          generating->update(done);
+        }));
+    grasp::MetricOptions options;
+    options.top_n = top_n;
+    options.iou_method =
+        iou_name == "exact" ? grasp::IouMethod::exact : grasp::IouMethod::rasterised;
+
+    std::vector<std::size_t> images;
+    grasp::Predictor predict;
+    std::optional<grasp::GraspDetector> detector;
+    if (!checkpoint.empty()) {
+      grasp::DetectorOptions detector_options;
+      detector_options.peaks.max_peaks = top_n;
+      detector.emplace(checkpoint, detector_options);
+      const std::vector<std::string>& held_out = detector->info().held_out;
+      if (split.empty() && held_out.empty())
+        std::cerr << "evaluate_iou: the checkpoint lists no held-out images; scoring all\n";
+      images = split.empty() && !held_out.empty()
+                   ? grasp::select_ids(dataset, held_out)
+                   : grasp::select_images(dataset, split.empty() ? "all" : split);
+      predict = [&](const data::Sample& s) { return grasp::detect_sample(*detector, s); };
+    } else {
+      images = grasp::select_images(dataset, split.empty() ? "all" : split);
+      predict = grasp::file_predictor(grasp::PredictionFolder(predictions_dir));
+    }
+
+    grasp::ImageCallback on_image;
+    if (!out_dir.empty()) {
+      fs::create_directories(fs::path(out_dir) / "overlays");
+      if (detector) fs::create_directories(fs::path(out_dir) / "predictions");
+      on_image = [&](const data::Sample& s, const grasp::ImagePrediction* p,
+                     const grasp::ImageResult& r, std::size_t position) {
+        if (detector && p)
+          data::write_rectangle_file(
+              fs::path(out_dir) / "predictions" / grasp::prediction_file_name(s.id), p->grasps);
+        if (static_cast<int>(position) >= overlays) return;
+        const cv::Mat panel = grasp::overlay_panel(
+            data::load_image(s), s.positives, p ? p->grasps : std::vector<grasp::GraspRectangle>{},
+            p ? p->maps : grasp::GraspMaps{});
+        const fs::path png = fs::path(out_dir) / "overlays" / (r.id + ".png");
+        if (!cv::imwrite(png.string(), panel)) throw FileError(png.string(), "cannot write");
+      };
+    }
+
+    const grasp::Evaluation evaluation =
+        grasp::evaluate(dataset, images, predict, options, on_image);
+    if (!out_dir.empty()) {
+      write_text(fs::path(out_dir) / "results.csv", grasp::to_csv(evaluation));
+      write_text(fs::path(out_dir) / "results.json", grasp::to_json(evaluation, 2) + "\n");
+    }
+    if (json)
+      std::cout << grasp::to_json(evaluation) << "\n";
+    else
+      std::cout << grasp::describe(evaluation) << "\n";
+    return 0;
+  });
+}
