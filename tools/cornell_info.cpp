@@ -8,14 +8,12 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <optional>
 
 #include "tool_app.hpp"
 #include "vqgrasp/data/contact_sheet.hpp"
 #include "vqgrasp/data/summary.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
 #include "vqgrasp/support/error.hpp"
-#include "vqgrasp/support/progress.hpp"
 
 namespace {
 namespace data = vqgrasp::data;
@@ -71,14 +69,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   return vqgrasp::tools::run_tool(app, argc, argv, [&] {
     fs::path root = dir;
-    if (root.empty()) {
-      const data::SyntheticOptions options = data::default_synthetic_options();
-      std::optional<vqgrasp::ProgressLine> progress;  // only when the cache is being filled
-      root = data::synthetic_dataset(options, [&](int done) {
-        if (!progress) progress.emplace("synthetic images", options.count);
-        progress->update(done);
-      });
-    }
+    if (root.empty()) root = data::default_dataset();
     if (!sheet.empty() && inside(sheet, root))
       throw vqgrasp::UsageError("--sheet " + sheet + " is inside the dataset folder " +
                                 root.string() + "; cornell_info never writes there");

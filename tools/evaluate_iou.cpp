@@ -18,12 +18,20 @@
 #include "vqgrasp/grasp/overlay.hpp"
 #include "vqgrasp/grasp/prediction_files.hpp"
 #include "vqgrasp/support/error.hpp"
-#include "vqgrasp/support/progress.hpp"
 
 namespace fs = std::filesystem;
 using namespace vqgrasp;
 
 namespace {
+// The images a --split names ("all" when empty); a malformed spelling is the caller's error.
+std::vector<std::size_t> select(const data::CornellDataset& dataset, const std::string& split) {
+  try {
+    return grasp::select_images(dataset, split.empty() ? "all" : split);
+  } catch (const ValueError& e) {
+    throw UsageError(e.what());
+  }
+}
+
 
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
@@ -60,13 +68,8 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--json", json, "print one JSON object on stdout");
   return tools::run_tool(app, argc, argv, [&] {
-    std::optional<ProgressLine> generating;  // only while the built-in data is first written
-    const data::SyntheticOptions synthetic = data::default_synthetic_options();
-    const data::CornellDataset dataset(
-        !data_dir.empty() ? fs::path(data_dir) : data::synthetic_dataset(synthetic, [&](int done) {
-          if (!generating) generating.emplace("synthetic images", synthetic.count);
-          generating->update(done);
-        }));
+    const data::CornellDataset dataset(data_dir.empty() ? data::default_dataset()
+                                                        : fs::path(data_dir));
     grasp::MetricOptions options;
     options.top_n = top_n;
     options.iou_method =
@@ -82,12 +85,11 @@ int main(int argc, char** argv) {
       const std::vector<std::string>& held_out = detector->info().held_out;
       if (split.empty() && held_out.empty())
         std::cerr << "evaluate_iou: the checkpoint lists no held-out images; scoring all\n";
-      images = split.empty() && !held_out.empty()
-                   ? grasp::select_ids(dataset, held_out)
-                   : grasp::select_images(dataset, split.empty() ? "all" : split);
+      images = split.empty() && !held_out.empty() ? grasp::select_ids(dataset, held_out)
+                                                  : select(dataset, split);
       predict = [&](const data::Sample& s) { return grasp::detect_sample(*detector, s); };
     } else {
-      images = grasp::select_images(dataset, split.empty() ? "all" : split);
+      images = select(dataset, split);
       predict = grasp::file_predictor(grasp::PredictionFolder(predictions_dir));
     }
 

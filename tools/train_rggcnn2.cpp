@@ -17,7 +17,6 @@
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/models/summary.hpp"
 #include "vqgrasp/support/error.hpp"
-#include "vqgrasp/support/progress.hpp"
 #include "vqgrasp/support/version.hpp"
 #include "vqgrasp/train/two_phase.hpp"
 
@@ -36,17 +35,6 @@ int describe(const std::string& name, const std::string& options, bool json) {
   const auto summary = models::summarize(*model);
   std::cout << (json ? models::summary_json(summary) + "\n" : models::format_summary(summary));
   return 0;
-}
-
-fs::path default_data() {
-  const data::SyntheticOptions options = data::default_synthetic_options();
-  std::unique_ptr<ProgressLine> progress;
-  const fs::path dir = data::synthetic_dataset(options, [&](int done) {
-    if (!progress) progress = std::make_unique<ProgressLine>("synthetic data", options.count);
-    progress->update(done);
-  });
-  std::cerr << "train_rggcnn2: data: built-in synthetic set " << dir.string() << "\n";
-  return dir;
 }
 
 void write_loss_chart(const fs::path& path, const std::vector<train::EpochRecord>& history,
@@ -107,7 +95,7 @@ int main(int argc, char** argv) {
     options.model_options = model_options;
     options.sample.input = data::parse_input_kind(input);
     options.sample.crop.random_rotate = options.sample.crop.random_zoom = augment;
-    const fs::path data_path = data_dir.empty() ? default_data() : fs::path(data_dir);
+    const fs::path data_path = data_dir.empty() ? data::default_dataset() : fs::path(data_dir);
     const data::CornellDataset dataset(data_path);
     if (dataset.size() == 0) throw FileError(data_path.string(), "no Cornell samples found");
     data::Split parts;

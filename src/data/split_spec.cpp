@@ -1,6 +1,7 @@
 // Parsing a split spec and building the split it names.
 #include "vqgrasp/data/split_spec.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 #include <numeric>
 
@@ -8,8 +9,15 @@
 
 namespace vqgrasp::data {
 namespace {
-[[noreturn]] void bad(const std::string& spec) {
-  throw ValueError("split '" + spec + "': expected all, image, object or kfold:K:I (0 <= I < K)");
+[[noreturn]] void bad(const std::string& spec, const std::string& why) {
+  throw ValueError("split '" + spec + "': " + why + " (expected all, image, object or kfold:K:I)");
+}
+
+int parse_int(const std::string& text, const std::string& spec) {
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0') bad(spec, "'" + text + "' is not a whole number");
+  return static_cast<int>(v);
 }
 }  // namespace
 
@@ -28,13 +36,17 @@ Split make_split(const CornellDataset& dataset, const std::string& spec) {
     return split_object_wise(object_ids(dataset, std::filesystem::exists(list) ? list : ""));
   }
   if (spec.rfind("kfold:", 0) == 0) {
-    int k = 0, i = 0;
-    char tail = 0;
-    if (std::sscanf(spec.c_str(), "kfold:%d:%d%c", &k, &i, &tail) != 2 || k < 2 || i < 0 || i >= k)
-      bad(spec);
-    return k_fold(n, k).at(static_cast<std::size_t>(i));
+    const std::string rest = spec.substr(6);
+    const std::size_t colon = rest.find(':');
+    if (colon == std::string::npos) bad(spec, "a k-fold split needs K and I");
+    const int k = parse_int(rest.substr(0, colon), spec);
+    const int i = parse_int(rest.substr(colon + 1), spec);
+    if (k < 2 || static_cast<std::size_t>(k) > n)
+      bad(spec, "K must lie in [2, " + std::to_string(n) + "] for this dataset");
+    if (i < 0 || i >= k) bad(spec, "I must lie in [0, K)");
+    return k_fold(n, k)[static_cast<std::size_t>(i)];
   }
-  bad(spec);
+  bad(spec, "unknown split");
 }
 
 }  // namespace vqgrasp::data

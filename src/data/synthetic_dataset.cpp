@@ -9,6 +9,7 @@
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <string>
@@ -18,6 +19,7 @@
 #include "vqgrasp/data/synthetic_scene.hpp"
 #include "vqgrasp/support/data_paths.hpp"
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/progress.hpp"
 #include "vqgrasp/support/threads.hpp"
 
 namespace vqgrasp::data {
@@ -136,6 +138,15 @@ fs::path synthetic_dataset(const SyntheticOptions& options, const SyntheticProgr
                      std::to_string(options.seed) + "-n" + std::to_string(options.count));
   if (!fs::is_directory(dir)) generate_and_publish(dir, options, progress);
   return dir;
+}
+
+fs::path default_dataset() {
+  const SyntheticOptions options = default_synthetic_options();
+  std::optional<ProgressLine> progress;  // only while the cache is being filled
+  return synthetic_dataset(options, [&](int done) {
+    if (!progress) progress.emplace("synthetic images", options.count);
+    progress->update(done);
+  });
 }
 
 }  // namespace vqgrasp::data

@@ -33,11 +33,11 @@ TEST_F(ImageSelection, SplitSpellings) {
   EXPECT_THROW(select_images(dataset, "object"), Error);
 }
 
-TEST_F(ImageSelection, BadSpellingsAreUsageErrors) {
+TEST_F(ImageSelection, BadSpellingsAreValueErrors) {
   const data::CornellDataset dataset(kCornell / "01");
   for (const char* bad :
        {"images", "kfold:4", "kfold:x:1", "kfold:4:4", "kfold:1:0", "kfold:30:0", "kfold:4:-1", ""})
-    EXPECT_THROW(select_images(dataset, bad), UsageError) << bad;
+    EXPECT_THROW(select_images(dataset, bad), ValueError) << bad;
 }
 
 TEST_F(ImageSelection, HeldOutIdsWithOrWithoutPrefix) {

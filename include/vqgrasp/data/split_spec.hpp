@@ -11,7 +11,7 @@
 namespace vqgrasp::data {
 
 /// The split `spec` names over `dataset`; "all" puts every sample in both train and test.
-/// UsageError-free: throws ValueError naming the spec and the accepted forms when it is malformed.
+/// Throws ValueError naming the spec, what is wrong and the accepted forms when it is malformed.
 Split make_split(const CornellDataset& dataset, const std::string& spec);
 
 }  // namespace vqgrasp::data

@@ -36,4 +36,8 @@ void write_synthetic_dataset(const std::filesystem::path& dir, const SyntheticOp
 std::filesystem::path synthetic_dataset(const SyntheticOptions& options,
                                         const SyntheticProgress& progress = {});
 
+/// The built-in default data of every tool: synthetic_dataset(default_synthetic_options()),
+/// with a progress line on stderr while it is first generated.
+std::filesystem::path default_dataset();
+
 }  // namespace vqgrasp::data

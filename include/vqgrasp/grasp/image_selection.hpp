@@ -12,7 +12,7 @@ namespace vqgrasp::grasp {
 /// "all"; "image" and "object" (the test part of data::split_image_wise /
 /// data::split_object_wise with their default 0.9 training fraction, unshuffled);
 /// "kfold:K:I" (fold I of data::k_fold(n, K), 0 <= I < K). Positions in dataset.samples(),
-/// sorted. UsageError naming the accepted spellings for anything else.
+/// sorted. ValueError naming the accepted spellings for anything else (see data::make_split).
 std::vector<std::size_t> select_images(const data::CornellDataset& dataset,
                                        const std::string& split);
 
