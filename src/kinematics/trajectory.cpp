@@ -16,8 +16,11 @@ class Planner {
 
   void start(const JointVector& q) { push("home", q, 0.0); }
 
-  // Samples the straight segment from the last pose to `target` (slerp for the rotation).
-  void move_to(const std::string& phase, const Pose& target) {
+  // Samples the straight segment from the last pose to `target` (slerp for the rotation); the
+  // last sample takes `final_joints` when given (the redundant arm has many joint vectors per
+  // pose, and home is one particular one).
+  void move_to(const std::string& phase, const Pose& target,
+               const std::optional<JointVector>& final_joints = std::nullopt) {
     const Waypoint& last = plan_.waypoints.back();
     const Eigen::Quaterniond from(last.pose.rotation), to(target.rotation);
     const double distance = (target.position - last.pose.position).norm();
@@ -31,8 +34,9 @@ class Planner {
       const Pose pose{origin + s * (target.position - origin),
                       from.slerp(s, to).toRotationMatrix()};
       const JointVector previous = plan_.waypoints.back().joints;
-      const JointVector q =
-          solve_ik_or_throw(model_, pose, plan_.frame, previous, options_.ik);
+      const JointVector q = k == samples && final_joints
+                                ? *final_joints
+                                : solve_ik_or_throw(model_, pose, plan_.frame, previous, options_.ik);
       const double step = (q - previous).cwiseAbs().maxCoeff();
       if (step > options_.max_joint_step_rad) {
         char message[200];
@@ -104,10 +108,14 @@ GraspPlan plan_grasp(const ArmModel& model, const Pose& grasp, double object_hei
   double grasp_yaw = grasp_angle_of(grasp.rotation);
   grasp_yaw += M_PI * std::round((home_yaw - grasp_yaw) / M_PI);
   const Eigen::Matrix3d at_grasp = rpy_to_rotation(Rpy{M_PI, 0.0, grasp_yaw});
-  const Eigen::Vector3d above_home(home.position.x(), home.position.y(), plan.safe_z);
   const Eigen::Vector3d above_grasp(grasp.position.x(), grasp.position.y(), plan.safe_z);
+  // A home below the safe height first rises straight up; from a home above it the straight line
+  // to the point above the grasp stays above the safe height anyway.
+  const bool home_is_low = home.position.z() < plan.safe_z;
+  const Pose above_home{Eigen::Vector3d(home.position.x(), home.position.y(), plan.safe_z),
+                        home.rotation};
 
-  planner.move_to("raise", Pose{above_home, travel});
+  if (home_is_low) planner.move_to("raise", above_home);
   planner.move_to("above", Pose{above_grasp, travel});
   planner.move_to("turn", Pose{above_grasp, at_grasp});
   planner.move_to("descend",
@@ -115,8 +123,12 @@ GraspPlan plan_grasp(const ArmModel& model, const Pose& grasp, double object_hei
                        at_grasp});
   planner.dwell("close", options.close_seconds, true);
   planner.move_to("lift", Pose{above_grasp, at_grasp});
-  planner.move_to("return", Pose{above_home, travel});
-  planner.move_to("home", home);
+  if (home_is_low) {
+    planner.move_to("return", above_home);
+    planner.move_to("home", home, model.neutral());
+  } else {
+    planner.move_to("return", home, model.neutral());
+  }
   return plan;
 }
 

@@ -1,6 +1,8 @@
 // The paper's safe grasp as joint-space waypoints: from home (neutral) go to and keep the safe
 // height T above the table, move above the grasp centre, turn to the grasp angle, descend to
 // sd (a fraction of the object height) below the object's top, close, lift back to T, return.
+// A home below T first rises straight up to T (and comes back down at the end); from a home
+// above T the straight line to the point above the grasp never goes below T.
 // Each Cartesian segment is sampled at a rate and solved by IK warm-started from the previous
 // sample; every sample is within the joint limits and a maximum joint step of the previous one.
 #pragma once
@@ -28,7 +30,7 @@ struct PlanOptions {
 
 struct Waypoint {
   double time_s = 0.0;
-  std::string phase;        ///< home, raise, above, turn, descend, close, lift, return
+  std::string phase;        ///< home, [raise], above, turn, descend, close, lift, return, [home]
   JointVector joints;
   Pose pose;                ///< of the tool frame (FK of joints)
   bool gripper_closed = false;
