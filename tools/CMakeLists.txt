@@ -14,3 +14,6 @@ function(vqg_add_tool name)
 endfunction()
 
 vqg_add_tool(vqgrasp_build_info LIBS vqgrasp::support)
+
+vqg_add_tool(baxter_kinematics LIBS vqgrasp::kinematics nlohmann_json::nlohmann_json)
+vqg_add_tool(calibrate_mapping LIBS vqgrasp::kinematics nlohmann_json::nlohmann_json)

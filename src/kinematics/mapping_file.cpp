@@ -1,6 +1,7 @@
 // Saving, loading, applying and scoring grasp mappings of either kind.
 #include "vqgrasp/kinematics/mapping_file.hpp"
 
+#include <cmath>
 #include <opencv2/core/eigen.hpp>
 
 #include "file_storage.hpp"
@@ -94,6 +95,17 @@ std::vector<MappingResidual> mapping_residuals(const GraspMapping& mapping,
                                   grasp_orientation_error(predicted.rotation, observed.rotation)});
   }
   return out;
+}
+
+MappingResidual rms(const std::vector<MappingResidual>& residuals) {
+  MappingResidual out;
+  if (residuals.empty()) return out;
+  for (const MappingResidual& r : residuals) {
+    out.position_m += r.position_m * r.position_m;
+    out.orientation_rad += r.orientation_rad * r.orientation_rad;
+  }
+  const double n = static_cast<double>(residuals.size());
+  return MappingResidual{std::sqrt(out.position_m / n), std::sqrt(out.orientation_rad / n)};
 }
 
 }  // namespace vqgrasp::kinematics

@@ -13,21 +13,6 @@
 namespace vqgrasp::kinematics {
 namespace {
 
-struct Rms {
-  double position_m = 0.0, orientation_rad = 0.0;
-};
-
-Rms rms(const std::vector<MappingResidual>& residuals) {
-  Rms r;
-  for (const MappingResidual& e : residuals) {
-    r.position_m += e.position_m * e.position_m;
-    r.orientation_rad += e.orientation_rad * e.orientation_rad;
-  }
-  r.position_m = std::sqrt(r.position_m / residuals.size());
-  r.orientation_rad = std::sqrt(r.orientation_rad / residuals.size());
-  return r;
-}
-
 class Mapping : public ::testing::Test {
  protected:
   SyntheticScene scene;
@@ -48,14 +33,14 @@ TEST_F(Mapping, SyntheticObservationsHaveThePaperForm) {
 
 TEST_F(Mapping, AffinePredictsHeldOutPosesWithinTheNoise) {
   const AffineMapping m = fit_affine_mapping(fit);
-  const Rms e = rms(mapping_residuals(m, held_out));
+  const MappingResidual e = rms(mapping_residuals(m, held_out));
   EXPECT_LT(e.position_m, 2.0 * position_noise_rms()) << e.position_m;
   EXPECT_LT(e.orientation_rad, 2.0 * scene.angle_noise_rad) << e.orientation_rad;
 }
 
 TEST_F(Mapping, RigidPredictsHeldOutPosesWithinTheNoise) {
   const RigidMapping m = fit_rigid_mapping(fit);
-  const Rms e = rms(mapping_residuals(m, held_out));
+  const MappingResidual e = rms(mapping_residuals(m, held_out));
   EXPECT_LT(e.position_m, 1.5 * position_noise_rms()) << e.position_m;
   EXPECT_LT(e.orientation_rad, 1.5 * scene.angle_noise_rad) << e.orientation_rad;
   EXPECT_LT(rotation_angle_between(m.rotation, scene.camera_rotation), 0.02);
@@ -68,8 +53,8 @@ TEST_F(Mapping, NoiseFreeFitsRecoverTheTransformExactly) {
   scene.angle_noise_rad = 0.0;
   const auto exact = synthesize_observations(scene, 10, 1);
   const auto check = synthesize_observations(scene, 5, 9);
-  const Rms affine = rms(mapping_residuals(fit_affine_mapping(exact), check));
-  const Rms rigid = rms(mapping_residuals(fit_rigid_mapping(exact), check));
+  const MappingResidual affine = rms(mapping_residuals(fit_affine_mapping(exact), check));
+  const MappingResidual rigid = rms(mapping_residuals(fit_rigid_mapping(exact), check));
   EXPECT_LT(affine.position_m, 1e-9);
   EXPECT_LT(affine.orientation_rad, 1e-7);
   EXPECT_LT(rigid.position_m, 1e-9);
@@ -113,7 +98,7 @@ TEST_F(Mapping, SuiteSparseQrAndDenseAgree) {
 
 TEST_F(Mapping, PapersLinearFormCannotTranslate) {
   // Without the constant input it can only borrow cqx (0.87 .. 1 here) as a stand-in for one.
-  const Rms linear = rms(mapping_residuals(fit_linear_mapping(fit), held_out));
+  const MappingResidual linear = rms(mapping_residuals(fit_linear_mapping(fit), held_out));
   EXPECT_GT(linear.position_m, 5.0 * position_noise_rms()) << linear.position_m;
 }
 

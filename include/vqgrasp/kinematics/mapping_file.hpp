@@ -32,4 +32,7 @@ struct MappingResidual {
 std::vector<MappingResidual> mapping_residuals(const GraspMapping& mapping,
                                                const std::vector<Observation>& observations);
 
+/// Root mean square of each part (zeros for an empty list).
+MappingResidual rms(const std::vector<MappingResidual>& residuals);
+
 }  // namespace vqgrasp::kinematics
