@@ -23,7 +23,8 @@ struct Common {
 };
 
 void add_common(CLI::App* command, Common& common) {
-  command->add_option("--arm", common.arm, "left or right")->check(CLI::IsMember({"left", "right"}));
+  command->add_option("--arm", common.arm, "left or right")
+      ->check(CLI::IsMember({"left", "right"}));
   command->add_option("--frame", common.frame,
                       "tool frame: <arm>_hand, <arm>_gripper (default) or <arm>_fingertip");
   command->add_flag("--json", common.json, "print one JSON object");
@@ -40,7 +41,9 @@ json pose_json(const kin::Pose& pose) {
           {"orientation", {q.x, q.y, q.z, q.w}}};
 }
 
-json vector_json(const kin::JointVector& q) { return std::vector<double>(q.data(), q.data() + 7); }
+json vector_json(const kin::JointVector& q) {
+  return std::vector<double>(q.data(), q.data() + 7);
+}
 
 std::string frame_or_default(const kin::ArmModel& model, const std::string& frame) {
   return frame.empty() ? model.default_frame() : frame;
@@ -127,9 +130,10 @@ int run_plan(const Common& common, PlanArgs& args) {
   const kin::CameraModel camera =
       kin::load_camera(args.camera.empty() ? kin::default_camera_file() : args.camera);
   const kin::GraspMapping mapping = kin::load_mapping(args.mapping);
-  const kin::PixelGrasp pixel_grasp{pixel[0], pixel[1], args.angle, args.opening, args.depth,
-                                    kin::CropOffset{static_cast<int>(crop[0]),
-                                                    static_cast<int>(crop[1])}};
+  const kin::PixelGrasp pixel_grasp{
+      pixel[0],   pixel[1],
+      args.angle, args.opening,
+      args.depth, kin::CropOffset{static_cast<int>(crop[0]), static_cast<int>(crop[1])}};
   const kin::RobotGrasp grasp = kin::robot_grasp(camera, mapping, pixel_grasp);
   args.options.table_z = args.table_z;
   args.options.frame = common.frame;
@@ -146,11 +150,14 @@ int run_plan(const Common& common, PlanArgs& args) {
     }
     json grasp_json = pose_json(grasp.pose);
     grasp_json["opening_m"] = grasp.opening_m;
-    json out{{"arm", common.arm},          {"frame", plan.frame},
+    json out{{"arm", common.arm},
+             {"frame", plan.frame},
              {"mapping", kin::mapping_kind(mapping)},
              {"joint_names", model.joint_names()},
-             {"grasp", grasp_json},        {"table_z", plan.table_z},
-             {"safe_z", plan.safe_z},      {"grasp_z", plan.grasp_z},
+             {"grasp", grasp_json},
+             {"table_z", plan.table_z},
+             {"safe_z", plan.safe_z},
+             {"grasp_z", plan.grasp_z},
              {"waypoints", waypoints}};
     std::cout << out.dump() << "\n";
   } else {

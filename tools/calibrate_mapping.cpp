@@ -40,16 +40,19 @@ json rms_json(const std::vector<kin::MappingResidual>& residuals) {
   return {{"position_m", r.position_m}, {"orientation_deg", r.orientation_rad * kDegrees}};
 }
 
-void write_residual_table(const std::string& path, const std::vector<Candidate>& candidates,
-                          const std::vector<std::pair<std::string, std::vector<kin::Observation>>>& sets) {
+void write_residual_table(
+    const std::string& path, const std::vector<Candidate>& candidates,
+    const std::vector<std::pair<std::string, std::vector<kin::Observation>>>& sets) {
   std::ofstream out(path);
   if (!out) throw vqgrasp::FileError(path, "cannot open for writing");
   out << "set,index";
-  for (const Candidate& c : candidates) out << "," << c.name << "_position_mm," << c.name << "_orientation_deg";
+  for (const Candidate& c : candidates)
+    out << "," << c.name << "_position_mm," << c.name << "_orientation_deg";
   out << "\n" << std::fixed << std::setprecision(3);
   for (const auto& [set, observations] : sets) {
     std::vector<std::vector<kin::MappingResidual>> columns;
-    for (const Candidate& c : candidates) columns.push_back(kin::mapping_residuals(c.mapping, observations));
+    for (const Candidate& c : candidates)
+      columns.push_back(kin::mapping_residuals(c.mapping, observations));
     for (std::size_t i = 0; i < observations.size(); ++i) {
       out << set << "," << i;
       for (const auto& column : columns)
@@ -87,15 +90,17 @@ int run_fit(const FitArgs& args) {
       summary[set][c.name] = rms_json(kin::mapping_residuals(c.mapping, observations));
 
   if (args.json) {
-    json out{{"observations", fit.size()},
-             {"solver", kin::method_name(affine.method)},
-             {"rank", affine.rank},
-             {"unknowns", affine.t.size()},
-             {"undetermined", undetermined},
-             {"dense_check_max_difference", check_difference},
-             {"rigid", {{"yaw_offset_rad", rigid.yaw_offset},
-                        {"translation", {rigid.translation.x(), rigid.translation.y(), rigid.translation.z()}}}},
-             {"rms", summary}};
+    json out{
+        {"observations", fit.size()},
+        {"solver", kin::method_name(affine.method)},
+        {"rank", affine.rank},
+        {"unknowns", affine.t.size()},
+        {"undetermined", undetermined},
+        {"dense_check_max_difference", check_difference},
+        {"rigid",
+         {{"yaw_offset_rad", rigid.yaw_offset},
+          {"translation", {rigid.translation.x(), rigid.translation.y(), rigid.translation.z()}}}},
+        {"rms", summary}};
     std::cout << out.dump() << "\n";
     return 0;
   }
@@ -108,8 +113,8 @@ int run_fit(const FitArgs& args) {
   for (const auto& [set, observations] : sets)
     for (const Candidate& c : candidates) {
       const json& r = summary[set][c.name];
-      std::cout << "  " << set << " " << c.name << " " << r["position_m"].get<double>() * 1e3
-                << " " << r["orientation_deg"].get<double>() << "\n";
+      std::cout << "  " << set << " " << c.name << " " << r["position_m"].get<double>() * 1e3 << " "
+                << r["orientation_deg"].get<double>() << "\n";
     }
   return 0;
 }
@@ -126,8 +131,10 @@ int run_synthesize(const SynthArgs& args) {
   kin::SyntheticScene scene;
   scene.position_noise_m = args.position_noise;
   scene.angle_noise_rad = args.angle_noise;
-  if (!args.angles.empty()) scene.angles = vqgrasp::tools::parse_number_list(args.angles, "--angles");
-  kin::write_observations(kin::synthesize_observations(scene, args.positions, args.seed), args.output);
+  if (!args.angles.empty())
+    scene.angles = vqgrasp::tools::parse_number_list(args.angles, "--angles");
+  kin::write_observations(kin::synthesize_observations(scene, args.positions, args.seed),
+                          args.output);
   std::cerr << "calibrate_mapping: wrote " << args.positions * scene.angles.size()
             << " observations to " << args.output << "\n";
   return 0;
@@ -142,7 +149,8 @@ int main(int argc, char** argv) {
   FitArgs fit;
   CLI::App* fit_command = app.add_subcommand("fit", "fit T_m and the rigid mapping");
   fit_command->add_option("--observations", fit.observations, "CSV cx,cy,...,rqw to fit")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   fit_command->add_option("--check", fit.check, "held-out CSV scored but not fitted")
       ->check(CLI::ExistingFile);
   fit_command->add_option("--output", fit.output, "write T_m (YAML)");

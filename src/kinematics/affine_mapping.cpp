@@ -10,21 +10,20 @@
 namespace vqgrasp::kinematics {
 
 const std::vector<std::string>& affine_input_names() {
-  static const std::vector<std::string> names{"cx",  "cy",  "cz",  "cqx",
-                                              "cqy", "cqz", "cqw", "1"};
+  static const std::vector<std::string> names{"cx", "cy", "cz", "cqx", "cqy", "cqz", "cqw", "1"};
   return names;
 }
 
 namespace {
 
 // Input-space directions spanned by the rows of the null-space vectors reshaped to 7 x inputs.
-std::vector<UndeterminedDirection> input_directions(const Eigen::MatrixXd& null_space,
-                                                    int inputs) {
+std::vector<UndeterminedDirection> input_directions(const Eigen::MatrixXd& null_space, int inputs) {
   std::vector<UndeterminedDirection> out;
   if (null_space.cols() == 0) return out;
   Eigen::MatrixXd rows(7 * null_space.cols(), inputs);
   for (Eigen::Index k = 0; k < null_space.cols(); ++k)
-    rows.middleRows(7 * k, 7) = Eigen::Map<const Eigen::MatrixXd>(null_space.col(k).data(), 7, inputs);
+    rows.middleRows(7 * k, 7) =
+        Eigen::Map<const Eigen::MatrixXd>(null_space.col(k).data(), 7, inputs);
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(rows, Eigen::ComputeFullV);
   const Eigen::VectorXd& sigma = svd.singularValues();
   for (Eigen::Index i = 0; i < sigma.size(); ++i) {

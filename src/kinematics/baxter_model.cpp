@@ -7,7 +7,9 @@
 
 namespace vqgrasp::kinematics {
 
-const char* arm_name(Arm arm) { return arm == Arm::kLeft ? "left" : "right"; }
+const char* arm_name(Arm arm) {
+  return arm == Arm::kLeft ? "left" : "right";
+}
 
 Arm parse_arm(const std::string& name) {
   if (name == "left") return Arm::kLeft;
@@ -15,12 +17,14 @@ Arm parse_arm(const std::string& name) {
   throw ValueError("arm '" + name + "' is neither 'left' nor 'right'");
 }
 
-std::string default_arm_table() { return data_file("robots/baxter_arms.csv").string(); }
+std::string default_arm_table() {
+  return data_file("robots/baxter_arms.csv").string();
+}
 
 namespace {
-const std::vector<std::string> kHeader{"arm",   "name",   "type",   "parent",  "child",  "x",
-                                       "y",     "z",      "roll",   "pitch",   "yaw",    "axis_x",
-                                       "axis_y", "axis_z", "lower", "upper", "velocity"};
+const std::vector<std::string> kHeader{"arm",    "name",   "type",  "parent", "child",   "x",
+                                       "y",      "z",      "roll",  "pitch",  "yaw",     "axis_x",
+                                       "axis_y", "axis_z", "lower", "upper",  "velocity"};
 const char* const kJointSuffixes[] = {"s0", "s1", "e0", "e1", "w0", "w1", "w2"};
 }  // namespace
 
@@ -50,8 +54,10 @@ ArmModel ArmModel::load(Arm arm, const std::string& table_path) {
       continue;
     }
     if (parent != previous_child)
-      throw FileError(table_path, name + ": parent " + parent + " does not continue the chain at " +
-                                      previous_child, row.line);
+      throw FileError(
+          table_path,
+          name + ": parent " + parent + " does not continue the chain at " + previous_child,
+          row.line);
     Link link{table.text(row, 4), origin, Eigen::Vector3d::Zero()};
     if (type == "revolute") {
       if (joints == 7) throw FileError(table_path, "more than 7 revolute joints", row.line);
@@ -78,9 +84,11 @@ ArmModel ArmModel::load(Arm arm, const std::string& table_path) {
     previous_child = link.child;
   }
   if (joints != 7 || previous_child != side + "_hand")
-    throw FileError(table_path, "the " + side + " chain must run from base through 7 revolute "
-                                "joints to " + side + "_hand (found " + std::to_string(joints) +
-                                " joints, ending at " + previous_child + ")");
+    throw FileError(table_path, "the " + side +
+                                    " chain must run from base through 7 revolute "
+                                    "joints to " +
+                                    side + "_hand (found " + std::to_string(joints) +
+                                    " joints, ending at " + previous_child + ")");
   return model;
 }
 
@@ -96,22 +104,26 @@ std::vector<std::string> ArmModel::frame_names() const {
   return names;
 }
 
-std::string ArmModel::default_frame() const { return std::string(arm_name(arm_)) + "_gripper"; }
+std::string ArmModel::default_frame() const {
+  return std::string(arm_name(arm_)) + "_gripper";
+}
 
 bool ArmModel::within_limits(const JointVector& q, double tolerance) const {
   return (q.array() >= lower_.array() - tolerance).all() &&
          (q.array() <= upper_.array() + tolerance).all();
 }
 
-JointVector ArmModel::clamp(const JointVector& q) const { return q.cwiseMax(lower_).cwiseMin(upper_); }
+JointVector ArmModel::clamp(const JointVector& q) const {
+  return q.cwiseMax(lower_).cwiseMin(upper_);
+}
 
 const ArmModel::Frame& ArmModel::frame(const std::string& name) const {
   for (const Frame& f : frames_)
     if (f.name == name) return f;
   std::string known;
   for (const Frame& f : frames_) known += (known.empty() ? "" : ", ") + f.name;
-  throw ValueError("unknown frame '" + name + "' of the " + arm_name(arm_) + " arm (known: " +
-                   known + ")");
+  throw ValueError("unknown frame '" + name + "' of the " + arm_name(arm_) +
+                   " arm (known: " + known + ")");
 }
 
 std::vector<Pose> ArmModel::link_poses(const JointVector& q, std::size_t last) const {
@@ -121,8 +133,8 @@ std::vector<Pose> ArmModel::link_poses(const JointVector& q, std::size_t last) c
   for (std::size_t i = 0; i <= last; ++i) {
     current = current * chain_[i].origin;
     if (!chain_[i].axis.isZero())
-      current.rotation = current.rotation *
-                         Eigen::AngleAxisd(q(joint++), chain_[i].axis).toRotationMatrix();
+      current.rotation =
+          current.rotation * Eigen::AngleAxisd(q(joint++), chain_[i].axis).toRotationMatrix();
     poses.push_back(current);
   }
   return poses;

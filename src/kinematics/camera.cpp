@@ -25,8 +25,8 @@ CameraModel load_camera(const std::string& path) {
     camera.distortion.assign(d.begin<double>(), d.end<double>());
     const std::size_t n = camera.distortion.size();
     if (n != 4 && n != 5 && n != 8)
-      throw FileError(path, "distortion_coefficients has " + std::to_string(n) +
-                                " values, expected 4, 5 or 8");
+      throw FileError(
+          path, "distortion_coefficients has " + std::to_string(n) + " values, expected 4, 5 or 8");
   }
   camera.width = static_cast<int>(detail::required_real(fs, path, "image_width"));
   camera.height = static_cast<int>(detail::required_real(fs, path, "image_height"));
@@ -40,8 +40,7 @@ void save_camera(const CameraModel& camera, const std::string& path) {
   fs << "image_width" << camera.width << "image_height" << camera.height;
   fs << "camera_matrix"
      << (cv::Mat_<double>(3, 3) << camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
-  fs << "distortion_coefficients"
-     << cv::Mat(camera.distortion, true).reshape(1, 1);
+  fs << "distortion_coefficients" << cv::Mat(camera.distortion, true).reshape(1, 1);
 }
 
 std::string default_camera_file() {
@@ -62,8 +61,8 @@ Eigen::Vector2d distort(const std::vector<double>& d, const Eigen::Vector2d& p) 
   if (d.empty()) return p;
   auto k = [&d](std::size_t i) { return i < d.size() ? d[i] : 0.0; };
   const double x = p.x(), y = p.y(), r2 = x * x + y * y;
-  const double radial = (1 + r2 * (k(0) + r2 * (k(1) + r2 * k(4)))) /
-                        (1 + r2 * (k(5) + r2 * (k(6) + r2 * k(7))));
+  const double radial =
+      (1 + r2 * (k(0) + r2 * (k(1) + r2 * k(4)))) / (1 + r2 * (k(5) + r2 * (k(6) + r2 * k(7))));
   return Eigen::Vector2d(x * radial + 2 * k(2) * x * y + k(3) * (r2 + 2 * x * x),
                          y * radial + k(2) * (r2 + 2 * y * y) + 2 * k(3) * x * y);
 }

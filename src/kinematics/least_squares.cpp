@@ -15,9 +15,12 @@ namespace vqgrasp::kinematics {
 
 const char* method_name(LeastSquaresMethod method) {
   switch (method) {
-    case LeastSquaresMethod::kAuto: return "auto";
-    case LeastSquaresMethod::kSuiteSparseQR: return "suitesparseqr";
-    case LeastSquaresMethod::kDenseCod: return "dense-cod";
+    case LeastSquaresMethod::kAuto:
+      return "auto";
+    case LeastSquaresMethod::kSuiteSparseQR:
+      return "suitesparseqr";
+    case LeastSquaresMethod::kDenseCod:
+      return "dense-cod";
   }
   return "unknown";
 }
@@ -62,7 +65,8 @@ LeastSquaresSolution solve_spqr(const Eigen::SparseMatrix<double>& a, const Eige
   const Eigen::VectorXd basic = qr.solve(b);
   // A P = Q [R11 R12; 0 ~0]: the null space is P [-R11^-1 R12; I].
   const Eigen::Index n = a.cols(), r = s.rank;
-  const Eigen::MatrixXd rr = Eigen::MatrixXd(qr.matrixR()).topRows(std::min<Eigen::Index>(r, qr.matrixR().rows()));
+  const Eigen::MatrixXd rr =
+      Eigen::MatrixXd(qr.matrixR()).topRows(std::min<Eigen::Index>(r, qr.matrixR().rows()));
   Eigen::MatrixXd kernel(n, n - r);
   kernel.topRows(r) = -rr.leftCols(r).triangularView<Eigen::Upper>().solve(rr.rightCols(n - r));
   kernel.bottomRows(n - r).setIdentity();
@@ -82,10 +86,10 @@ LeastSquaresSolution solve_min_norm(const Eigen::SparseMatrix<double>& a, const 
                                     const LeastSquaresOptions& options) {
   if (b.size() != a.rows())
     throw ShapeError("solve_min_norm: A is " + std::to_string(a.rows()) + "x" +
-                     std::to_string(a.cols()) + " but b has " + std::to_string(b.size()) +
-                     " rows");
+                     std::to_string(a.cols()) + " but b has " + std::to_string(b.size()) + " rows");
   switch (options.method) {
-    case LeastSquaresMethod::kDenseCod: return solve_dense(a, b, options.rank_tolerance);
+    case LeastSquaresMethod::kDenseCod:
+      return solve_dense(a, b, options.rank_tolerance);
     case LeastSquaresMethod::kSuiteSparseQR:
 #if !VQG_WITH_SPQR
       throw ValueError("this build of vqgrasp has no SuiteSparseQR (VQG_WITH_SPQR is off)");

@@ -36,15 +36,18 @@ void save_mapping(const GraspMapping& mapping, const std::string& path) {
   fs << "kind" << mapping_kind(mapping);
   if (const auto* affine = std::get_if<AffineMapping>(&mapping)) {
     fs << "T_m" << to_cv(affine->t);
-    fs << "inputs" << "[";
+    fs << "inputs"
+       << "[";
     for (Eigen::Index j = 0; j < affine->t.cols(); ++j) fs << affine_input_names()[j];
     fs << "]";
     fs << "rank" << static_cast<int>(affine->rank);
     fs << "unknowns" << static_cast<int>(affine->t.size());
     fs << "solver" << method_name(affine->method);
-    fs << "undetermined" << "[";
+    fs << "undetermined"
+       << "[";
     for (const UndeterminedDirection& d : affine->undetermined)
-      fs << "{" << "description" << d.description << "weights" << d.weights << "}";
+      fs << "{"
+         << "description" << d.description << "weights" << d.weights << "}";
     fs << "]";
   } else {
     const auto& rigid = std::get<RigidMapping>(mapping);

@@ -9,8 +9,8 @@
 
 namespace vqgrasp::kinematics {
 namespace {
-const std::vector<std::string> kHeader{"cx",  "cy",  "cz", "cqx", "cqy", "cqz", "cqw",
-                                       "rx",  "ry",  "rz", "rqx", "rqy", "rqz", "rqw"};
+const std::vector<std::string> kHeader{"cx", "cy", "cz", "cqx", "cqy", "cqz", "cqw",
+                                       "rx", "ry", "rz", "rqx", "rqy", "rqz", "rqw"};
 }
 
 std::vector<Observation> read_observations(const std::string& path) {

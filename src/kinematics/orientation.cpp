@@ -35,8 +35,7 @@ Quaternion canonical(const Quaternion& q) {
   const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
   if (!std::isfinite(norm) || norm < 1e-12)
     throw ValueError("quaternion (" + std::to_string(q.x) + ", " + std::to_string(q.y) + ", " +
-                     std::to_string(q.z) + ", " + std::to_string(q.w) +
-                     ") is zero or not finite");
+                     std::to_string(q.z) + ", " + std::to_string(q.w) + ") is zero or not finite");
   Quaternion out{q.x / norm, q.y / norm, q.z / norm, q.w / norm};
   constexpr double kTie = 1e-12;
   double sign_source = out.w;
@@ -66,7 +65,9 @@ Quaternion rpy_to_quaternion(const Rpy& rpy) {
   return rotation_to_quaternion(rpy_to_rotation(rpy));
 }
 
-Rpy quaternion_to_rpy(const Quaternion& q) { return rotation_to_rpy(quaternion_to_rotation(q)); }
+Rpy quaternion_to_rpy(const Quaternion& q) {
+  return rotation_to_rpy(quaternion_to_rotation(q));
+}
 
 double rotation_angle_between(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a.transpose() * b).angle();

@@ -29,10 +29,9 @@ std::vector<Observation> synthesize_observations(const SyntheticScene& scene, in
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::vector<Observation> out;
   for (int p = 0; p < positions; ++p) {
-    const Eigen::Vector3d robot_position(
-        scene.x_min + (scene.x_max - scene.x_min) * unit(rng),
-        scene.y_min + (scene.y_max - scene.y_min) * unit(rng),
-        scene.table_z + scene.max_object_height * unit(rng));
+    const Eigen::Vector3d robot_position(scene.x_min + (scene.x_max - scene.x_min) * unit(rng),
+                                         scene.y_min + (scene.y_max - scene.y_min) * unit(rng),
+                                         scene.table_z + scene.max_object_height * unit(rng));
     const Eigen::Vector3d camera_position =
         scene.camera_rotation.transpose() * (robot_position - scene.camera_position);
     for (double angle : scene.angles) {
@@ -41,9 +40,9 @@ std::vector<Observation> synthesize_observations(const SyntheticScene& scene, in
       o.robot = to_vector7(
           Pose{robot_position, rpy_to_rotation(Rpy{M_PI, 0.0, camera_angle + scene.yaw_offset()})});
       const Eigen::Vector3d noise(gauss(rng), gauss(rng), gauss(rng));
-      o.camera = to_vector7(
-          Pose{camera_position + scene.position_noise_m * noise,
-               grasp_rotation(camera_angle + scene.angle_noise_rad * gauss(rng))});
+      o.camera =
+          to_vector7(Pose{camera_position + scene.position_noise_m * noise,
+                          grasp_rotation(camera_angle + scene.angle_noise_rad * gauss(rng))});
       out.push_back(o);
     }
   }

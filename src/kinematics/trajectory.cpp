@@ -25,7 +25,8 @@ class Planner {
     const Eigen::Quaterniond from(last.pose.rotation), to(target.rotation);
     const double distance = (target.position - last.pose.position).norm();
     const double angle = from.angularDistance(to);
-    const double seconds = std::max(distance / options_.linear_speed, angle / options_.angular_speed);
+    const double seconds =
+        std::max(distance / options_.linear_speed, angle / options_.angular_speed);
     const int samples = std::max(1, static_cast<int>(std::ceil(seconds * options_.rate_hz)));
     const Eigen::Vector3d origin = last.pose.position;
     const double t0 = last.time_s;
@@ -34,15 +35,17 @@ class Planner {
       const Pose pose{origin + s * (target.position - origin),
                       from.slerp(s, to).toRotationMatrix()};
       const JointVector previous = plan_.waypoints.back().joints;
-      const JointVector q = k == samples && final_joints
-                                ? *final_joints
-                                : solve_ik_or_throw(model_, pose, plan_.frame, previous, options_.ik);
+      const JointVector q =
+          k == samples && final_joints
+              ? *final_joints
+              : solve_ik_or_throw(model_, pose, plan_.frame, previous, options_.ik);
       const double step = (q - previous).cwiseAbs().maxCoeff();
       if (step > options_.max_joint_step_rad) {
         char message[200];
         std::snprintf(message, sizeof message,
                       "plan: phase %s needs a joint step of %.3f rad at sample %d of %d (maximum "
-                      "%.3f rad)", phase.c_str(), step, k, samples, options_.max_joint_step_rad);
+                      "%.3f rad)",
+                      phase.c_str(), step, k, samples, options_.max_joint_step_rad);
         throw ValueError(message);
       }
       push(phase, q, t0 + s * seconds);
@@ -118,9 +121,9 @@ GraspPlan plan_grasp(const ArmModel& model, const Pose& grasp, double object_hei
   if (home_is_low) planner.move_to("raise", above_home);
   planner.move_to("above", Pose{above_grasp, travel});
   planner.move_to("turn", Pose{above_grasp, at_grasp});
-  planner.move_to("descend",
-                  Pose{Eigen::Vector3d(grasp.position.x(), grasp.position.y(), plan.grasp_z),
-                       at_grasp});
+  planner.move_to(
+      "descend",
+      Pose{Eigen::Vector3d(grasp.position.x(), grasp.position.y(), plan.grasp_z), at_grasp});
   planner.dwell("close", options.close_seconds, true);
   planner.move_to("lift", Pose{above_grasp, at_grasp});
   if (home_is_low) {

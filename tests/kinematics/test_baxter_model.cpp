@@ -39,7 +39,8 @@ TEST_P(BaxterModel, HandAtNeutralAndZeroMatchesTheUrdf) {
   const ArmModel model = ArmModel::load(GetParam());
   const testing::UrdfChain urdf(testing::baxter_urdf_path());
   for (const JointVector& q : {model.neutral(), JointVector::Zero().eval()})
-    expect_same_pose(model.forward(q, side() + "_hand"), urdf.pose_of(side() + "_hand", named(model, q)));
+    expect_same_pose(model.forward(q, side() + "_hand"),
+                     urdf.pose_of(side() + "_hand", named(model, q)));
 }
 
 TEST_P(BaxterModel, GripperFrameIsTheUrdfEndpoint) {

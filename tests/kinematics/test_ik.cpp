@@ -36,20 +36,25 @@ void round_trips(Arm arm, const std::string& frame_suffix, int count, std::uint6
     EXPECT_TRUE(model.within_limits(r.joints)) << "trial " << trial;
     if (!r.success || position > 1e-3 || angle > 0.1 * M_PI / 180.0) {
       ++failures;
-      ADD_FAILURE() << "trial " << trial << ": success " << r.success << ", " << position
-                    << " m, " << angle * 180 / M_PI << " deg after " << r.attempts << " seeds";
+      ADD_FAILURE() << "trial " << trial << ": success " << r.success << ", " << position << " m, "
+                    << angle * 180 / M_PI << " deg after " << r.attempts << " seeds";
     }
     EXPECT_NEAR(r.position_error_m, position, 1e-9);
   }
   EXPECT_EQ(failures, 0);
   ::testing::Test::RecordProperty("worst_position_m", std::to_string(worst_position));
-  std::cout << arm_name(arm) << frame_suffix << ": worst " << worst_position << " m, " << worst_angle * 180 / M_PI << " deg\n";
+  std::cout << arm_name(arm) << frame_suffix << ": worst " << worst_position << " m, "
+            << worst_angle * 180 / M_PI << " deg\n";
   ::testing::Test::RecordProperty("worst_angle_deg", std::to_string(worst_angle * 180 / M_PI));
 }
 
-TEST(Ik, ThousandRandomLeftGripperPosesRoundTrip) { round_trips(Arm::kLeft, "_gripper", 1000, 11); }
+TEST(Ik, ThousandRandomLeftGripperPosesRoundTrip) {
+  round_trips(Arm::kLeft, "_gripper", 1000, 11);
+}
 
-TEST(Ik, RandomRightFingertipPosesRoundTrip) { round_trips(Arm::kRight, "_fingertip", 200, 12); }
+TEST(Ik, RandomRightFingertipPosesRoundTrip) {
+  round_trips(Arm::kRight, "_fingertip", 200, 12);
+}
 
 TEST(Ik, StaysAtTheSeedWhenTheSeedSolvesIt) {
   const ArmModel model = ArmModel::load(Arm::kLeft);

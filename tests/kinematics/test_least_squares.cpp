@@ -26,7 +26,8 @@ Eigen::SparseMatrix<double> test_matrix(int m, int n, int rank, unsigned seed) {
 
 Eigen::VectorXd pseudo_inverse_solution(const Eigen::SparseMatrix<double>& a,
                                         const Eigen::VectorXd& b) {
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(a), Eigen::ComputeThinU | Eigen::ComputeThinV);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(a),
+                                        Eigen::ComputeThinU | Eigen::ComputeThinV);
   svd.setThreshold(1e-9);
   return svd.solve(b);
 }
@@ -41,16 +42,24 @@ void check(int m, int n, int rank, LeastSquaresMethod method) {
   EXPECT_EQ(s.rank, rank);
   ASSERT_EQ(s.null_space.cols(), n - rank);
   EXPECT_LT((Eigen::MatrixXd(a) * s.null_space).norm(), 1e-9);
-  EXPECT_LT((s.null_space.transpose() * s.null_space -
-             Eigen::MatrixXd::Identity(n - rank, n - rank)).norm(), 1e-9);
+  EXPECT_LT(
+      (s.null_space.transpose() * s.null_space - Eigen::MatrixXd::Identity(n - rank, n - rank))
+          .norm(),
+      1e-9);
   EXPECT_LT((s.x - pseudo_inverse_solution(a, b)).norm(), 1e-8 * (1 + s.x.norm()));
 }
 
-TEST(LeastSquares, DenseFullRank) { check(40, 10, 10, LeastSquaresMethod::kDenseCod); }
-TEST(LeastSquares, DenseRankDeficient) { check(40, 12, 7, LeastSquaresMethod::kDenseCod); }
+TEST(LeastSquares, DenseFullRank) {
+  check(40, 10, 10, LeastSquaresMethod::kDenseCod);
+}
+TEST(LeastSquares, DenseRankDeficient) {
+  check(40, 12, 7, LeastSquaresMethod::kDenseCod);
+}
 
 #if VQG_WITH_SPQR
-TEST(LeastSquares, SuiteSparseQrFullRank) { check(40, 10, 10, LeastSquaresMethod::kSuiteSparseQR); }
+TEST(LeastSquares, SuiteSparseQrFullRank) {
+  check(40, 10, 10, LeastSquaresMethod::kSuiteSparseQR);
+}
 TEST(LeastSquares, SuiteSparseQrRankDeficient) {
   check(40, 12, 7, LeastSquaresMethod::kSuiteSparseQR);
 }

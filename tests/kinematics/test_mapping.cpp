@@ -81,7 +81,8 @@ TEST_F(Mapping, PlanarObservationsReportAPositionCombination) {
   ASSERT_EQ(m.undetermined.size(), 3u);
   bool found_plane = false;
   for (const auto& d : m.undetermined)
-    if (d.description.find("cz") != std::string::npos && d.description.find("1") != std::string::npos)
+    if (d.description.find("cz") != std::string::npos &&
+        d.description.find("1") != std::string::npos)
       found_plane = true;
   EXPECT_TRUE(found_plane);
 }

@@ -41,8 +41,12 @@ ToolRun run(const std::string& program, const std::string& arguments) {
   return r;
 }
 
-ToolRun baxter(const std::string& arguments) { return run(BAXTER_KINEMATICS_EXE, arguments); }
-ToolRun calibrate(const std::string& arguments) { return run(CALIBRATE_MAPPING_EXE, arguments); }
+ToolRun baxter(const std::string& arguments) {
+  return run(BAXTER_KINEMATICS_EXE, arguments);
+}
+ToolRun calibrate(const std::string& arguments) {
+  return run(CALIBRATE_MAPPING_EXE, arguments);
+}
 
 int lines(const std::string& text) {
   int count = 0;
@@ -65,7 +69,8 @@ TEST(BaxterKinematicsTool, FkJsonMatchesTheLibraryWithNegativeJoints) {
   JointVector q;
   q << -0.5, -0.55, 0.1, 0.75, -0.2, 1.26, -1;
   const Pose expected = model.forward(q, "left_gripper");
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(j["position"][i].get<double>(), expected.position(i), 1e-9);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(j["position"][i].get<double>(), expected.position(i), 1e-9);
   const Quaternion e = expected.quaternion();
   EXPECT_GE(j["orientation"][3].get<double>(), 0.0);
   EXPECT_NEAR(j["orientation"][0].get<double>(), e.x, 1e-9);
@@ -73,7 +78,8 @@ TEST(BaxterKinematicsTool, FkJsonMatchesTheLibraryWithNegativeJoints) {
 }
 
 TEST(BaxterKinematicsTool, FkTextAndFrames) {
-  const ToolRun r = baxter("fk --arm right --joints=0,-0.55,0,0.75,0,1.26,0 --frame right_fingertip");
+  const ToolRun r =
+      baxter("fk --arm right --joints=0,-0.55,0,0.75,0,1.26,0 --frame right_fingertip");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("right_fingertip"), std::string::npos);
   EXPECT_NE(r.out.find("position"), std::string::npos);
@@ -129,15 +135,16 @@ class CalibratedTools : public ::testing::Test {
            ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
            std::to_string(getpid()) + "_";
     ASSERT_EQ(calibrate("synthesize --output " + dir_ + "fit.csv --seed 1").status, 0);
-    ASSERT_EQ(calibrate("synthesize --output " + dir_ + "check.csv --seed 2 --positions 20").status, 0);
+    ASSERT_EQ(calibrate("synthesize --output " + dir_ + "check.csv --seed 2 --positions 20").status,
+              0);
   }
   std::string dir_;
 };
 
 TEST_F(CalibratedTools, FitReportsRankAndResiduals) {
   const ToolRun r = calibrate("fit --observations " + dir_ + "fit.csv --check " + dir_ +
-                          "check.csv --output " + dir_ + "tm.yaml --rigid-output " + dir_ +
-                          "rigid.yaml --residuals " + dir_ + "residuals.csv --json");
+                              "check.csv --output " + dir_ + "tm.yaml --rigid-output " + dir_ +
+                              "rigid.yaml --residuals " + dir_ + "residuals.csv --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = parse_one_object(r);
   EXPECT_EQ(j["rank"].get<int>(), 42);
@@ -157,7 +164,8 @@ TEST_F(CalibratedTools, FitReportsRankAndResiduals) {
 }
 
 TEST_F(CalibratedTools, PlanKeepsTheSafeHeight) {
-  ASSERT_EQ(calibrate("fit --observations " + dir_ + "fit.csv --output " + dir_ + "tm.yaml").status, 0);
+  ASSERT_EQ(calibrate("fit --observations " + dir_ + "fit.csv --output " + dir_ + "tm.yaml").status,
+            0);
   const SyntheticScene scene;
   const CameraModel camera = load_camera(default_camera_file());
   const Eigen::Vector3d target(0.68, 0.22, -0.15);
@@ -198,8 +206,10 @@ TEST_F(CalibratedTools, MalformedCsvNamesFileAndLine) {
 TEST_F(CalibratedTools, MalformedMappingYamlIsNamed) {
   const std::string bad = dir_ + "bad_mapping.yaml";
   std::ofstream(bad) << "%YAML:1.0\n---\nkind: affine\nT_m: [ 1, 2\n";
-  const ToolRun r = baxter("plan --pixel 1,2 --angle 0 --opening 1 --depth 0.7 --object-height 0.05 "
-                       "--mapping " + bad);
+  const ToolRun r = baxter(
+      "plan --pixel 1,2 --angle 0 --opening 1 --depth 0.7 --object-height 0.05 "
+      "--mapping " +
+      bad);
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("bad_mapping.yaml"), std::string::npos) << r.err;

@@ -74,7 +74,8 @@ TEST(Trajectory, HomeBelowTheSafeHeightRisesFirst) {
   EXPECT_EQ(plan.waypoints.back().phase, "home");
   for (const Waypoint& w : plan.waypoints) {
     if (w.phase == "raise" || w.phase == "home")  // straight up and down above home
-      EXPECT_LT((w.pose.position.head<2>() - plan.waypoints.front().pose.position.head<2>()).norm(), 1e-4);
+      EXPECT_LT((w.pose.position.head<2>() - plan.waypoints.front().pose.position.head<2>()).norm(),
+                1e-4);
     if (w.phase == "above" || w.phase == "turn" || w.phase == "return")
       EXPECT_GE(w.pose.position.z(), plan.safe_z - 1e-4) << w.phase;
   }
@@ -104,7 +105,8 @@ TEST(Trajectory, PixelGraspThroughCameraAndMapping) {
   mapping.yaw_offset = scene.yaw_offset();
   const CameraModel camera = load_camera(default_camera_file());
   const Eigen::Vector3d robot_point(0.68, 0.22, -0.15);
-  const Eigen::Vector3d in_camera = scene.camera_rotation.transpose() * (robot_point - scene.camera_position);
+  const Eigen::Vector3d in_camera =
+      scene.camera_rotation.transpose() * (robot_point - scene.camera_position);
   const CropOffset crop = centre_crop(camera, 300, 300);
   const Eigen::Vector2d pixel = camera_to_pixel(camera, in_camera, crop);
   PixelGrasp grasp{pixel.x(), pixel.y(), 0.3, 40.0, in_camera.z(), crop};

@@ -14,8 +14,7 @@ namespace {
 
 std::string attribute(const std::string& element, const std::string& name) {
   std::smatch m;
-  if (std::regex_search(element, m, std::regex("\\b" + name + "=\"([^\"]*)\"")))
-    return m[1].str();
+  if (std::regex_search(element, m, std::regex("\\b" + name + "=\"([^\"]*)\""))) return m[1].str();
   return "";
 }
 

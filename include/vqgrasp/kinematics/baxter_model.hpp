@@ -55,12 +55,12 @@ class ArmModel {
  private:
   struct Link {
     std::string child;
-    Pose origin;               ///< parent -> joint frame at q = 0
-    Eigen::Vector3d axis;      ///< in the joint frame; zero for a fixed link
+    Pose origin;           ///< parent -> joint frame at q = 0
+    Eigen::Vector3d axis;  ///< in the joint frame; zero for a fixed link
   };
   struct Frame {
     std::string name;
-    std::size_t after_link;    ///< the frame hangs off chain_[after_link]'s child
+    std::size_t after_link;  ///< the frame hangs off chain_[after_link]'s child
     Pose offset;
   };
   const Frame& frame(const std::string& name) const;

@@ -9,17 +9,17 @@
 namespace vqgrasp::kinematics {
 
 struct PixelGrasp {
-  double u = 0.0, v = 0.0;   ///< grasp centre, pixels of the network input (x = column)
-  double angle = 0.0;        ///< radians, counter-clockwise on screen (GGCNN's convention)
-  double opening_px = 0.0;   ///< gripper opening in pixels
-  double depth_m = 0.0;      ///< depth at the grasp centre
-  CropOffset crop;           ///< where the network input sits in the camera image
+  double u = 0.0, v = 0.0;  ///< grasp centre, pixels of the network input (x = column)
+  double angle = 0.0;       ///< radians, counter-clockwise on screen (GGCNN's convention)
+  double opening_px = 0.0;  ///< gripper opening in pixels
+  double depth_m = 0.0;     ///< depth at the grasp centre
+  CropOffset crop;          ///< where the network input sits in the camera image
 };
 
 struct RobotGrasp {
-  Pose pose;                 ///< grasp centre, top-down orientation, base frame
-  double opening_m = 0.0;    ///< opening_px at depth_m, in metres
-  Vector7d camera;           ///< the camera-side 7-vector that was mapped
+  Pose pose;               ///< grasp centre, top-down orientation, base frame
+  double opening_m = 0.0;  ///< opening_px at depth_m, in metres
+  Vector7d camera;         ///< the camera-side 7-vector that was mapped
 };
 
 RobotGrasp robot_grasp(const CameraModel& camera, const GraspMapping& mapping,

@@ -14,10 +14,10 @@ namespace vqgrasp::kinematics {
 struct IkOptions {
   double position_tolerance_m = 1e-5;
   double orientation_tolerance_rad = 1e-4;
-  int max_iterations = 150;      ///< per seed
-  int random_seeds = 60;         ///< after the given seed and neutral
-  double max_step_rad = 0.3;     ///< largest joint change of one iteration
-  std::uint64_t random_seed = 1; ///< of the random restarts (results are deterministic)
+  int max_iterations = 150;       ///< per seed
+  int random_seeds = 60;          ///< after the given seed and neutral
+  double max_step_rad = 0.3;      ///< largest joint change of one iteration
+  std::uint64_t random_seed = 1;  ///< of the random restarts (results are deterministic)
 };
 
 struct IkResult {

@@ -10,7 +10,7 @@
 namespace vqgrasp::kinematics {
 
 enum class LeastSquaresMethod {
-  kAuto,        ///< SuiteSparseQR when available, else dense
+  kAuto,  ///< SuiteSparseQR when available, else dense
   kSuiteSparseQR,
   kDenseCod,
 };
@@ -25,9 +25,9 @@ struct LeastSquaresOptions {
 };
 
 struct LeastSquaresSolution {
-  Eigen::VectorXd x;            ///< n
+  Eigen::VectorXd x;  ///< n
   Eigen::Index rank = 0;
-  Eigen::MatrixXd null_space;   ///< n x (n - rank), orthonormal columns
+  Eigen::MatrixXd null_space;  ///< n x (n - rank), orthonormal columns
   LeastSquaresMethod method = LeastSquaresMethod::kDenseCod;  ///< the one that ran
 };
 

@@ -15,14 +15,14 @@ struct SyntheticScene {
   /// -z), image x along the robot's -y, tilted 3 degrees about its x axis.
   Eigen::Matrix3d camera_rotation;
   Eigen::Vector3d camera_position{0.70, 0.20, 0.60};
-  double table_z = -0.20;                      ///< robot frame
-  double x_min = 0.55, x_max = 0.85;           ///< region of grasp centres on the table
+  double table_z = -0.20;             ///< robot frame
+  double x_min = 0.55, x_max = 0.85;  ///< region of grasp centres on the table
   double y_min = 0.05, y_max = 0.35;
-  double max_object_height = 0.10;             ///< grasp centres lie 0 .. this above the table
+  double max_object_height = 0.10;  ///< grasp centres lie 0 .. this above the table
   /// Camera grasp angles; kept clear of +-pi/2, where the folded (pi, 0, theta) quaternion jumps.
   std::vector<double> angles{-M_PI / 3, -M_PI / 9, M_PI / 9, M_PI / 3};
-  double position_noise_m = 0.002;             ///< std. dev. per camera coordinate
-  double angle_noise_rad = 0.01;               ///< std. dev. of the camera grasp angle
+  double position_noise_m = 0.002;  ///< std. dev. per camera coordinate
+  double angle_noise_rad = 0.01;    ///< std. dev. of the camera grasp angle
 
   SyntheticScene();
   /// Robot grasp angle minus camera grasp angle for a camera looking straight down.

@@ -16,23 +16,23 @@
 namespace vqgrasp::kinematics {
 
 struct PlanOptions {
-  double safe_height_m = 0.20;           ///< T above the table
-  double depth_fraction = 0.20;          ///< sd = depth_fraction * object height
-  std::optional<double> table_z;         ///< default: grasp centre z - object height
-  double rate_hz = 10.0;                 ///< samples per second along each segment
-  double linear_speed = 0.10;            ///< m/s
-  double angular_speed = 0.50;           ///< rad/s
-  double close_seconds = 1.0;            ///< dwell while the gripper closes
-  double max_joint_step_rad = 0.25;      ///< between consecutive samples, any joint
-  std::string frame;                     ///< tool frame; default the arm's _gripper
+  double safe_height_m = 0.20;       ///< T above the table
+  double depth_fraction = 0.20;      ///< sd = depth_fraction * object height
+  std::optional<double> table_z;     ///< default: grasp centre z - object height
+  double rate_hz = 10.0;             ///< samples per second along each segment
+  double linear_speed = 0.10;        ///< m/s
+  double angular_speed = 0.50;       ///< rad/s
+  double close_seconds = 1.0;        ///< dwell while the gripper closes
+  double max_joint_step_rad = 0.25;  ///< between consecutive samples, any joint
+  std::string frame;                 ///< tool frame; default the arm's _gripper
   IkOptions ik;
 };
 
 struct Waypoint {
   double time_s = 0.0;
-  std::string phase;        ///< home, [raise], above, turn, descend, close, lift, return, [home]
+  std::string phase;  ///< home, [raise], above, turn, descend, close, lift, return, [home]
   JointVector joints;
-  Pose pose;                ///< of the tool frame (FK of joints)
+  Pose pose;  ///< of the tool frame (FK of joints)
   bool gripper_closed = false;
 };
 
