@@ -65,8 +65,7 @@ LeastSquaresSolution solve_spqr(const Eigen::SparseMatrix<double>& a, const Eige
   const Eigen::VectorXd basic = qr.solve(b);
   // A P = Q [R11 R12; 0 ~0]: the null space is P [-R11^-1 R12; I].
   const Eigen::Index n = a.cols(), r = s.rank;
-  const Eigen::MatrixXd rr =
-      Eigen::MatrixXd(qr.matrixR()).topRows(std::min<Eigen::Index>(r, qr.matrixR().rows()));
+  const Eigen::MatrixXd rr = Eigen::MatrixXd(qr.matrixR()).topRows(r);
   Eigen::MatrixXd kernel(n, n - r);
   kernel.topRows(r) = -rr.leftCols(r).triangularView<Eigen::Upper>().solve(rr.rightCols(n - r));
   kernel.bottomRows(n - r).setIdentity();

@@ -66,6 +66,9 @@ GraspMapping load_mapping(const std::string& path) {
     if (t.cols != 7 && t.cols != 8) throw FileError(path, "T_m must be 7x7 or 7x8");
     m.t = to_eigen(t);
     m.rank = static_cast<Eigen::Index>(detail::required_real(fs, path, "rank"));
+    m.method = fs["solver"].string() == method_name(LeastSquaresMethod::kSuiteSparseQR)
+                   ? LeastSquaresMethod::kSuiteSparseQR
+                   : LeastSquaresMethod::kDenseCod;
     for (const cv::FileNode& node : fs["undetermined"]) {
       UndeterminedDirection d;
       node["description"] >> d.description;

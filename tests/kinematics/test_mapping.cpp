@@ -115,6 +115,7 @@ TEST_F(Mapping, FilesRoundTrip) {
   EXPECT_STREQ(mapping_kind(r), "rigid");
   EXPECT_LT((std::get<AffineMapping>(a).t - affine.t).norm(), 1e-12);
   EXPECT_EQ(std::get<AffineMapping>(a).undetermined.size(), 2u);
+  EXPECT_EQ(std::get<AffineMapping>(a).method, affine.method);
   for (const Observation& o : held_out) {
     EXPECT_LT((apply_mapping(a, o.camera) - affine.apply(o.camera)).norm(), 1e-12);
     EXPECT_LT((apply_mapping(r, o.camera) - rigid.apply(o.camera)).norm(), 1e-12);
