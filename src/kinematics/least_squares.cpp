@@ -27,12 +27,6 @@ const char* method_name(LeastSquaresMethod method) {
 
 namespace {
 
-Eigen::MatrixXd orthonormal_columns(const Eigen::MatrixXd& m) {
-  if (m.cols() == 0) return m;
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(m);
-  return qr.householderQ() * Eigen::MatrixXd::Identity(m.rows(), m.cols());
-}
-
 LeastSquaresSolution solve_dense(const Eigen::SparseMatrix<double>& a, const Eigen::VectorXd& b,
                                  double tolerance) {
   const Eigen::MatrixXd dense(a);
@@ -50,6 +44,12 @@ LeastSquaresSolution solve_dense(const Eigen::SparseMatrix<double>& a, const Eig
 }
 
 #if VQG_WITH_SPQR
+Eigen::MatrixXd orthonormal_columns(const Eigen::MatrixXd& m) {
+  if (m.cols() == 0) return m;
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(m);
+  return qr.householderQ() * Eigen::MatrixXd::Identity(m.rows(), m.cols());
+}
+
 LeastSquaresSolution solve_spqr(const Eigen::SparseMatrix<double>& a, const Eigen::VectorXd& b,
                                 double tolerance) {
   double max_column_norm = 0.0;

@@ -11,6 +11,12 @@
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::kinematics {
+
+// Names the arm in gtest's listing of the parameterised tests.
+void PrintTo(Arm arm, std::ostream* os) {
+  *os << arm_name(arm);
+}
+
 namespace {
 
 class BaxterModel : public ::testing::TestWithParam<Arm> {

@@ -69,8 +69,9 @@ TEST(BaxterKinematicsTool, FkJsonMatchesTheLibraryWithNegativeJoints) {
   JointVector q;
   q << -0.5, -0.55, 0.1, 0.75, -0.2, 1.26, -1;
   const Pose expected = model.forward(q, "left_gripper");
-  for (int i = 0; i < 3; ++i)
+  for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(j["position"][i].get<double>(), expected.position(i), 1e-9);
+  }
   const Quaternion e = expected.quaternion();
   EXPECT_GE(j["orientation"][3].get<double>(), 0.0);
   EXPECT_NEAR(j["orientation"][0].get<double>(), e.x, 1e-9);
@@ -185,8 +186,9 @@ TEST_F(CalibratedTools, PlanKeepsTheSafeHeight) {
   bool closed = false;
   for (const auto& w : j["waypoints"]) {
     const std::string phase = w["phase"];
-    if (phase == "above" || phase == "turn" || phase == "return")
+    if (phase == "above" || phase == "turn" || phase == "return") {
       EXPECT_GE(w["position"][2].get<double>(), safe_z - 1e-4) << phase;
+    }
     closed = closed || w["gripper"] == "closed";
   }
   EXPECT_TRUE(closed);

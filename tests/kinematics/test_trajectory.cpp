@@ -36,10 +36,12 @@ TEST(Trajectory, KeepsTheSafeHeightAndDescendsToTheGrasp) {
     EXPECT_TRUE(model.within_limits(w.joints)) << w.phase;
     EXPECT_GT(w.time_s, previous_time) << w.phase;
     previous_time = w.time_s;
-    if (w.phase == "above" || w.phase == "turn" || w.phase == "return")
+    if (w.phase == "above" || w.phase == "turn" || w.phase == "return") {
       EXPECT_GE(w.pose.position.z(), plan.safe_z - 1e-4) << w.phase << " at " << w.time_s;
-    if (last != nullptr)
+    }
+    if (last != nullptr) {
       EXPECT_LE((w.joints - last->joints).cwiseAbs().maxCoeff(), options.max_joint_step_rad);
+    }
     EXPECT_GE(w.pose.position.z(), plan.table_z);
     lowest = std::min(lowest, w.pose.position.z());
     last = &w;
@@ -53,8 +55,12 @@ TEST(Trajectory, KeepsTheSafeHeightAndDescendsToTheGrasp) {
       EXPECT_LT((w.pose.position.head<2>() - kGrasp.position.head<2>()).norm(), 1e-4);
       EXPECT_LT(grasp_orientation_error(w.pose.rotation, kGrasp.rotation), 1e-3);
     }
-    if (w.phase == "lift") EXPECT_TRUE(w.gripper_closed);
-    if (w.phase == "descend") EXPECT_FALSE(w.gripper_closed);
+    if (w.phase == "lift") {
+      EXPECT_TRUE(w.gripper_closed);
+    }
+    if (w.phase == "descend") {
+      EXPECT_FALSE(w.gripper_closed);
+    }
   }
   EXPECT_LT((plan.waypoints.back().joints - model.neutral()).cwiseAbs().maxCoeff(), 1e-3);
 }
@@ -73,11 +79,13 @@ TEST(Trajectory, HomeBelowTheSafeHeightRisesFirst) {
   EXPECT_EQ(plan.waypoints[1].phase, "raise");
   EXPECT_EQ(plan.waypoints.back().phase, "home");
   for (const Waypoint& w : plan.waypoints) {
-    if (w.phase == "raise" || w.phase == "home")  // straight up and down above home
+    if (w.phase == "raise" || w.phase == "home") {  // straight up and down above home
       EXPECT_LT((w.pose.position.head<2>() - plan.waypoints.front().pose.position.head<2>()).norm(),
                 1e-4);
-    if (w.phase == "above" || w.phase == "turn" || w.phase == "return")
+    }
+    if (w.phase == "above" || w.phase == "turn" || w.phase == "return") {
       EXPECT_GE(w.pose.position.z(), plan.safe_z - 1e-4) << w.phase;
+    }
   }
 }
 
