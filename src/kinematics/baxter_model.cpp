@@ -121,7 +121,7 @@ const ArmModel::Frame& ArmModel::frame(const std::string& name) const {
   for (const Frame& f : frames_)
     if (f.name == name) return f;
   std::string known;
-  for (const Frame& f : frames_) known += (known.empty() ? "" : ", ") + f.name;
+  for (const std::string& f : frame_names()) known += (known.empty() ? "" : ", ") + f;
   throw ValueError("unknown frame '" + name + "' of the " + arm_name(arm_) +
                    " arm (known: " + known + ")");
 }

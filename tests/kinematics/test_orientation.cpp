@@ -45,6 +45,9 @@ TEST(Orientation, RoundTripsRandomRotations) {
     EXPECT_NEAR(back.yaw, rpy.yaw, 1e-9);
     const Quaternion q = rpy_to_quaternion(rpy);
     EXPECT_GE(q.w, 0.0);
+    const Rpy from_q = quaternion_to_rpy(q);
+    EXPECT_NEAR(from_q.roll, rpy.roll, 1e-9);
+    EXPECT_NEAR(from_q.yaw, rpy.yaw, 1e-9);
     EXPECT_LT((quaternion_to_rotation(q) - r).norm(), 1e-12);
     const Pose pose{Eigen::Vector3d(0.1, -0.2, 0.3), r};
     EXPECT_LT((from_vector7(to_vector7(pose)).rotation - r).norm(), 1e-12);

@@ -194,6 +194,24 @@ TEST_F(CalibratedTools, PlanKeepsTheSafeHeight) {
   EXPECT_TRUE(closed);
 }
 
+TEST_F(CalibratedTools, PlanCropOffsetIsTheSameAsTheFullImagePixel) {
+  ASSERT_EQ(calibrate("fit --observations " + dir_ + "fit.csv --output " + dir_ + "tm.yaml").status,
+            0);
+  const std::string common =
+      " --angle 0.2 --opening 30 --depth 0.72 --object-height 0.05 --json --mapping " + dir_ +
+      "tm.yaml";
+  const ToolRun full = baxter("plan --pixel 330,250" + common);
+  const ToolRun cropped = baxter("plan --pixel 160,160 --crop 170,90" + common);
+  ASSERT_EQ(full.status, 0) << full.err;
+  ASSERT_EQ(cropped.status, 0) << cropped.err;
+  const nlohmann::json a = parse_one_object(full), b = parse_one_object(cropped);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(a["grasp"]["position"][i].get<double>(), b["grasp"]["position"][i].get<double>(),
+                1e-12);
+  }
+  EXPECT_NE(baxter("plan --pixel 160,160" + common).out, full.out);
+}
+
 TEST_F(CalibratedTools, MalformedCsvNamesFileAndLine) {
   const std::string bad = dir_ + "bad.csv";
   std::ofstream(bad) << "cx,cy,cz,cqx,cqy,cqz,cqw,rx,ry,rz,rqx,rqy,rqz,rqw\n"

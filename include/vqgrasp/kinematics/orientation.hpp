@@ -4,7 +4,6 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <array>
 
 namespace vqgrasp::kinematics {
 
@@ -21,7 +20,6 @@ struct Quaternion {
   double y = 0.0;
   double z = 0.0;
   double w = 1.0;
-  std::array<double, 4> xyzw() const { return {x, y, z, w}; }
 };
 
 Eigen::Matrix3d rpy_to_rotation(const Rpy& rpy);
