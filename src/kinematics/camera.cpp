@@ -40,7 +40,8 @@ void save_camera(const CameraModel& camera, const std::string& path) {
   fs << "image_width" << camera.width << "image_height" << camera.height;
   fs << "camera_matrix"
      << (cv::Mat_<double>(3, 3) << camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
-  fs << "distortion_coefficients" << cv::Mat(camera.distortion, true).reshape(1, 1);
+  if (!camera.distortion.empty())
+    fs << "distortion_coefficients" << cv::Mat(camera.distortion, true).reshape(1, 1);
 }
 
 std::string default_camera_file() {

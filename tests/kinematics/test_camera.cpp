@@ -34,6 +34,13 @@ TEST(Camera, SaveLoadRoundTrip) {
   EXPECT_EQ(back.distortion, c.distortion);
 }
 
+TEST(Camera, WithoutDistortionRoundTrip) {
+  const CameraModel c{500.0, 500.0, 320.0, 240.0, {}, 640, 480};
+  const std::string path = ::testing::TempDir() + "camera_no_distortion.yaml";
+  save_camera(c, path);
+  EXPECT_TRUE(load_camera(path).distortion.empty());
+}
+
 TEST(Camera, PrincipalPointLiesOnTheAxis) {
   const CameraModel c = load_camera(default_camera_file());
   const Eigen::Vector3d p = pixel_to_camera(c, c.cx, c.cy, 0.7);
