@@ -1,6 +1,7 @@
 // Planning the safe top-down grasp as sampled Cartesian segments solved by warm-started IK.
 #include "vqgrasp/kinematics/trajectory.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -25,8 +26,9 @@ class Planner {
     const Eigen::Quaterniond from(last.pose.rotation), to(target.rotation);
     const double distance = (target.position - last.pose.position).norm();
     const double angle = from.angularDistance(to);
-    const double seconds =
-        std::max(distance / options_.linear_speed, angle / options_.angular_speed);
+    // At least one sample period, so that time always advances (even for a segment of length 0).
+    const double seconds = std::max(
+        {distance / options_.linear_speed, angle / options_.angular_speed, 1.0 / options_.rate_hz});
     const int samples = std::max(1, static_cast<int>(std::ceil(seconds * options_.rate_hz)));
     const Eigen::Vector3d origin = last.pose.position;
     const double t0 = last.time_s;

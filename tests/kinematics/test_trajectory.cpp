@@ -89,6 +89,24 @@ TEST(Trajectory, HomeBelowTheSafeHeightRisesFirst) {
   }
 }
 
+TEST(Trajectory, SamplesStaySpacedWhenThereIsNothingToTurn) {
+  const ArmModel model = ArmModel::load(Arm::kLeft);
+  const GraspPlan first = plan_grasp(model, kGrasp, kObjectHeight);
+  // A grasp whose angle is the travel yaw: the turn segment has length 0.
+  double travel_yaw = 0.0;
+  for (const Waypoint& w : first.waypoints) {
+    if (w.phase == "above") travel_yaw = grasp_angle_of(w.pose.rotation);
+  }
+  const Pose aligned{kGrasp.position, grasp_rotation(travel_yaw)};
+  const GraspPlan plan = plan_grasp(model, aligned, kObjectHeight);
+  // Samples are ceil(duration * rate) per segment: never closer than half a sample period.
+  const double period = 1.0 / PlanOptions().rate_hz;
+  for (std::size_t i = 1; i < plan.waypoints.size(); ++i) {
+    EXPECT_GE(plan.waypoints[i].time_s - plan.waypoints[i - 1].time_s, 0.5 * period - 1e-12)
+        << plan.waypoints[i].phase;
+  }
+}
+
 TEST(Trajectory, RejectsImpossibleRequests) {
   const ArmModel model = ArmModel::load(Arm::kLeft);
   EXPECT_THROW(plan_grasp(model, kGrasp, 0.0), ValueError);
