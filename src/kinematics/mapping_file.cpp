@@ -1,6 +1,7 @@
 // Saving, loading, applying and scoring grasp mappings of either kind.
 #include "vqgrasp/kinematics/mapping_file.hpp"
 
+#include <cmath>
 #include <opencv2/core/eigen.hpp>
 
 #include "file_storage.hpp"
@@ -35,15 +36,18 @@ void save_mapping(const GraspMapping& mapping, const std::string& path) {
   fs << "kind" << mapping_kind(mapping);
   if (const auto* affine = std::get_if<AffineMapping>(&mapping)) {
     fs << "T_m" << to_cv(affine->t);
-    fs << "inputs" << "[";
+    fs << "inputs"
+       << "[";
     for (Eigen::Index j = 0; j < affine->t.cols(); ++j) fs << affine_input_names()[j];
     fs << "]";
     fs << "rank" << static_cast<int>(affine->rank);
     fs << "unknowns" << static_cast<int>(affine->t.size());
     fs << "solver" << method_name(affine->method);
-    fs << "undetermined" << "[";
+    fs << "undetermined"
+       << "[";
     for (const UndeterminedDirection& d : affine->undetermined)
-      fs << "{" << "description" << d.description << "weights" << d.weights << "}";
+      fs << "{"
+         << "description" << d.description << "weights" << d.weights << "}";
     fs << "]";
   } else {
     const auto& rigid = std::get<RigidMapping>(mapping);
@@ -62,6 +66,9 @@ GraspMapping load_mapping(const std::string& path) {
     if (t.cols != 7 && t.cols != 8) throw FileError(path, "T_m must be 7x7 or 7x8");
     m.t = to_eigen(t);
     m.rank = static_cast<Eigen::Index>(detail::required_real(fs, path, "rank"));
+    m.method = fs["solver"].string() == method_name(LeastSquaresMethod::kSuiteSparseQR)
+                   ? LeastSquaresMethod::kSuiteSparseQR
+                   : LeastSquaresMethod::kDenseCod;
     for (const cv::FileNode& node : fs["undetermined"]) {
       UndeterminedDirection d;
       node["description"] >> d.description;
@@ -94,6 +101,17 @@ std::vector<MappingResidual> mapping_residuals(const GraspMapping& mapping,
                                   grasp_orientation_error(predicted.rotation, observed.rotation)});
   }
   return out;
+}
+
+MappingResidual rms(const std::vector<MappingResidual>& residuals) {
+  MappingResidual out;
+  if (residuals.empty()) return out;
+  for (const MappingResidual& r : residuals) {
+    out.position_m += r.position_m * r.position_m;
+    out.orientation_rad += r.orientation_rad * r.orientation_rad;
+  }
+  const double n = static_cast<double>(residuals.size());
+  return MappingResidual{std::sqrt(out.position_m / n), std::sqrt(out.orientation_rad / n)};
 }
 
 }  // namespace vqgrasp::kinematics
