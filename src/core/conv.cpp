@@ -40,6 +40,19 @@ Tensor channel_sums(const Tensor& g) {
   return out;
 }
 
+// The batch and the sliding window (kernel, stride, padding, dilation) of either op.
+ConvGeometry window_geometry(const Tensor& x, const Tensor& weight, std::int64_t stride,
+                             std::int64_t padding, std::int64_t dilation) {
+  ConvGeometry g;
+  g.batch = x.size(0);
+  g.kernel_height = weight.size(2);
+  g.kernel_width = weight.size(3);
+  g.stride = stride;
+  g.padding = padding;
+  g.dilation = dilation;
+  return g;
+}
+
 std::string geometry_text(const Tensor& x, const Tensor& w) {
   return "input " + shape_string(x.shape()) + ", weight " + shape_string(w.shape());
 }
@@ -55,17 +68,11 @@ Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
   if (options.stride < 1 || options.dilation < 1 || options.padding < 0)
     throw ValueError("conv2d: stride and dilation must be >= 1 and padding >= 0");
   check_bias(bias, weight.size(0), "conv2d", weight);
-  ConvGeometry g;
-  g.batch = x.size(0);
+  ConvGeometry g = window_geometry(x, weight, options.stride, options.padding, options.dilation);
   g.image_channels = x.size(1);
   g.image_height = x.size(2);
   g.image_width = x.size(3);
   g.column_channels = weight.size(0);
-  g.kernel_height = weight.size(2);
-  g.kernel_width = weight.size(3);
-  g.stride = options.stride;
-  g.padding = options.padding;
-  g.dilation = options.dilation;
   const std::int64_t span_h = options.dilation * (g.kernel_height - 1) + 1;
   const std::int64_t span_w = options.dilation * (g.kernel_width - 1) + 1;
   g.column_height = (g.image_height + 2 * g.padding - span_h) / g.stride + 1;
@@ -108,17 +115,11 @@ Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bia
     throw ValueError("conv_transpose2d: output_padding " + std::to_string(options.output_padding) +
                      " must be smaller than stride or dilation");
   check_bias(bias, weight.size(1), "conv_transpose2d", weight);
-  ConvGeometry g;
-  g.batch = x.size(0);
+  ConvGeometry g = window_geometry(x, weight, options.stride, options.padding, options.dilation);
   g.column_channels = x.size(1);
   g.column_height = x.size(2);
   g.column_width = x.size(3);
   g.image_channels = weight.size(1);
-  g.kernel_height = weight.size(2);
-  g.kernel_width = weight.size(3);
-  g.stride = options.stride;
-  g.padding = options.padding;
-  g.dilation = options.dilation;
   g.image_height = (g.column_height - 1) * g.stride - 2 * g.padding +
                    g.dilation * (g.kernel_height - 1) + options.output_padding + 1;
   g.image_width = (g.column_width - 1) * g.stride - 2 * g.padding +
