@@ -1,4 +1,4 @@
 vqg_add_test(test_core
-  SOURCES test_tensor.cpp test_random.cpp test_autograd.cpp test_gradcheck_ops.cpp
+  SOURCES test_allocator.cpp test_tensor.cpp test_random.cpp test_autograd.cpp test_gradcheck_ops.cpp
           test_conv_kernels.cpp test_profiler.cpp test_pytorch_parity.cpp
   LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json)

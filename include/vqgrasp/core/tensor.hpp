@@ -9,10 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "vqgrasp/core/allocator.hpp"
+
 namespace vqgrasp {
 
 using Shape = std::vector<std::int64_t>;
-using Storage = std::vector<float, Eigen::aligned_allocator<float>>;
+using Storage = std::vector<float, StorageAllocator<float>>;
 using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 /// "[2, 3, 4]".
