@@ -32,7 +32,6 @@ std::vector<std::size_t> select(const data::CornellDataset& dataset, const std::
   }
 }
 
-
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
