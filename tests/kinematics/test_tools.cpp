@@ -2,14 +2,12 @@
 // on stdout, one line on stderr for errors, negative numbers on the command line, and results
 // that agree with the library.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
+#include "support/tool_run.hpp"
 #include "vqgrasp/kinematics/baxter_model.hpp"
 #include "vqgrasp/kinematics/camera.hpp"
 #include "vqgrasp/kinematics/synthetic_observations.hpp"
@@ -17,28 +15,10 @@
 namespace vqgrasp::kinematics {
 namespace {
 
-struct ToolRun {
-  int status = -1;
-  std::string out, err;
-};
+using vqgrasp::testing::ToolRun;
 
 ToolRun run(const std::string& program, const std::string& arguments) {
-  const std::string err_path =
-      ::testing::TempDir() + "vqg_tool_stderr_" + std::to_string(getpid()) + ".txt";
-  const std::string command = program + " " + arguments + " 2>" + err_path;
-  ToolRun r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::ifstream in(err_path);
-  std::stringstream s;
-  s << in.rdbuf();
-  r.err = s.str();
-  return r;
+  return vqgrasp::testing::run_command(program + " " + arguments);
 }
 
 ToolRun baxter(const std::string& arguments) {
