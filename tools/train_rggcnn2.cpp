@@ -125,12 +125,16 @@ int main(int argc, char** argv) {
     models::save_checkpoint(checkpoint, *run.model, info);
 
     Json history = Json::array();
-    for (const auto& r : run.history)
+    for (const auto& r : run.history) {
+      Json metrics = Json::object();
+      for (const auto& [name, value] : r.metrics) metrics[name] = value;
       history.push_back({{"phase", r.phase},
                          {"epoch", r.epoch},
                          {"mean_loss", r.mean_loss},
                          {"images", r.images},
-                         {"seconds", r.seconds}});
+                         {"seconds", r.seconds},
+                         {"metrics", metrics}});
+    }
     std::ofstream(fs::path(out_dir) / "history.json") << history.dump(2) << "\n";
     write_loss_chart(fs::path(out_dir) / "loss.png", run.history, options.model,
                      options.labelled_ratio);

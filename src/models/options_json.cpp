@@ -35,7 +35,8 @@ json to_json(const VQVAEOptions& o) {
           {"commitment_cost", q.commitment_cost},
           {"ema", q.ema},
           {"decay", q.decay},
-          {"epsilon", q.epsilon}};
+          {"epsilon", q.epsilon},
+          {"restart_after", q.restart_after}};
 }
 
 GGCNNOptions ggcnn_options(const json& j, const std::string& what) {
@@ -68,7 +69,7 @@ VQVAEOptions vqvae_options(const json& j, const std::string& what) {
   detail::check_keys(
       j,
       {"input_channels", "hidden_channels", "residual_hidden_channels", "residual_blocks",
-       "num_codes", "code_dim", "commitment_cost", "ema", "decay", "epsilon"},
+       "num_codes", "code_dim", "commitment_cost", "ema", "decay", "epsilon", "restart_after"},
       what);
   VQVAEOptions o;
   nn::VectorQuantizerOptions& q = o.quantizer;
@@ -82,6 +83,7 @@ VQVAEOptions vqvae_options(const json& j, const std::string& what) {
   read_option(j, "ema", q.ema, what);
   read_option(j, "decay", q.decay, what);
   read_option(j, "epsilon", q.epsilon, what);
+  read_option(j, "restart_after", q.restart_after, what);
   return o;
 }
 

@@ -2,6 +2,7 @@
 // usage statistics.
 #include "vqgrasp/nn/vector_quantizer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -14,9 +15,14 @@
 namespace vqgrasp::nn {
 
 VectorQuantizer::VectorQuantizer(const VectorQuantizerOptions& options, Generator& gen)
-    : Module("VectorQuantizer"), options_(options) {
+    : Module("VectorQuantizer"),
+      options_(options),
+      idle_batches_(static_cast<std::size_t>(std::max<std::int64_t>(options.num_codes, 0)), 0),
+      restart_rng_(gen.next_u64()) {
   const std::int64_t k = options.num_codes, d = options.code_dim;
   if (k <= 0 || d <= 0) throw ValueError("VectorQuantizer: num_codes and code_dim must be > 0");
+  if (options.restart_after < 0)
+    throw ValueError("VectorQuantizer: restart_after must be >= 0 (0: never restart codes)");
   if (options.ema && !(options.decay > 0.0f && options.decay < 1.0f))
     throw ValueError("VectorQuantizer: EMA decay must be in (0, 1)");
   if (options.ema) {
@@ -87,7 +93,10 @@ VectorQuantizerOutput VectorQuantizer::forward(const Tensor& z) {
   out.perplexity = static_cast<float>(std::exp(entropy));
   out.codes_used = static_cast<float>(used) / static_cast<float>(k);
 
-  if (options_.ema && updates_buffers()) update_ema(flat, indices);
+  if (updates_buffers()) {
+    if (options_.ema) update_ema(flat, indices);
+    if (options_.restart_after > 0) out.restarted = restart_idle_codes(flat, counts);
+  }
   trace_output(*this, out.quantized);
   return out;
 }
@@ -120,6 +129,26 @@ void VectorQuantizer::update_ema(const Tensor& flat, const Tensor& indices) {
       v = v * decay + keep * sums[c * d + j];
       e[c * d + j] = v / size[c];
     }
+}
+
+std::int64_t VectorQuantizer::restart_idle_codes(const Tensor& flat,
+                                                 const std::vector<std::int64_t>& counts) {
+  const std::int64_t k = options_.num_codes, d = options_.code_dim, m = flat.size(0);
+  std::int64_t restarted = 0;
+  for (std::int64_t c = 0; c < k; ++c) {
+    std::int64_t& idle = idle_batches_[static_cast<std::size_t>(c)];
+    idle = counts[static_cast<std::size_t>(c)] > 0 ? 0 : idle + 1;
+    if (idle < options_.restart_after) continue;
+    const float* x = flat.data() + static_cast<std::int64_t>(restart_rng_.uniform_int(m)) * d;
+    std::copy(x, x + d, codebook_.data() + c * d);
+    if (options_.ema) {  // as if the code had been chosen once, by that vector
+      std::copy(x, x + d, ema_weight_.data() + c * d);
+      ema_cluster_size_.data()[c] = 1.0f;
+    }
+    idle = 0;
+    ++restarted;
+  }
+  return restarted;
 }
 
 }  // namespace vqgrasp::nn

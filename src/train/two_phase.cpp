@@ -1,6 +1,7 @@
 // Phase 1 and phase 2 training loops over the batch loader, with Adam.
 #include "vqgrasp/train/two_phase.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -32,9 +33,21 @@ data::LoaderOptions loader_options(const TrainOptions& options, std::uint64_t se
   return l;
 }
 
-// Runs `epochs` epochs of `step` (which returns the batch loss) over `loader`.
+std::string format_metric(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", value);
+  return text;
+}
+
+// One training step's result: the batch loss and its named metrics.
+struct StepResult {
+  double loss = 0.0;
+  Metrics metrics;
+};
+
+// Runs `epochs` epochs of `step` over `loader`; each epoch's record holds the means.
 void run_phase(const std::string& phase, int epochs, data::BatchLoader& loader,
-               models::Model& model, const std::function<float(const data::Batch&)>& step,
+               models::Model& model, const std::function<StepResult(const data::Batch&)>& step,
                TrainingRun& run, const EpochCallback& on_epoch) {
   for (int epoch = 1; epoch <= epochs; ++epoch) {
     const auto start = Clock::now();
@@ -42,17 +55,34 @@ void run_phase(const std::string& phase, int epochs, data::BatchLoader& loader,
     ProgressLine progress(phase + " epoch " + std::to_string(epoch) + "/" + std::to_string(epochs),
                           static_cast<std::int64_t>(loader.batches_per_epoch()));
     double total = 0.0;
+    Metrics sums;
     std::size_t images = 0, batches = 0;
     while (auto batch = loader.next()) {
-      total += step(*batch);
+      const StepResult result = step(*batch);
+      total += result.loss;
+      if (sums.empty()) sums.assign(result.metrics.size(), {"", 0.0});
+      for (std::size_t i = 0; i < result.metrics.size(); ++i) {
+        sums[i].first = result.metrics[i].first;
+        sums[i].second += result.metrics[i].second;
+      }
       images += batch->indices.size();
       char extra[48];
       std::snprintf(extra, sizeof extra, "loss %.4f", total / static_cast<double>(++batches));
       progress.update(static_cast<std::int64_t>(batches), extra);
     }
-    progress.finish();
-    EpochRecord record{phase, epoch, batches > 0 ? total / static_cast<double>(batches) : 0.0,
-                       images, std::chrono::duration<double>(Clock::now() - start).count()};
+    const double count = static_cast<double>(std::max<std::size_t>(batches, 1));
+    std::string summary = "loss " + format_metric(total / count);
+    for (auto& entry : sums) {
+      entry.second /= count;
+      summary += " " + entry.first + " " + format_metric(entry.second);
+    }
+    progress.finish(summary);
+    EpochRecord record{phase,
+                       epoch,
+                       total / count,
+                       images,
+                       std::chrono::duration<double>(Clock::now() - start).count(),
+                       std::move(sums)};
     run.history.push_back(record);
     if (on_epoch) on_epoch(record, model);
   }
@@ -84,10 +114,18 @@ TrainingRun train_two_phase(const data::CornellDataset& dataset,
         "pretrain", options.pretrain_epochs, images, *run.model,
         [&](const data::Batch& batch) {
           adam.zero_grad();
-          const VQVAELoss loss = vqvae_loss(cascade.vqvae().forward(batch.input), batch.input);
+          const models::VQVAEOutput output = cascade.vqvae().forward(batch.input);
+          const VQVAELoss loss =
+              vqvae_loss(output, batch.input,
+                         options.normalise_reconstruction ? inverse_variance(batch.input) : 1.0f);
           loss.total.backward();
           adam.step();
-          return loss.total.item();
+          return StepResult{loss.total.item(),
+                            {{"reconstruction", loss.reconstruction},
+                             {"quantizer", loss.quantizer},
+                             {"perplexity", output.vq.perplexity},
+                             {"codes_used", output.vq.codes_used},
+                             {"restarted", static_cast<double>(output.vq.restarted)}}};
         },
         run, on_epoch);
     cascade.freeze_representation();
@@ -107,7 +145,9 @@ TrainingRun train_two_phase(const data::CornellDataset& dataset,
         const GraspLoss loss = grasp_loss(model.forward(batch.input), target);
         loss.total.backward();
         adam.step();
-        return loss.total.item();
+        return StepResult{
+            loss.total.item(),
+            {{"quality", loss.pos}, {"cos2", loss.cos}, {"sin2", loss.sin}, {"width", loss.width}}};
       },
       run, on_epoch);
   return run;

@@ -1,5 +1,5 @@
 // VectorQuantizer: nearest code, straight-through gradient, loss terms, EMA updates with Laplace
-// smoothing, freezing, perplexity and code usage.
+// smoothing, freezing, perplexity and code usage, and the restart of idle codes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -145,6 +145,60 @@ TEST(VectorQuantizer, EmaStepMatchesPyTorch) {
   EXPECT_EQ(out.indices.to_vector(), fixture_tensor(f, "indices").to_vector());
   for (const auto& [name, buffer] : vq.named_buffers())
     expect_allclose(buffer, fixture_tensor(f, "new." + name), "updated " + name);
+}
+
+// Code 2 of set_codebook is never chosen by two_vectors(): after restart_after training batches
+// it moves onto one of the two input vectors; the chosen codes 0 and 1 stay.
+TEST(VectorQuantizer, RestartsACodeIdleForRestartAfterBatches) {
+  for (const bool ema : {false, true}) {
+    SCOPED_TRACE(ema ? "EMA" : "codebook loss");
+    Generator gen(9);
+    VectorQuantizerOptions o{3, 2};
+    o.ema = ema;
+    o.restart_after = 2;
+    VectorQuantizer vq(o, gen);
+    set_codebook(vq.codebook());
+    if (ema) {  // as EmaUpdatesWithLaplaceSmoothing: codes 0 and 1 then follow their vectors
+      Tensor ema_w = vq.named_buffers()[2].second;
+      for (std::int64_t i = 0; i < ema_w.numel(); ++i) ema_w.data()[i] = 0;
+    }
+    EXPECT_EQ(vq.forward(two_vectors()).restarted, 0);
+    EXPECT_EQ(vq.codebook().to_vector()[4], 0.0f);
+    const std::vector<float> before = vq.codebook().to_vector();
+    const VectorQuantizerOutput second = vq.forward(two_vectors());
+    EXPECT_EQ(second.restarted, 1);
+    const std::vector<float> code = vq.codebook().to_vector();
+    const bool on_first = code[4] == 0.9f && code[5] == 0.2f;
+    const bool on_second = code[4] == 0.1f && code[5] == -0.1f;
+    EXPECT_TRUE(on_first || on_second) << code[4] << ", " << code[5];
+    if (!ema)
+      EXPECT_EQ(std::vector<float>(code.begin(), code.begin() + 4),
+                std::vector<float>(before.begin(), before.begin() + 4));
+    if (ema) {
+      EXPECT_EQ(vq.named_buffers()[1].second.to_vector()[2], 1.0f);  // cluster size of one
+      EXPECT_EQ(vq.named_buffers()[2].second.to_vector()[4], code[4]);
+    }
+  }
+}
+
+TEST(VectorQuantizer, RestartsNothingInEvalWhenFrozenOrWhenOff) {
+  Generator gen(10);
+  VectorQuantizerOptions o{3, 2};
+  o.restart_after = 1;
+  VectorQuantizer vq(o, gen);
+  set_codebook(vq.codebook());
+  const std::vector<float> before = vq.codebook().to_vector();
+  vq.eval();
+  EXPECT_EQ(vq.forward(two_vectors()).restarted, 0);
+  vq.train();
+  vq.set_frozen(true);
+  EXPECT_EQ(vq.forward(two_vectors()).restarted, 0);
+  EXPECT_EQ(vq.codebook().to_vector(), before);
+  VectorQuantizer never(VectorQuantizerOptions{3, 2}, gen);
+  set_codebook(never.codebook());
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(never.forward(two_vectors()).restarted, 0);
+  o.restart_after = -1;
+  EXPECT_THROW(VectorQuantizer(o, gen), ValueError);
 }
 
 TEST(VectorQuantizer, RejectsAWrongChannelCount) {

@@ -1,8 +1,10 @@
-// The grasp loss is the sum of the four maps' mean squared errors, with gradients to each map.
+// The grasp loss is the sum of the four maps' mean squared errors, with gradients to each map;
+// the VQ-VAE loss weighs its reconstruction term by the inverse variance of the images.
 #include <gtest/gtest.h>
 
 #include "vqgrasp/core/gradcheck.hpp"
 #include "vqgrasp/core/random.hpp"
+#include "vqgrasp/support/error.hpp"
 #include "vqgrasp/train/losses.hpp"
 
 namespace vqgrasp::train {
@@ -34,6 +36,24 @@ TEST(GraspLoss, GradientsReachEveryMap) {
       inputs);
   EXPECT_TRUE(r.ok) << r.report;
   EXPECT_EQ(r.checked, 64);
+}
+
+TEST(VQVAELoss, WeighsTheReconstructionAndReportsItUnweighted) {
+  const Shape s{1, 1, 2, 2};
+  models::VQVAEOutput output;
+  output.reconstruction = Tensor::full(s, 1.0f);
+  output.vq.loss = Tensor::full({}, 0.5f);
+  const VQVAELoss loss = vqvae_loss(output, Tensor::zeros(s), 4.0f);
+  EXPECT_FLOAT_EQ(loss.reconstruction, 1.0f);
+  EXPECT_FLOAT_EQ(loss.quantizer, 0.5f);
+  EXPECT_FLOAT_EQ(loss.total.item(), 4.5f);
+}
+
+TEST(VQVAELoss, InverseVarianceOfTheImages) {
+  // Values 0, 1, 2, 3: mean 1.5, variance 1.25.
+  EXPECT_FLOAT_EQ(inverse_variance(Tensor::from_vector({1, 1, 2, 2}, {0, 1, 2, 3})), 0.8f);
+  EXPECT_FLOAT_EQ(inverse_variance(Tensor::full({4}, 7.0f)), 1e6f);  // a flat batch: capped
+  EXPECT_THROW(inverse_variance(Tensor::zeros({0})), ValueError);
 }
 
 }  // namespace vqgrasp::train

@@ -13,12 +13,21 @@
 
 namespace vqgrasp::models {
 
+/// The quantizer of vqgrasp's VQ-VAE: the layer's defaults, with idle codes restarted after 10
+/// training batches (without it the codebook of a VQ-VAE trained on Cornell images collapses
+/// to 2-4 codes in the first epoch; see docs/accuracy.md).
+inline nn::VectorQuantizerOptions vqvae_quantizer_defaults() {
+  nn::VectorQuantizerOptions q;
+  q.restart_after = 10;
+  return q;
+}
+
 struct VQVAEOptions {
   std::int64_t input_channels = 3;
   std::int64_t hidden_channels = 128;  ///< the encoder's first conv has half of these
   std::int64_t residual_hidden_channels = 32;
   std::int64_t residual_blocks = 2;
-  nn::VectorQuantizerOptions quantizer;  ///< K = 512, D = 64, beta = 0.25
+  nn::VectorQuantizerOptions quantizer = vqvae_quantizer_defaults();  ///< K 512, D 64, beta 0.25
 };
 
 /// conv1 4x4 s2 p1 C -> h/2, ReLU, conv2 4x4 s2 p1 h/2 -> h, ReLU, conv3 3x3 p1 h -> h, res.

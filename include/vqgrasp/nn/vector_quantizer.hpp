@@ -4,9 +4,15 @@
 //   codebook term  mse(quantized, sg(z))  +  beta * commitment term  mse(sg(quantized), z);
 // in the EMA variant the codebook is a buffer updated by exponential moving averages of the
 // assigned vectors (with Laplace smoothing of the cluster sizes) and the loss is the commitment
-// term alone. Also reports perplexity and the fraction of codes in use.
+// term alone. Also reports perplexity and the fraction of codes in use. With restart_after > 0, a
+// code that no input vector chose for that many consecutive training batches is restarted at a
+// random input vector of the batch (the remedy for codebook collapse of Dhariwal et al.'s
+// Jukebox and Zeghidour et al.'s SoundStream), so the codebook stays in use.
 #pragma once
 
+#include <vector>
+
+#include "vqgrasp/core/random.hpp"
 #include "vqgrasp/nn/module.hpp"
 
 namespace vqgrasp::nn {
@@ -18,14 +24,17 @@ struct VectorQuantizerOptions {
   bool ema = false;               ///< EMA codebook updates instead of the codebook loss
   float decay = 0.99f;            ///< EMA decay
   float epsilon = 1e-5f;          ///< Laplace smoothing of the EMA cluster sizes
+  /// Restart a code unused for this many consecutive training batches (0: never).
+  std::int64_t restart_after = 0;
 };
 
 struct VectorQuantizerOutput {
-  Tensor quantized;      ///< [N, D, H, W], straight-through: its gradient goes to the input
-  Tensor loss;           ///< 0-d
-  Tensor indices;        ///< [N, H, W], the chosen codes (float-valued integers)
-  float perplexity = 0;  ///< exp(entropy of the code usage in this batch)
-  float codes_used = 0;  ///< fraction of the K codes chosen at least once in this batch
+  Tensor quantized;            ///< [N, D, H, W], straight-through: its gradient goes to the input
+  Tensor loss;                 ///< 0-d
+  Tensor indices;              ///< [N, H, W], the chosen codes (float-valued integers)
+  float perplexity = 0;        ///< exp(entropy of the code usage in this batch)
+  float codes_used = 0;        ///< fraction of the K codes chosen at least once in this batch
+  std::int64_t restarted = 0;  ///< codes restarted after this batch (restart_after > 0)
 };
 
 class VectorQuantizer : public Module {
@@ -34,7 +43,8 @@ class VectorQuantizer : public Module {
   VectorQuantizer(const VectorQuantizerOptions& options, Generator& gen);
 
   /// In the EMA variant, a forward pass in training mode of a module that is not frozen
-  /// updates the buffers (after quantising with the codebook as it was).
+  /// updates the buffers (after quantising with the codebook as it was); such a pass also
+  /// restarts the codes that have been idle for restart_after batches.
   VectorQuantizerOutput forward(const Tensor& z);
 
   const VectorQuantizerOptions& options() const { return options_; }
@@ -46,11 +56,16 @@ class VectorQuantizer : public Module {
 
  private:
   void update_ema(const Tensor& flat, const Tensor& indices);
+  /// Counts idle batches per code and moves each code idle for restart_after batches onto a
+  /// random row of `flat`. Returns how many codes were restarted.
+  std::int64_t restart_idle_codes(const Tensor& flat, const std::vector<std::int64_t>& counts);
 
   VectorQuantizerOptions options_;
   Tensor codebook_;
-  Tensor ema_cluster_size_;  ///< [K], EMA only
-  Tensor ema_weight_;        ///< [K, D], EMA only
+  Tensor ema_cluster_size_;                 ///< [K], EMA only
+  Tensor ema_weight_;                       ///< [K, D], EMA only
+  std::vector<std::int64_t> idle_batches_;  ///< per code, training batches since last chosen
+  Generator restart_rng_;                   ///< draws the vectors restarted codes move to
 };
 
 }  // namespace vqgrasp::nn

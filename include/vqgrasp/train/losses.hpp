@@ -17,11 +17,18 @@ struct GraspLoss {
 GraspLoss grasp_loss(const models::GraspMaps& prediction, const models::GraspMaps& target);
 
 struct VQVAELoss {
-  Tensor total;  ///< 0-d, differentiable
-  float reconstruction = 0, quantizer = 0;
+  Tensor total;                             ///< 0-d, differentiable
+  float reconstruction = 0, quantizer = 0;  ///< unweighted mse, the quantizer's loss
 };
 
-/// mse(reconstruction, image) + the quantizer's loss.
-VQVAELoss vqvae_loss(const models::VQVAEOutput& output, const Tensor& image);
+/// reconstruction_weight * mse(reconstruction, image) + the quantizer's loss; `reconstruction`
+/// reports the unweighted mse.
+VQVAELoss vqvae_loss(const models::VQVAEOutput& output, const Tensor& image,
+                     float reconstruction_weight = 1.0f);
+
+/// 1 / the variance of the values of `images` (at most 1e6): the reconstruction weight that makes
+/// the VQ-VAE's reconstruction term the share of the images' variance it misses (van den Oord et
+/// al.'s normalised MSE), so it is not dwarfed by the quantizer's terms.
+float inverse_variance(const Tensor& images);
 
 }  // namespace vqgrasp::train

@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vqgrasp/data/cornell.hpp"
@@ -25,6 +26,8 @@ struct TrainOptions {
   int pretrain_epochs = 10;     ///< phase 1 (cascades only)
   int grasp_epochs = 20;        ///< phase 2
   double pretrain_learning_rate = 1e-3;
+  /// Phase 1 weighs the reconstruction by 1 / the batch's variance (see inverse_variance).
+  bool normalise_reconstruction = true;
   double grasp_learning_rate = 1e-3;
   int batch_size = 8;
   int workers = 2;  ///< loader threads
@@ -32,13 +35,20 @@ struct TrainOptions {
   std::uint64_t seed = 0;
 };
 
-/// One finished epoch: phase "pretrain" or "grasp", mean loss over its batches.
+/// Named figures of one batch (or their means over an epoch): the loss's parts, and in phase 1
+/// the codebook's perplexity and the share of codes in use.
+using Metrics = std::vector<std::pair<std::string, double>>;
+
+/// One finished epoch: phase "pretrain" or "grasp", mean loss over its batches and the means of
+/// the batches' metrics (phase 1: reconstruction, quantizer, perplexity, codes_used; phase 2:
+/// quality, cos2, sin2, width).
 struct EpochRecord {
   std::string phase;
   int epoch = 0;
   double mean_loss = 0.0;
   std::size_t images = 0;
   double seconds = 0.0;
+  Metrics metrics;
 };
 
 struct TrainingRun {
