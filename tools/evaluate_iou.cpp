@@ -65,6 +65,13 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "write results.csv, results.json and overlays/ here");
   app.add_option("--overlays", overlays, "overlay PNGs of the first N images with --out")
       ->check(CLI::NonNegativeNumber);
+  grasp::DetectorOptions detector_options;
+  app.add_option("--crop", detector_options.crop_size,
+                 "window side about the grasps (default: the checkpoint's, else 300)")
+      ->check(CLI::Range(32, 4096));
+  app.add_option("--size", detector_options.input_size,
+                 "network input side (default: the checkpoint's, else the crop side)")
+      ->check(CLI::Range(32, 4096));
   app.add_flag("--json", json, "print one JSON object on stdout");
   return tools::run_tool(app, argc, argv, [&] {
     const data::CornellDataset dataset(data_dir.empty() ? data::default_dataset()
@@ -78,7 +85,6 @@ int main(int argc, char** argv) {
     grasp::Predictor predict;
     std::optional<grasp::GraspDetector> detector;
     if (!checkpoint.empty()) {
-      grasp::DetectorOptions detector_options;
       detector_options.peaks.max_peaks = top_n;
       detector.emplace(checkpoint, detector_options);
       const std::vector<std::string>& held_out = detector->info().held_out;

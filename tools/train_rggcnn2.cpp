@@ -112,6 +112,10 @@ int main(int argc, char** argv) {
     models::CheckpointInfo info;
     info.labelled_ratio = options.labelled_ratio;
     info.split = Json{{"spec", split}, {"data", fs::absolute(data_path).string()}}.dump();
+    const data::CropOptions& crop = options.sample.crop;
+    info.extra["crop_size"] = std::to_string(crop.crop_size);
+    info.extra["input_size"] =
+        std::to_string(crop.output_size > 0 ? crop.output_size : crop.crop_size);
     for (std::size_t i : parts.test) info.held_out.push_back("pcd" + dataset[i].id);
     const fs::path checkpoint = fs::path(out_dir) / (options.model + ".safetensors");
     const train::TrainingRun run = train::train_two_phase(

@@ -52,12 +52,30 @@ GraspDetector::GraspDetector(const std::filesystem::path& checkpoint,
                              const DetectorOptions& options)
     : options_(options) {
   adopt(grasp_model(checkpoint, info_));
+  const auto trained = [&](const char* key, int& value) {
+    const auto it = info_.extra.find(key);
+    if (it == info_.extra.end()) return;
+    const int stored = std::stoi(it->second);
+    if (value != 0 && value != stored)
+      throw ValueError(checkpoint.string() + ": the model was trained with " + key + " " +
+                       it->second + ", not " + std::to_string(value));
+    value = stored;
+  };
+  trained("crop_size", options_.crop_size);
+  trained("input_size", options_.input_size);
+  resolve_sizes();
 }
 
 GraspDetector::GraspDetector(std::shared_ptr<models::GraspModel> model,
                              const DetectorOptions& options)
     : options_(options) {
   adopt(std::move(model));
+  resolve_sizes();
+}
+
+void GraspDetector::resolve_sizes() {
+  if (options_.crop_size <= 0) options_.crop_size = 300;
+  if (options_.input_size <= 0) options_.input_size = options_.crop_size;
 }
 
 void GraspDetector::adopt(std::shared_ptr<models::GraspModel> model) {

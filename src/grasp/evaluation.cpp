@@ -1,9 +1,11 @@
 // The scoring loop over a dataset and its JSON and CSV reports.
 #include "vqgrasp/grasp/evaluation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <sstream>
 
 #include "vqgrasp/support/progress.hpp"
@@ -15,6 +17,29 @@ constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
 std::string percent(double fraction) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.1f%%", 100 * fraction);
+  return buffer;
+}
+// Minimum, median (the mean of the middle two for an even count) and maximum.
+QualityPeaks spread(std::vector<double> values) {
+  QualityPeaks q;
+  q.images = values.size();
+  if (values.empty()) return q;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  q.min = values.front();
+  q.max = values.back();
+  q.median = n % 2 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2;
+  return q;
+}
+
+// A JSON number, or null for NaN.
+nlohmann::ordered_json number_or_null(double value) {
+  return std::isnan(value) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(value);
+}
+
+std::string fixed(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3f", value);
   return buffer;
 }
 }  // namespace
@@ -36,6 +61,7 @@ Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::
   out.options = options;
   ProgressLine progress("evaluate", static_cast<std::int64_t>(indices.size()));
   std::vector<ImageScore> scores;
+  std::vector<double> peaks;
   for (std::size_t k = 0; k < indices.size(); ++k) {
     const data::Sample& sample = dataset[indices[k]];
     const std::optional<ImagePrediction> prediction = predict(sample);
@@ -45,6 +71,16 @@ Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::
     result.missing = !prediction.has_value();
     result.score = score_image(prediction ? prediction->grasps : std::vector<GraspRectangle>{},
                                sample.positives, options);
+    if (prediction) {
+      result.detected = !prediction->grasps.empty();
+      if (!result.detected) ++out.undetected;
+      if (!prediction->maps.quality.empty()) {
+        double peak = 0.0;
+        cv::minMaxLoc(prediction->maps.quality, nullptr, &peak);
+        result.quality_peak = peak;
+        peaks.push_back(peak);
+      }
+    }
     if (result.missing) out.missing.push_back(result.id);
     scores.push_back(result.score);
     out.images.push_back(result);
@@ -53,6 +89,7 @@ Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::
   }
   progress.finish();
   out.summary = summarise(scores);
+  out.quality_peaks = spread(peaks);
   return out;
 }
 
@@ -63,6 +100,11 @@ std::string to_json(const Evaluation& e, int indent) {
   j["images"] = e.summary.images;
   j["successes"] = e.summary.successes;
   j["missing"] = e.missing;
+  j["undetected"] = e.undetected;
+  j["quality_peak"] = {{"images", e.quality_peaks.images},
+                       {"min", number_or_null(e.quality_peaks.min)},
+                       {"median", number_or_null(e.quality_peaks.median)},
+                       {"max", number_or_null(e.quality_peaks.max)}};
   j["top_n"] = e.options.top_n;
   j["iou"] = e.options.iou_method == IouMethod::exact ? "exact" : "rasterised";
   j["per_image"] = nlohmann::ordered_json::array();
@@ -71,11 +113,10 @@ std::string to_json(const Evaluation& e, int indent) {
     row["id"] = r.id;
     row["success"] = r.score.success;
     row["best_iou"] = r.score.best_iou;
-    if (std::isnan(r.score.angle_error))
-      row["angle_error_deg"] = nullptr;
-    else
-      row["angle_error_deg"] = r.score.angle_error * kDegreesPerRadian;
+    row["angle_error_deg"] = number_or_null(r.score.angle_error * kDegreesPerRadian);
     row["missing"] = r.missing;
+    row["detected"] = r.detected;
+    row["quality_peak"] = number_or_null(r.quality_peak);
     j["per_image"].push_back(row);
   }
   return j.dump(indent);
@@ -84,12 +125,14 @@ std::string to_json(const Evaluation& e, int indent) {
 std::string to_csv(const Evaluation& e) {
   std::ostringstream out;
   out.precision(17);
-  out << "id,folder,success,best_iou,angle_error_deg,missing\n";
+  out << "id,folder,success,best_iou,angle_error_deg,missing,detected,quality_peak\n";
   for (const ImageResult& r : e.images) {
     out << r.id << ',' << r.folder << ',' << (r.score.success ? 1 : 0) << ',' << r.score.best_iou
         << ',';
     if (!std::isnan(r.score.angle_error)) out << r.score.angle_error * kDegreesPerRadian;
-    out << ',' << (r.missing ? 1 : 0) << '\n';
+    out << ',' << (r.missing ? 1 : 0) << ',' << (r.detected ? 1 : 0) << ',';
+    if (!std::isnan(r.quality_peak)) out << r.quality_peak;
+    out << '\n';
   }
   return out.str();
 }
@@ -99,6 +142,11 @@ std::string describe(const Evaluation& e) {
                      percent(e.summary.ci95.low) + "-" + percent(e.summary.ci95.high) + ") over " +
                      std::to_string(e.summary.images) + " images (" +
                      std::to_string(e.summary.successes) + " successes)";
+  text += "; no grasp detected on " + std::to_string(e.undetected) + " of " +
+          std::to_string(e.images.size() - e.missing.size()) + " images";
+  if (e.quality_peaks.images > 0)
+    text += "; Q peak min " + fixed(e.quality_peaks.min) + ", median " +
+            fixed(e.quality_peaks.median) + ", max " + fixed(e.quality_peaks.max);
   if (!e.missing.empty()) {
     text += "; no prediction for " + std::to_string(e.missing.size()) + ":";
     for (const std::string& id : e.missing) text += " " + id;

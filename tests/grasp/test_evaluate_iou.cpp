@@ -1,7 +1,8 @@
 // evaluate_iou end to end on the real Cornell samples (../shared/data/cornell/01), with the
 // ground-truth positives given back as predictions: as they are, turned by 45 degrees, shifted
 // along the grasp axis by half the opening (checked against OpenCV's convex intersection), with a
-// file missing; exit codes, --json and --out.
+// file missing; exit codes, --json and --out; images without a detected grasp and the spread of
+// the Q peaks.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +16,7 @@
 #include "tool_runner.hpp"
 #include "vqgrasp/data/cornell.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
+#include "vqgrasp/grasp/evaluation.hpp"
 
 namespace vqgrasp {
 namespace {
@@ -179,6 +181,50 @@ TEST_F(EvaluateIou, PredictionsMayMirrorTheDatasetFolders) {
   EXPECT_DOUBLE_EQ(Json::parse(run.out)["accuracy"].get<double>(), 1.0);
 }
 
+// A predictor with Q maps whose peaks are 0.1, 0.3, 0.5, 0.7 on the first four images and a grasp
+// only on the two above 0.4: two images undetected, peaks min 0.1, median 0.4, max 0.7.
+TEST_F(EvaluateIou, CountsUndetectedImagesAndSpreadsTheQPeaks) {
+  const data::CornellDataset dataset(kCornell);
+  std::map<std::string, double> peak;
+  const std::vector<std::size_t> first_four{0, 1, 2, 3};
+  for (std::size_t i : first_four) peak[dataset[i].id] = 0.1 + 0.2 * static_cast<double>(i);
+  const grasp::Predictor predict = [&](const data::Sample& s) {
+    grasp::ImagePrediction p;
+    p.maps.quality = cv::Mat(8, 8, CV_32FC1, cv::Scalar(0.0));
+    p.maps.quality.at<float>(3, 4) = static_cast<float>(peak.at(s.id));
+    if (peak.at(s.id) > 0.4) p.grasps.push_back(s.positives.front());
+    return std::optional<grasp::ImagePrediction>(p);
+  };
+  const grasp::Evaluation e = grasp::evaluate(dataset, first_four, predict);
+  EXPECT_EQ(e.undetected, 2u);
+  EXPECT_EQ(e.summary.successes, 2);
+  EXPECT_EQ(e.quality_peaks.images, 4u);
+  EXPECT_NEAR(e.quality_peaks.min, 0.1, 1e-6);
+  EXPECT_NEAR(e.quality_peaks.median, 0.4, 1e-6);
+  EXPECT_NEAR(e.quality_peaks.max, 0.7, 1e-6);
+  EXPECT_FALSE(e.images[0].detected);
+  EXPECT_TRUE(e.images[3].detected);
+  EXPECT_NE(grasp::describe(e).find("no grasp detected on 2 of 4 images; Q peak min 0.100, "
+                                    "median 0.400, max 0.700"),
+            std::string::npos)
+      << grasp::describe(e);
+  const Json j = Json::parse(grasp::to_json(e));
+  EXPECT_EQ(j["undetected"], 2);
+  EXPECT_NEAR(j["quality_peak"]["median"].get<double>(), 0.4, 1e-6);
+  EXPECT_NEAR(j["per_image"][1]["quality_peak"].get<double>(), 0.3, 1e-6);
+}
+
+TEST_F(EvaluateIou, PredictionFilesHaveNoQPeaks) {
+  const data::CornellDataset dataset(kCornell);
+  write_predictions(dataset, [](const GraspRectangle& r) { return r; });
+  const Json j = Json::parse(evaluate().out);
+  EXPECT_EQ(j["undetected"], 0);
+  EXPECT_EQ(j["quality_peak"]["images"], 0);
+  EXPECT_TRUE(j["quality_peak"]["median"].is_null());
+  EXPECT_TRUE(j["per_image"][0]["quality_peak"].is_null());
+  EXPECT_TRUE(j["per_image"][0]["detected"].get<bool>());
+}
+
 TEST_F(EvaluateIou, OutWritesCsvJsonAndOverlays) {
   const data::CornellDataset dataset(kCornell);
   write_predictions(dataset, [](const GraspRectangle& r) { return r.translated({15, 0}); });
@@ -191,7 +237,7 @@ TEST_F(EvaluateIou, OutWritesCsvJsonAndOverlays) {
   std::ifstream csv(dir_ / "out" / "results.csv");
   std::string header, line;
   std::getline(csv, header);
-  EXPECT_EQ(header, "id,folder,success,best_iou,angle_error_deg,missing");
+  EXPECT_EQ(header, "id,folder,success,best_iou,angle_error_deg,missing,detected,quality_peak");
   int rows = 0;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 4);  // fold 0 of 5 over 20 images

@@ -20,8 +20,12 @@
 namespace vqgrasp::grasp {
 
 struct DetectorOptions {
-  int crop_size = 300;   ///< side of the square window taken from the image
-  int input_size = 300;  ///< side of the network input the window is resized to
+  /// Side of the square window taken from the image; 0: the checkpoint's (its metadata
+  /// "crop_size", written by train_rggcnn2), else 300.
+  int crop_size = 0;
+  /// Side of the network input the window is resized to; 0: the checkpoint's ("input_size"),
+  /// else the crop side.
+  int input_size = 0;
   PostProcessOptions post_process;
   PeakOptions peaks;  ///< peaks.max_peaks is the number of grasps returned
 };
@@ -36,7 +40,8 @@ struct Detection {
 class GraspDetector {
  public:
   /// Loads a checkpoint of a grasp model (ggcnn, ggcnn2, rggcnn, rggcnn2). FileError or
-  /// ValueError naming the file when it cannot be read or is not a grasp model.
+  /// ValueError naming the file when it cannot be read or is not a grasp model, or when a size
+  /// given in `options` differs from the one the model was trained with.
   explicit GraspDetector(const std::filesystem::path& checkpoint,
                          const DetectorOptions& options = {});
   /// Uses `model` as it is (put in evaluation mode).
@@ -59,6 +64,8 @@ class GraspDetector {
 
  private:
   void adopt(std::shared_ptr<models::GraspModel> model);
+  /// Fills in the sizes left at 0 (300, then the crop side).
+  void resolve_sizes();
   Detection run(const cv::Mat& bgr, const cv::Mat& depth, const data::CropTransform& crop) const;
 
   std::shared_ptr<models::GraspModel> model_;

@@ -3,6 +3,7 @@
 // and their JSON and CSV forms.
 #pragma once
 
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -24,16 +25,28 @@ struct ImagePrediction {
 };
 
 struct ImageResult {
-  std::string id;        ///< "pcd0100"
-  std::string folder;    ///< the dataset subfolder ("01"), or ""
-  bool missing = false;  ///< no prediction for this image (scored as a failure)
+  std::string id;         ///< "pcd0100"
+  std::string folder;     ///< the dataset subfolder ("01"), or ""
+  bool missing = false;   ///< no prediction for this image (scored as a failure)
+  bool detected = false;  ///< the prediction holds at least one grasp
+  /// The peak of the post-processed Q map (NaN without maps, as for prediction files): an image
+  /// on which no grasp was detected had no Q peak at the detection threshold.
+  double quality_peak = std::nan("");
   ImageScore score;
+};
+
+/// How the images' Q peaks spread (images with maps only; all NaN when there are none).
+struct QualityPeaks {
+  std::size_t images = 0;
+  double min = std::nan(""), median = std::nan(""), max = std::nan("");
 };
 
 struct Evaluation {
   std::vector<ImageResult> images;
   AccuracySummary summary;
   std::vector<std::string> missing;  ///< ids of the images without a prediction
+  std::size_t undetected = 0;        ///< images with a prediction that holds no grasp
+  QualityPeaks quality_peaks;
   MetricOptions options;
 };
 
@@ -52,15 +65,19 @@ Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::
                     const Predictor& predict, const MetricOptions& options = {},
                     const ImageCallback& on_image = {});
 
-/// {"accuracy", "ci95": [low, high], "images", "successes", "missing": [ids], "top_n", "iou",
-///  "per_image": [{"id", "success", "best_iou", "angle_error_deg" (null when undefined),
-///  "missing"}]}, compact when indent < 0.
+/// {"accuracy", "ci95": [low, high], "images", "successes", "missing": [ids], "undetected",
+///  "quality_peak": {"images", "min", "median", "max"} (null values without maps), "top_n",
+///  "iou", "per_image": [{"id", "success", "best_iou", "angle_error_deg" (null when undefined),
+///  "missing", "detected", "quality_peak" (null without maps)}]}, compact when indent < 0.
 std::string to_json(const Evaluation& evaluation, int indent = -1);
 
-/// "id,folder,success,best_iou,angle_error_deg,missing" rows (an empty angle when undefined).
+/// "id,folder,success,best_iou,angle_error_deg,missing,detected,quality_peak" rows (an empty
+/// angle or peak when undefined).
 std::string to_csv(const Evaluation& evaluation);
 
-/// "accuracy 85.0% (95% CI 64.0%-94.8%) over 20 images" and, when some are missing, their ids.
+/// "accuracy 85.0% (95% CI 64.0%-94.8%) over 20 images (17 successes)", then how many images
+/// had no grasp detected and, with maps, the spread of the Q peaks ("Q peak min 0.12, median
+/// 0.41, max 0.77"), and, when some are missing, their ids.
 std::string describe(const Evaluation& evaluation);
 
 }  // namespace vqgrasp::grasp
