@@ -76,6 +76,9 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--epochs", options.grasp_epochs, "phase 2 epochs")->check(CLI::PositiveNumber);
   app.add_option("--batch", options.batch_size, "batch size")->check(CLI::PositiveNumber);
+  app.add_option("--batches-per-epoch", options.grasp_batches_per_epoch,
+                 "phase 2 batches per epoch, each from fresh shuffles and augmentation "
+                 "(default: one pass over the labelled images)");
   app.add_option("--lr", options.grasp_learning_rate, "phase 2 learning rate (Adam)");
   app.add_option("--pretrain-lr", options.pretrain_learning_rate, "phase 1 learning rate (Adam)");
   app.add_option("--crop", options.sample.crop.crop_size, "side of the crop about the grasps")

@@ -15,6 +15,7 @@ std::size_t count_batches(std::size_t n, const LoaderOptions& o) {
     throw ValueError("BatchLoader: batch_size " + std::to_string(o.batch_size) + ", workers " +
                      std::to_string(o.workers) + " and prefetch " + std::to_string(o.prefetch) +
                      " must be at least 1");
+  if (o.batches_per_epoch > 0) return o.batches_per_epoch;
   const auto b = static_cast<std::size_t>(o.batch_size);
   return o.drop_last ? n / b : (n + b - 1) / b;
 }
@@ -45,13 +46,20 @@ BatchLoader::~BatchLoader() {
 }
 
 void BatchLoader::start_epoch(int epoch) {
-  std::vector<std::size_t> order = indices_;
   const std::uint64_t epoch_seed =
       detail::stream_seed(options_.seed, static_cast<std::uint64_t>(epoch));
-  if (options_.shuffle) {
-    Generator rng(epoch_seed);
-    rng.shuffle(order);
+  // One pass, or as many passes (each shuffled anew) as a fixed-length epoch needs.
+  const std::size_t wanted = options_.batches_per_epoch > 0
+                                 ? batch_count_ * static_cast<std::size_t>(options_.batch_size)
+                                 : indices_.size();
+  std::vector<std::size_t> order;
+  Generator rng(epoch_seed);
+  while (order.size() < wanted) {
+    std::vector<std::size_t> pass = indices_;
+    if (options_.shuffle) rng.shuffle(pass);
+    order.insert(order.end(), pass.begin(), pass.end());
   }
+  order.resize(wanted);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     ++generation_;

@@ -134,8 +134,9 @@ TrainingRun train_two_phase(const data::CornellDataset& dataset,
 
   // Phase 2: the labelled images only.
   auto& model = dynamic_cast<models::GraspModel&>(*run.model);
-  data::BatchLoader labelled(dataset, run.partition.labelled, true,
-                             loader_options(options, options.seed + 3));
+  data::LoaderOptions grasp_loader = loader_options(options, options.seed + 3);
+  grasp_loader.batches_per_epoch = options.grasp_batches_per_epoch;
+  data::BatchLoader labelled(dataset, run.partition.labelled, true, grasp_loader);
   optim::Adam adam(trainable(model), {options.grasp_learning_rate});
   run_phase(
       "grasp", options.grasp_epochs, labelled, *run.model,

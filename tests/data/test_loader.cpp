@@ -1,5 +1,6 @@
 // The batch loader on a small synthetic set: tensor shapes, epochs covering every sample once,
-// the same batches whatever the number of workers, new orders per epoch, image-only batches.
+// the same batches whatever the number of workers, new orders per epoch, fixed-length epochs,
+// image-only batches.
 #include <gtest/gtest.h>
 
 #include <set>
@@ -73,6 +74,32 @@ TEST_F(Loader, BatchesHaveTheDocumentedShapesAndCoverTheEpochOnce) {
   LoaderOptions drop = small(1);
   drop.drop_last = true;
   EXPECT_EQ(BatchLoader(*dataset_, all(), true, drop).batches_per_epoch(), 2u);
+}
+
+// 7 batches of 5 from 12 samples: 35 positions, passes of 12, 12 and the first 11 of a third,
+// each pass a new permutation, and every position its own augmentation.
+TEST_F(Loader, FixedLengthEpochsCycleThroughFreshShuffles) {
+  LoaderOptions o = small(2);
+  o.batches_per_epoch = 7;
+  BatchLoader loader(*dataset_, all(), true, o);
+  EXPECT_EQ(loader.batches_per_epoch(), 7u);
+  const std::vector<Batch> batches = epoch(loader, 0);
+  ASSERT_EQ(batches.size(), 7u);
+  std::vector<std::size_t> order;
+  for (const Batch& b : batches) {
+    EXPECT_EQ(b.indices.size(), 5u);
+    order.insert(order.end(), b.indices.begin(), b.indices.end());
+  }
+  const std::set<std::size_t> first(order.begin(), order.begin() + 12),
+      second(order.begin() + 12, order.begin() + 24), third(order.begin() + 24, order.end());
+  EXPECT_EQ(first.size(), 12u);
+  EXPECT_EQ(second.size(), 12u);
+  EXPECT_EQ(third.size(), 11u);
+  EXPECT_NE(std::vector<std::size_t>(order.begin(), order.begin() + 12),
+            std::vector<std::size_t>(order.begin() + 12, order.begin() + 24));
+  // The first pass is the one-pass epoch's order.
+  BatchLoader one_pass(*dataset_, all(), true, small(1));
+  EXPECT_EQ(epoch(one_pass, 0)[0].indices, batches[0].indices);
 }
 
 TEST_F(Loader, SameBatchesWhateverTheWorkersAndNewOrdersPerEpoch) {

@@ -25,6 +25,10 @@ struct LoaderOptions {
   int batch_size = 8;
   bool shuffle = true;     ///< a new seeded order each epoch; else the given order
   bool drop_last = false;  ///< leave out a last, smaller batch
+  /// When > 0, every epoch has exactly this many full batches, drawn from successive shuffles
+  /// of the samples (each with fresh augmentation), as dougsm/ggcnn's fixed-length epochs; 0:
+  /// one pass over the samples.
+  std::size_t batches_per_epoch = 0;
   std::uint64_t seed = 0;
   int workers = 2;   ///< threads preparing batches (>= 1)
   int prefetch = 4;  ///< batches prepared ahead of the one being used (>= 1)

@@ -30,6 +30,8 @@ struct TrainOptions {
   bool normalise_reconstruction = true;
   double grasp_learning_rate = 1e-3;
   int batch_size = 8;
+  /// Phase 2 batches per epoch, drawn from fresh shuffles (0: one pass over the labelled images).
+  std::size_t grasp_batches_per_epoch = 0;
   int workers = 2;  ///< loader threads
   data::SampleOptions sample;
   std::uint64_t seed = 0;
