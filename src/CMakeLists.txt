@@ -33,7 +33,7 @@ target_link_libraries(vqgrasp PUBLIC vqgrasp_support vqgrasp_kinematics Eigen3::
 target_include_directories(vqgrasp SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # Areas of the libraries, in dependency order (see docs/architecture.md).
-foreach(area IN ITEMS kinematics core io nn optim models data grasp train)
+foreach(area IN ITEMS kinematics core io nn optim grasp models data detect train)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt")
     add_subdirectory(${area})
   endif()

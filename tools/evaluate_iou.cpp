@@ -12,11 +12,11 @@
 #include "vqgrasp/data/cornell.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
-#include "vqgrasp/grasp/detector.hpp"
-#include "vqgrasp/grasp/evaluation.hpp"
-#include "vqgrasp/grasp/image_selection.hpp"
+#include "vqgrasp/detect/detector.hpp"
+#include "vqgrasp/detect/evaluation.hpp"
+#include "vqgrasp/data/split_spec.hpp"
 #include "vqgrasp/grasp/overlay.hpp"
-#include "vqgrasp/grasp/prediction_files.hpp"
+#include "vqgrasp/detect/prediction_files.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace fs = std::filesystem;
@@ -26,7 +26,7 @@ namespace {
 // The images a --split names ("all" when empty); a malformed spelling is the caller's error.
 std::vector<std::size_t> select(const data::CornellDataset& dataset, const std::string& split) {
   try {
-    return grasp::select_images(dataset, split.empty() ? "all" : split);
+    return data::select_images(dataset, split.empty() ? "all" : split);
   } catch (const ValueError& e) {
     throw UsageError(e.what());
   }
@@ -75,32 +75,32 @@ int main(int argc, char** argv) {
         iou_name == "exact" ? grasp::IouMethod::exact : grasp::IouMethod::rasterised;
 
     std::vector<std::size_t> images;
-    grasp::Predictor predict;
-    std::optional<grasp::GraspDetector> detector;
+    detect::Predictor predict;
+    std::optional<detect::GraspDetector> detector;
     if (!checkpoint.empty()) {
-      grasp::DetectorOptions detector_options;
+      detect::DetectorOptions detector_options;
       detector_options.peaks.max_peaks = top_n;
       detector.emplace(checkpoint, detector_options);
       const std::vector<std::string>& held_out = detector->info().held_out;
       if (split.empty() && held_out.empty())
         std::cerr << "evaluate_iou: the checkpoint lists no held-out images; scoring all\n";
-      images = split.empty() && !held_out.empty() ? grasp::select_ids(dataset, held_out)
+      images = split.empty() && !held_out.empty() ? data::select_ids(dataset, held_out)
                                                   : select(dataset, split);
-      predict = [&](const data::Sample& s) { return grasp::detect_sample(*detector, s); };
+      predict = [&](const data::Sample& s) { return detect::detect_sample(*detector, s); };
     } else {
       images = select(dataset, split);
-      predict = grasp::file_predictor(grasp::PredictionFolder(predictions_dir));
+      predict = detect::file_predictor(detect::PredictionFolder(predictions_dir));
     }
 
-    grasp::ImageCallback on_image;
+    detect::ImageCallback on_image;
     if (!out_dir.empty()) {
       fs::create_directories(fs::path(out_dir) / "overlays");
       if (detector) fs::create_directories(fs::path(out_dir) / "predictions");
-      on_image = [&](const data::Sample& s, const grasp::ImagePrediction* p,
-                     const grasp::ImageResult& r, std::size_t position) {
+      on_image = [&](const data::Sample& s, const detect::ImagePrediction* p,
+                     const detect::ImageResult& r, std::size_t position) {
         if (detector && p)
           data::write_rectangle_file(
-              fs::path(out_dir) / "predictions" / grasp::prediction_file_name(s.id), p->grasps);
+              fs::path(out_dir) / "predictions" / detect::prediction_file_name(s.id), p->grasps);
         if (static_cast<int>(position) >= overlays) return;
         const cv::Mat panel = grasp::overlay_panel(
             data::load_image(s), s.positives, p ? p->grasps : std::vector<grasp::GraspRectangle>{},
@@ -110,16 +110,16 @@ int main(int argc, char** argv) {
       };
     }
 
-    const grasp::Evaluation evaluation =
-        grasp::evaluate(dataset, images, predict, options, on_image);
+    const detect::Evaluation evaluation =
+        detect::evaluate(dataset, images, predict, options, on_image);
     if (!out_dir.empty()) {
-      write_text(fs::path(out_dir) / "results.csv", grasp::to_csv(evaluation));
-      write_text(fs::path(out_dir) / "results.json", grasp::to_json(evaluation, 2) + "\n");
+      write_text(fs::path(out_dir) / "results.csv", detect::to_csv(evaluation));
+      write_text(fs::path(out_dir) / "results.json", detect::to_json(evaluation, 2) + "\n");
     }
     if (json)
-      std::cout << grasp::to_json(evaluation) << "\n";
+      std::cout << detect::to_json(evaluation) << "\n";
     else
-      std::cout << grasp::describe(evaluation) << "\n";
+      std::cout << detect::describe(evaluation) << "\n";
     return 0;
   });
 }

@@ -1,12 +1,12 @@
 // predict_grasp: the best grasps a checkpoint finds in one image, as text or JSON (centre, angle,
-// opening, jaw, quality, corners) and as an overlay PNG; a thin main over grasp::GraspDetector.
+// opening, jaw, quality, corners) and as an overlay PNG; a thin main over detect::GraspDetector.
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "tool_app.hpp"
 #include "vqgrasp/data/depth.hpp"
-#include "vqgrasp/grasp/detector.hpp"
+#include "vqgrasp/detect/detector.hpp"
 #include "vqgrasp/grasp/grasp_report.hpp"
 #include "vqgrasp/grasp/overlay.hpp"
 #include "vqgrasp/support/error.hpp"
@@ -30,13 +30,13 @@ int main(int argc, char** argv) {
   app.add_option("--overlay", overlay, "write the image with the grasps and the maps here (PNG)");
   app.add_flag("--json", json, "print one JSON object on stdout");
   return tools::run_tool(app, argc, argv, [&] {
-    grasp::DetectorOptions options;
+    detect::DetectorOptions options;
     options.peaks.max_peaks = count;
-    const grasp::GraspDetector detector(checkpoint, options);
+    const detect::GraspDetector detector(checkpoint, options);
     const cv::Mat image = cv::imread(image_path, cv::IMREAD_COLOR);
     if (image.empty()) throw FileError(image_path, "not a readable image");
     const cv::Mat depth = depth_path.empty() ? cv::Mat() : data::read_depth_tiff(depth_path);
-    grasp::Detection detection;
+    detect::Detection detection;
     if (!roi.empty()) {
       const std::vector<double> r = tools::parse_number_list(roi, "--roi", 4);
       detection = detector.detect(image, depth, cv::Rect2d(r[0], r[1], r[2], r[3]));

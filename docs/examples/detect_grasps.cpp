@@ -1,5 +1,5 @@
 // Example: detect grasps in an image with a trained checkpoint through
-// vqgrasp::grasp::GraspDetector.
+// vqgrasp::detect::GraspDetector.
 //   detect_grasps CHECKPOINT IMAGE [N]
 // prints the N best grasps (centre, angle, opening, jaw, quality) in the image's coordinates.
 #include <cstdlib>
@@ -14,16 +14,16 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    vqgrasp::grasp::DetectorOptions options;
+    vqgrasp::detect::DetectorOptions options;
     options.peaks.max_peaks = argc > 3 ? std::atoi(argv[3]) : 1;
-    const vqgrasp::grasp::GraspDetector detector(argv[1], options);
+    const vqgrasp::detect::GraspDetector detector(argv[1], options);
     const cv::Mat image = cv::imread(argv[2], cv::IMREAD_COLOR);
     if (image.empty()) {
       std::cerr << "cannot read " << argv[2] << "\n";
       return 1;
     }
     // An RGB model needs no depth; the window is the image's centre 300 x 300.
-    const vqgrasp::grasp::Detection detection = detector.detect(image);
+    const vqgrasp::detect::Detection detection = detector.detect(image);
     for (const vqgrasp::grasp::DetectedGrasp& d : detection.grasps)
       std::cout << "centre " << d.grasp.center << " angle " << d.grasp.angle << " rad, opening "
                 << d.grasp.opening << " px, jaw " << d.grasp.jaw << " px, quality " << d.quality

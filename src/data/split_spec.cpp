@@ -1,8 +1,9 @@
-// Parsing a split spec and building the split it names.
+// Parsing a split spec and building the split it names; the images an evaluation scores.
 #include "vqgrasp/data/split_spec.hpp"
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <numeric>
 
 #include "vqgrasp/support/error.hpp"
@@ -47,6 +48,26 @@ Split make_split(const CornellDataset& dataset, const std::string& spec) {
     return k_fold(n, k)[static_cast<std::size_t>(i)];
   }
   bad(spec, "unknown split");
+}
+
+std::vector<std::size_t> select_images(const CornellDataset& dataset,
+                                       const std::string& split) {
+  return make_split(dataset, split).test;
+}
+
+std::vector<std::size_t> select_ids(const CornellDataset& dataset,
+                                    const std::vector<std::string>& ids) {
+  std::map<std::string, std::size_t> position;
+  for (std::size_t i = 0; i < dataset.size(); ++i) position[dataset[i].id] = i;
+  std::vector<std::size_t> out;
+  for (const std::string& id : ids) {
+    const std::string digits = id.rfind("pcd", 0) == 0 ? id.substr(3) : id;
+    const auto it = position.find(digits);
+    if (it == position.end())
+      throw ValueError("sample '" + id + "' is not in the dataset at " + dataset.root().string());
+    out.push_back(it->second);
+  }
+  return out;
 }
 
 }  // namespace vqgrasp::data

@@ -1,16 +1,3 @@
 vqg_add_test(test_grasp SOURCES test_rectangle.cpp test_target_maps.cpp LIBS vqgrasp::vqgrasp)
 vqg_add_test(test_grasp_detection SOURCES test_iou.cpp test_metric.cpp test_post_process.cpp test_detect.cpp
-                     test_detector.cpp test_image_selection.cpp LIBS vqgrasp::vqgrasp)
-vqg_add_test(test_evaluate_iou SOURCES test_evaluate_iou.cpp
-             LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json)
-if(TARGET evaluate_iou)
-  add_dependencies(test_evaluate_iou evaluate_iou)
-endif()
-add_subdirectory("${PROJECT_SOURCE_DIR}/docs/examples" "${PROJECT_BINARY_DIR}/docs/examples")
-vqg_add_test(test_predict_grasp SOURCES test_predict_grasp.cpp
-             LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json)
-foreach(dependency IN ITEMS evaluate_iou predict_grasp example_detect_grasps)
-  if(TARGET ${dependency})
-    add_dependencies(test_predict_grasp ${dependency})
-  endif()
-endforeach()
+             LIBS vqgrasp::vqgrasp)

@@ -12,29 +12,29 @@
 #include "vqgrasp/data/cornell.hpp"
 #include "vqgrasp/grasp/metric.hpp"
 #include "vqgrasp/grasp/post_process.hpp"
-#include "vqgrasp/grasp/prediction_files.hpp"
+#include "vqgrasp/detect/prediction_files.hpp"
 
-namespace vqgrasp::grasp {
+namespace vqgrasp::detect {
 
 /// What a detector says about one image: rectangles in the image's coordinates, best first,
 /// and, for a network, the maps they were read from (empty otherwise).
 struct ImagePrediction {
-  std::vector<GraspRectangle> grasps;
-  GraspMaps maps;
+  std::vector<grasp::GraspRectangle> grasps;
+  grasp::GraspMaps maps;
 };
 
 struct ImageResult {
   std::string id;        ///< "pcd0100"
   std::string folder;    ///< the dataset subfolder ("01"), or ""
   bool missing = false;  ///< no prediction for this image (scored as a failure)
-  ImageScore score;
+  grasp::ImageScore score;
 };
 
 struct Evaluation {
   std::vector<ImageResult> images;
-  AccuracySummary summary;
+  grasp::AccuracySummary summary;
   std::vector<std::string> missing;  ///< ids of the images without a prediction
-  MetricOptions options;
+  grasp::MetricOptions options;
 };
 
 /// The detector: the prediction for a sample, or nullopt when it has none.
@@ -49,7 +49,7 @@ using ImageCallback = std::function<void(const data::Sample&, const ImagePredict
 /// Scores the samples at `indices` (positions in dataset.samples()) against their positive
 /// rectangles, in order, with a progress line on stderr.
 Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::size_t>& indices,
-                    const Predictor& predict, const MetricOptions& options = {},
+                    const Predictor& predict, const grasp::MetricOptions& options = {},
                     const ImageCallback& on_image = {});
 
 /// {"accuracy", "ci95": [low, high], "images", "successes", "missing": [ids], "top_n", "iou",
@@ -63,4 +63,4 @@ std::string to_csv(const Evaluation& evaluation);
 /// "accuracy 85.0% (95% CI 64.0%-94.8%) over 20 images" and, when some are missing, their ids.
 std::string describe(const Evaluation& evaluation);
 
-}  // namespace vqgrasp::grasp
+}  // namespace vqgrasp::detect

@@ -12,24 +12,24 @@
 #include "vqgrasp/data/crop.hpp"
 #include "vqgrasp/data/inputs.hpp"
 #include "vqgrasp/grasp/detect.hpp"
-#include "vqgrasp/grasp/evaluation.hpp"
+#include "vqgrasp/detect/evaluation.hpp"
 #include "vqgrasp/grasp/post_process.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/model.hpp"
 
-namespace vqgrasp::grasp {
+namespace vqgrasp::detect {
 
 struct DetectorOptions {
   int crop_size = 300;   ///< side of the square window taken from the image
   int input_size = 300;  ///< side of the network input the window is resized to
-  PostProcessOptions post_process;
-  PeakOptions peaks;  ///< peaks.max_peaks is the number of grasps returned
+  grasp::PostProcessOptions post_process;
+  grasp::PeakOptions peaks;  ///< peaks.max_peaks is the number of grasps returned
 };
 
 /// One image's detection.
 struct Detection {
-  std::vector<DetectedGrasp> grasps;  ///< in image coordinates, best first
-  GraspMaps maps;                     ///< post-processed, input_size x input_size
+  std::vector<grasp::DetectedGrasp> grasps;  ///< in image coordinates, best first
+  grasp::GraspMaps maps;                     ///< post-processed, input_size x input_size
   cv::Matx23d image_to_maps;          ///< image pixels -> map pixels (the crop transform)
 };
 
@@ -71,4 +71,4 @@ class GraspDetector {
 /// mean centre of the sample's positive rectangles (the image centre when it has none).
 ImagePrediction detect_sample(const GraspDetector& detector, const data::Sample& sample);
 
-}  // namespace vqgrasp::grasp
+}  // namespace vqgrasp::detect

@@ -4,10 +4,10 @@
 #include <filesystem>
 
 #include "vqgrasp/data/splits.hpp"
-#include "vqgrasp/grasp/image_selection.hpp"
+#include "vqgrasp/data/split_spec.hpp"
 #include "vqgrasp/support/error.hpp"
 
-namespace vqgrasp::grasp {
+namespace vqgrasp::data {
 namespace {
 const std::filesystem::path kCornell = std::filesystem::path(VQG_SHARED_DATA_DIR) / "cornell";
 
@@ -21,27 +21,27 @@ class ImageSelection : public ::testing::Test {
 }  // namespace
 
 TEST_F(ImageSelection, SplitSpellings) {
-  const data::CornellDataset dataset(kCornell / "01");
+  const CornellDataset dataset(kCornell / "01");
   const std::vector<std::size_t> all = select_images(dataset, "all");
   ASSERT_EQ(all.size(), 20u);
   for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(all[i], i);
-  EXPECT_EQ(select_images(dataset, "image"), data::split_image_wise(20).test);
+  EXPECT_EQ(select_images(dataset, "image"), split_image_wise(20).test);
   EXPECT_EQ(select_images(dataset, "image").size(), 2u);
-  EXPECT_EQ(select_images(dataset, "kfold:4:3"), data::k_fold(20, 4)[3].test);
+  EXPECT_EQ(select_images(dataset, "kfold:4:3"), k_fold(20, 4)[3].test);
   EXPECT_EQ(select_images(dataset, "kfold:4:3").size(), 5u);
   // Object-wise over folders: one folder is one object, too few to split.
   EXPECT_THROW(select_images(dataset, "object"), Error);
 }
 
 TEST_F(ImageSelection, BadSpellingsAreValueErrors) {
-  const data::CornellDataset dataset(kCornell / "01");
+  const CornellDataset dataset(kCornell / "01");
   for (const char* bad :
        {"images", "kfold:4", "kfold:x:1", "kfold:4:4", "kfold:1:0", "kfold:30:0", "kfold:4:-1", ""})
     EXPECT_THROW(select_images(dataset, bad), ValueError) << bad;
 }
 
 TEST_F(ImageSelection, HeldOutIdsWithOrWithoutPrefix) {
-  const data::CornellDataset dataset(kCornell / "01");
+  const CornellDataset dataset(kCornell / "01");
   const std::vector<std::size_t> picked = select_ids(dataset, {"pcd0199", "0100", "0120"});
   ASSERT_EQ(picked.size(), 3u);
   EXPECT_EQ(dataset[picked[0]].id, "0199");
@@ -55,4 +55,4 @@ TEST_F(ImageSelection, HeldOutIdsWithOrWithoutPrefix) {
   }
 }
 
-}  // namespace vqgrasp::grasp
+}  // namespace vqgrasp::data

@@ -6,12 +6,12 @@
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
+#include "vqgrasp/detect/detector.hpp"
 #include "vqgrasp/grasp/affine.hpp"
-#include "vqgrasp/grasp/detector.hpp"
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/support/error.hpp"
 
-namespace vqgrasp::grasp {
+namespace vqgrasp::detect {
 namespace {
 namespace fs = std::filesystem;
 
@@ -55,7 +55,7 @@ TEST_F(Detector, LoadsTheCheckpointAndFindsGraspsInTheCentreWindow) {
   ASSERT_FALSE(d.grasps.empty());
   EXPECT_LE(d.grasps.size(), 5u);
   for (std::size_t i = 0; i < d.grasps.size(); ++i) {
-    const Grasp& g = d.grasps[i].grasp;
+    const grasp::Grasp& g = d.grasps[i].grasp;
     // The centre window of a 640 x 480 image is [169.5, 469.5] x [89.5, 389.5].
     EXPECT_GT(g.center.x, 169.5 + 20);
     EXPECT_LT(g.center.x, 469.5 - 20);
@@ -64,7 +64,7 @@ TEST_F(Detector, LoadsTheCheckpointAndFindsGraspsInTheCentreWindow) {
     EXPECT_GT(d.grasps[i].quality, 0.2);
     EXPECT_DOUBLE_EQ(g.jaw, g.opening / 2);
     // The centre maps back onto the map pixel the quality was read from.
-    const cv::Point2d m = apply_affine(d.image_to_maps, g.center);
+    const cv::Point2d m = grasp::apply_affine(d.image_to_maps, g.center);
     EXPECT_NEAR(m.x, std::round(m.x), 1e-6);
     EXPECT_NEAR(d.maps.quality.at<float>(cvRound(m.y), cvRound(m.x)), d.grasps[i].quality, 1e-6);
     if (i > 0) {
@@ -93,7 +93,7 @@ TEST_F(Detector, RegionOfInterestChoosesTheWindow) {
   // A smaller region is magnified to the network input: grasps stay inside it, openings shrink.
   const Detection small = detector_.detect(image_, {}, cv::Rect2d(250, 180, 150, 150));
   EXPECT_EQ(small.maps.quality.size(), cv::Size(300, 300));
-  for (const DetectedGrasp& g : small.grasps) {
+  for (const grasp::DetectedGrasp& g : small.grasps) {
     EXPECT_GT(g.grasp.center.x, 250);
     EXPECT_LT(g.grasp.center.x, 400);
     EXPECT_GT(g.grasp.center.y, 180);
@@ -117,4 +117,4 @@ TEST(DetectorErrors, RefusesModelsWithoutGraspMapsAndMissingDepth) {
   EXPECT_NO_THROW(detector.detect(image, depth));
 }
 
-}  // namespace vqgrasp::grasp
+}  // namespace vqgrasp::detect

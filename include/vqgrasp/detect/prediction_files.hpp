@@ -10,7 +10,7 @@
 
 #include "vqgrasp/grasp/rectangle.hpp"
 
-namespace vqgrasp::grasp {
+namespace vqgrasp::detect {
 
 /// "pcd0100grasps.txt" for id "0100".
 std::string prediction_file_name(const std::string& id);
@@ -26,11 +26,11 @@ class PredictionFolder {
   std::filesystem::path find(const std::string& id, const std::string& folder) const;
   /// The predictions of that file, best first; nullopt when there is no file. FileError (naming
   /// the file and line) when it is malformed.
-  std::optional<std::vector<GraspRectangle>> read(const std::string& id,
+  std::optional<std::vector<grasp::GraspRectangle>> read(const std::string& id,
                                                   const std::string& folder) const;
 
  private:
   std::filesystem::path root_;
 };
 
-}  // namespace vqgrasp::grasp
+}  // namespace vqgrasp::detect

@@ -1,5 +1,5 @@
 // The detector: crop, normalise, run the network, post-process, detect.
-#include "vqgrasp/grasp/detector.hpp"
+#include "vqgrasp/detect/detector.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "vqgrasp/grasp/grasp_report.hpp"
 #include "vqgrasp/support/error.hpp"
 
-namespace vqgrasp::grasp {
+namespace vqgrasp::detect {
 namespace {
 
 data::InputKind input_kind_of(std::int64_t channels) {
@@ -105,10 +105,10 @@ Detection GraspDetector::run(const cv::Mat& bgr, const cv::Mat& depth,
   const models::GraspMaps out = model_->forward(x);
   Detection detection;
   detection.maps =
-      post_process({to_mat(out.pos), to_mat(out.cos), to_mat(out.sin), to_mat(out.width)},
+      grasp::post_process({to_mat(out.pos), to_mat(out.cos), to_mat(out.sin), to_mat(out.width)},
                    options_.post_process);
   detection.image_to_maps = crop.matrix();
-  detection.grasps = detect_grasps(detection.maps, options_.peaks, crop.matrix());
+  detection.grasps = grasp::detect_grasps(detection.maps, options_.peaks, crop.matrix());
   return detection;
 }
 
@@ -117,8 +117,8 @@ ImagePrediction detect_sample(const GraspDetector& detector, const data::Sample&
   const cv::Mat depth = data::needs_depth(detector.input()) ? data::load_depth(sample) : cv::Mat();
   const Detection d = sample.positives.empty()
                           ? detector.detect(image, depth)
-                          : detector.detect_at(image, depth, mean_center(sample.positives));
-  return {rectangles_of(d.grasps), d.maps};
+                          : detector.detect_at(image, depth, grasp::mean_center(sample.positives));
+  return {grasp::rectangles_of(d.grasps), d.maps};
 }
 
-}  // namespace vqgrasp::grasp
+}  // namespace vqgrasp::detect

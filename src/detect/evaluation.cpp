@@ -1,5 +1,5 @@
 // The scoring loop over a dataset and its JSON and CSV reports.
-#include "vqgrasp/grasp/evaluation.hpp"
+#include "vqgrasp/detect/evaluation.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -8,7 +8,7 @@
 
 #include "vqgrasp/support/progress.hpp"
 
-namespace vqgrasp::grasp {
+namespace vqgrasp::detect {
 namespace {
 constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
 
@@ -21,7 +21,7 @@ std::string percent(double fraction) {
 
 Predictor file_predictor(const PredictionFolder& folder) {
   return [folder](const data::Sample& s) -> std::optional<ImagePrediction> {
-    std::optional<std::vector<GraspRectangle>> rectangles = folder.read(s.id, s.folder);
+    std::optional<std::vector<grasp::GraspRectangle>> rectangles = folder.read(s.id, s.folder);
     if (!rectangles) return std::nullopt;
     ImagePrediction p;
     p.grasps = std::move(*rectangles);
@@ -30,12 +30,12 @@ Predictor file_predictor(const PredictionFolder& folder) {
 }
 
 Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::size_t>& indices,
-                    const Predictor& predict, const MetricOptions& options,
+                    const Predictor& predict, const grasp::MetricOptions& options,
                     const ImageCallback& on_image) {
   Evaluation out;
   out.options = options;
   ProgressLine progress("evaluate", static_cast<std::int64_t>(indices.size()));
-  std::vector<ImageScore> scores;
+  std::vector<grasp::ImageScore> scores;
   for (std::size_t k = 0; k < indices.size(); ++k) {
     const data::Sample& sample = dataset[indices[k]];
     const std::optional<ImagePrediction> prediction = predict(sample);
@@ -43,7 +43,7 @@ Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::
     result.id = "pcd" + sample.id;
     result.folder = sample.folder;
     result.missing = !prediction.has_value();
-    result.score = score_image(prediction ? prediction->grasps : std::vector<GraspRectangle>{},
+    result.score = grasp::score_image(prediction ? prediction->grasps : std::vector<grasp::GraspRectangle>{},
                                sample.positives, options);
     if (result.missing) out.missing.push_back(result.id);
     scores.push_back(result.score);
@@ -52,7 +52,7 @@ Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::
     progress.update(static_cast<std::int64_t>(k + 1));
   }
   progress.finish();
-  out.summary = summarise(scores);
+  out.summary = grasp::summarise(scores);
   return out;
 }
 
@@ -64,7 +64,7 @@ std::string to_json(const Evaluation& e, int indent) {
   j["successes"] = e.summary.successes;
   j["missing"] = e.missing;
   j["top_n"] = e.options.top_n;
-  j["iou"] = e.options.iou_method == IouMethod::exact ? "exact" : "rasterised";
+  j["iou"] = e.options.iou_method == grasp::IouMethod::exact ? "exact" : "rasterised";
   j["per_image"] = nlohmann::ordered_json::array();
   for (const ImageResult& r : e.images) {
     nlohmann::ordered_json row;
@@ -106,4 +106,4 @@ std::string describe(const Evaluation& e) {
   return text;
 }
 
-}  // namespace vqgrasp::grasp
+}  // namespace vqgrasp::detect

@@ -1,10 +1,10 @@
 // Locating and reading per-image prediction files.
-#include "vqgrasp/grasp/prediction_files.hpp"
+#include "vqgrasp/detect/prediction_files.hpp"
 
 #include "vqgrasp/data/rectangle_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
-namespace vqgrasp::grasp {
+namespace vqgrasp::detect {
 
 std::string prediction_file_name(const std::string& id) {
   return "pcd" + id + "grasps.txt";
@@ -24,11 +24,11 @@ std::filesystem::path PredictionFolder::find(const std::string& id,
   return {};
 }
 
-std::optional<std::vector<GraspRectangle>> PredictionFolder::read(const std::string& id,
+std::optional<std::vector<grasp::GraspRectangle>> PredictionFolder::read(const std::string& id,
                                                                   const std::string& folder) const {
   const std::filesystem::path file = find(id, folder);
   if (file.empty()) return std::nullopt;
   return data::read_rectangle_file(file).rectangles;
 }
 
-}  // namespace vqgrasp::grasp
+}  // namespace vqgrasp::detect
