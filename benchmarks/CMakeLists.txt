@@ -3,6 +3,7 @@ find_package(benchmark REQUIRED)
 
 add_executable(bench_conv_layers bench_conv_layers.cpp)
 target_link_libraries(bench_conv_layers PRIVATE vqgrasp::vqgrasp benchmark::benchmark)
+target_include_directories(bench_conv_layers PRIVATE "${PROJECT_SOURCE_DIR}/src")  # conv_kernels
 vqg_configure_executable(bench_conv_layers)
 
 # vqgrasp_bench shares the tools' command-line handling, so it needs VQG_BUILD_TOOLS.

@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "vqgrasp/core/conv_kernels.hpp"
+#include "core/conv_kernels.hpp"
 #include "vqgrasp/core/random.hpp"
 #include "vqgrasp/support/threads.hpp"
 

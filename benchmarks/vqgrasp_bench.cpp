@@ -95,8 +95,8 @@ std::function<void()> make_step(const Settings& s, int batch) {
     };
   }
   auto grasp = std::dynamic_pointer_cast<models::GraspModel>(model);
-  models::GraspMaps targets;
-  for (Tensor* t : {&targets.pos, &targets.cos, &targets.sin, &targets.width})
+  grasp::NetworkMaps<Tensor> targets;
+  for (Tensor* t : {&targets.quality, &targets.cos2, &targets.sin2, &targets.width})
     *t = Tensor::uniform({batch, 1, s.size, s.size}, 0.0f, 1.0f, gen);
   return [grasp, adam, x, targets] {
     adam->zero_grad();

@@ -25,10 +25,6 @@ install(FILES "${PROJECT_BINARY_DIR}/vqgraspConfig.cmake"
               cmake/FindSuiteSparse.cmake
         DESTINATION ${VQG_CMAKE_INSTALL_DIR})
 
-set(VQG_PC_NATIVE_FLAG "")
-if(VQG_NATIVE)
-  set(VQG_PC_NATIVE_FLAG "-march=native")
-endif()
 set(VQG_PC_SPQR_LIBS "")
 if(VQG_WITH_SPQR)
   set(VQG_PC_SPQR_LIBS "-lspqr -lcholmod -lsuitesparseconfig -llapack -lblas")

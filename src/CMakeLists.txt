@@ -2,24 +2,28 @@
 # vqgrasp (tensors, networks, data, grasps, training). Each area adds its sources in its folder.
 configure_file("${PROJECT_SOURCE_DIR}/include/vqgrasp/support/version.hpp.in"
                "${PROJECT_BINARY_DIR}/include/vqgrasp/support/version.hpp" @ONLY)
+configure_file("${PROJECT_SOURCE_DIR}/include/vqgrasp/support/config.hpp.in"
+               "${PROJECT_BINARY_DIR}/include/vqgrasp/support/config.hpp")
+
+# OpenCV through its imported targets: core and imgproc appear in public headers, the rest not.
+set(VQG_OPENCV_PUBLIC opencv_core opencv_imgproc)
+set(VQG_OPENCV_PRIVATE opencv_imgcodecs opencv_photo)
 
 add_library(vqgrasp_support)
 add_library(vqgrasp::support ALIAS vqgrasp_support)
 set_target_properties(vqgrasp_support PROPERTIES EXPORT_NAME support)
 vqg_configure_library(vqgrasp_support)
-target_link_libraries(vqgrasp_support PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
-if(VQG_WITH_SPQR)
-  target_compile_definitions(vqgrasp_support PUBLIC VQG_WITH_SPQR=1)
-endif()
+# No public header of support needs Eigen (build_info reports its SIMD) or OpenMP (threads).
+target_link_libraries(vqgrasp_support PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
 add_subdirectory(support)
 
 add_library(vqgrasp_kinematics)
 add_library(vqgrasp::kinematics ALIAS vqgrasp_kinematics)
 set_target_properties(vqgrasp_kinematics PROPERTIES EXPORT_NAME kinematics)
 vqg_configure_library(vqgrasp_kinematics)
-target_link_libraries(vqgrasp_kinematics PUBLIC vqgrasp_support Eigen3::Eigen ${OpenCV_LIBS}
-                                         PRIVATE nlohmann_json::nlohmann_json)
-target_include_directories(vqgrasp_kinematics SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+# Eigen is in the public headers; OpenCV only in the camera and mapping files' readers.
+target_link_libraries(vqgrasp_kinematics PUBLIC vqgrasp_support Eigen3::Eigen
+                                         PRIVATE opencv_core nlohmann_json::nlohmann_json)
 if(VQG_WITH_SPQR)
   target_link_libraries(vqgrasp_kinematics PRIVATE SuiteSparse::SPQR)
 endif()
@@ -28,9 +32,10 @@ add_library(vqgrasp)
 add_library(vqgrasp::vqgrasp ALIAS vqgrasp)
 set_target_properties(vqgrasp PROPERTIES EXPORT_NAME vqgrasp)
 vqg_configure_library(vqgrasp)
-target_link_libraries(vqgrasp PUBLIC vqgrasp_support vqgrasp_kinematics Eigen3::Eigen
-                              ${OpenCV_LIBS} PRIVATE nlohmann_json::nlohmann_json)
-target_include_directories(vqgrasp SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+# Eigen (core/tensor.hpp) and OpenCV's core and imgproc (grasp, data) are in public headers.
+target_link_libraries(vqgrasp PUBLIC vqgrasp_support Eigen3::Eigen ${VQG_OPENCV_PUBLIC}
+                              PRIVATE ${VQG_OPENCV_PRIVATE} OpenMP::OpenMP_CXX
+                                      nlohmann_json::nlohmann_json)
 
 # Areas of the libraries, in dependency order (see docs/architecture.md).
 foreach(area IN ITEMS kinematics core io nn optim grasp models data detect train)

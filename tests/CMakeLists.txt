@@ -26,11 +26,23 @@ foreach(area IN ITEMS support kinematics core io nn optim grasp models data dete
   endif()
 endforeach()
 
-# The installed package, used by a tiny consumer project through find_package(vqgrasp CONFIG).
+# The installed package, used by a tiny consumer project through find_package(vqgrasp CONFIG),
+# compiled for another processor than the library.
+if(VQG_NATIVE)
+  set(VQG_CONSUMER_MARCH x86-64)
+else()
+  set(VQG_CONSUMER_MARCH native)
+endif()
 add_test(NAME package.find_package_consumer
          COMMAND ${CMAKE_COMMAND}
                  -DVQG_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DVQG_CONSUMER_MARCH=${VQG_CONSUMER_MARCH}
                  -DVQG_BINARY_DIR=${PROJECT_BINARY_DIR}
                  -DVQG_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
 set_tests_properties(package.find_package_consumer PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+
+# docs/architecture.md's dependency table, checked against every #include of the libraries.
+add_test(NAME architecture.dependencies
+         COMMAND ${CMAKE_COMMAND} -DVQG_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_dependencies.cmake)

@@ -1,19 +1,16 @@
 // baxter_kinematics: forward kinematics (joints -> pose), inverse kinematics (pose -> joints) and
 // the safe grasp plan (pixel grasp -> joint waypoints) of Baxter's arms, as text or one JSON
 // object on stdout.
-#include <iomanip>
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "tool_app.hpp"
-#include "vqgrasp/kinematics/grasp_target.hpp"
-#include "vqgrasp/kinematics/trajectory.hpp"
+#include "vqgrasp/kinematics/arm_report.hpp"
+#include "vqgrasp/kinematics/mapping_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace {
 namespace kin = vqgrasp::kinematics;
-using nlohmann::json;
 using vqgrasp::tools::parse_number_list;
 
 struct Common {
@@ -35,27 +32,8 @@ kin::JointVector joints_from(const std::string& text, const std::string& option)
   return Eigen::Map<const kin::JointVector>(v.data());
 }
 
-json pose_json(const kin::Pose& pose) {
-  const kin::Quaternion q = pose.quaternion();  // canonical: qw >= 0
-  return {{"position", {pose.position.x(), pose.position.y(), pose.position.z()}},
-          {"orientation", {q.x, q.y, q.z, q.w}}};
-}
-
-json vector_json(const kin::JointVector& q) {
-  return std::vector<double>(q.data(), q.data() + 7);
-}
-
 std::string frame_or_default(const kin::ArmModel& model, const std::string& frame) {
   return frame.empty() ? model.default_frame() : frame;
-}
-
-void print_pose(const kin::Pose& pose) {
-  const kin::Quaternion q = pose.quaternion();
-  const kin::Rpy rpy = kin::rotation_to_rpy(pose.rotation);
-  std::cout << std::fixed << std::setprecision(6) << "position    " << pose.position.x() << " "
-            << pose.position.y() << " " << pose.position.z() << " m\n"
-            << "orientation " << q.x << " " << q.y << " " << q.z << " " << q.w << " (qx qy qz qw)\n"
-            << "rpy         " << rpy.roll << " " << rpy.pitch << " " << rpy.yaw << " rad\n";
 }
 
 int run_fk(const Common& common, const std::string& joints_text) {
@@ -65,17 +43,8 @@ int run_fk(const Common& common, const std::string& joints_text) {
   if (!model.within_limits(q))
     std::cerr << "baxter_kinematics: warning: joints outside the URDF limits\n";
   const kin::Pose pose = model.forward(q, frame);
-  if (common.json) {
-    json out = pose_json(pose);
-    out["arm"] = common.arm;
-    out["frame"] = frame;
-    out["joints"] = vector_json(q);
-    out["within_limits"] = model.within_limits(q);
-    std::cout << out.dump() << "\n";
-  } else {
-    std::cout << "frame       " << frame << " in base\n";
-    print_pose(pose);
-  }
+  std::cout << (common.json ? kin::fk_json(model, frame, q, pose) + "\n"
+                            : kin::fk_text(frame, pose));
   return 0;
 }
 
@@ -95,24 +64,9 @@ int run_ik(const Common& common, const std::string& position_text,
   }
   const kin::Pose target = kin::make_pose(Eigen::Vector3d(p[0], p[1], p[2]), quaternion);
   const kin::JointVector joints = kin::solve_ik_or_throw(model, target, frame, seed);
-  const kin::Pose reached = model.forward(joints, frame);
-  const double position_error = (reached.position - target.position).norm();
-  const double orientation_error =
-      kin::rotation_angle_between(reached.rotation, target.rotation) * 180.0 / M_PI;
-  if (common.json) {
-    json out{{"arm", common.arm},
-             {"frame", frame},
-             {"joint_names", model.joint_names()},
-             {"joints", vector_json(joints)},
-             {"position_error_m", position_error},
-             {"orientation_error_deg", orientation_error}};
-    std::cout << out.dump() << "\n";
-  } else {
-    std::cout << std::fixed << std::setprecision(6);
-    for (int i = 0; i < 7; ++i) std::cout << model.joint_names()[i] << " " << joints(i) << "\n";
-    std::cout << "position error " << position_error << " m, orientation error "
-              << orientation_error << " deg\n";
-  }
+  const kin::IkReport report = kin::ik_report(model, target, frame, joints);
+  std::cout << (common.json ? kin::ik_json(model, frame, report) + "\n"
+                            : kin::ik_text(model, report));
   return 0;
 }
 
@@ -138,43 +92,8 @@ int run_plan(const Common& common, PlanArgs& args) {
   args.options.table_z = args.table_z;
   args.options.frame = common.frame;
   const kin::GraspPlan plan = kin::plan_grasp(model, grasp.pose, args.object_height, args.options);
-  if (common.json) {
-    json waypoints = json::array();
-    for (const kin::Waypoint& w : plan.waypoints) {
-      json item = pose_json(w.pose);
-      item["time_s"] = w.time_s;
-      item["phase"] = w.phase;
-      item["joints"] = vector_json(w.joints);
-      item["gripper"] = w.gripper_closed ? "closed" : "open";
-      waypoints.push_back(item);
-    }
-    json grasp_json = pose_json(grasp.pose);
-    grasp_json["opening_m"] = grasp.opening_m;
-    json out{{"arm", common.arm},
-             {"frame", plan.frame},
-             {"mapping", kin::mapping_kind(mapping)},
-             {"joint_names", model.joint_names()},
-             {"grasp", grasp_json},
-             {"table_z", plan.table_z},
-             {"safe_z", plan.safe_z},
-             {"grasp_z", plan.grasp_z},
-             {"waypoints", waypoints}};
-    std::cout << out.dump() << "\n";
-  } else {
-    std::cout << std::fixed << std::setprecision(4) << "grasp in base: " << grasp.pose.position.x()
-              << " " << grasp.pose.position.y() << " " << grasp.pose.position.z() << " m, angle "
-              << kin::grasp_angle_of(grasp.pose.rotation) << " rad, opening " << grasp.opening_m
-              << " m\ntable z " << plan.table_z << ", safe z " << plan.safe_z << ", grasp z "
-              << plan.grasp_z << " (" << plan.frame << ")\n"
-              << "time_s phase gripper x y z | joints\n";
-    for (const kin::Waypoint& w : plan.waypoints) {
-      std::cout << w.time_s << " " << w.phase << " " << (w.gripper_closed ? "closed" : "open")
-                << " " << w.pose.position.x() << " " << w.pose.position.y() << " "
-                << w.pose.position.z() << " |";
-      for (int i = 0; i < 7; ++i) std::cout << " " << w.joints(i);
-      std::cout << "\n";
-    }
-  }
+  std::cout << (common.json ? kin::plan_json(model, kin::mapping_kind(mapping), grasp, plan) + "\n"
+                            : kin::plan_text(grasp, plan));
   return 0;
 }
 

@@ -4,9 +4,7 @@
 // writes into the dataset folder. Without DIR it reads the built-in synthetic dataset.
 #include <algorithm>
 #include <filesystem>
-#include <iomanip>
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "tool_app.hpp"
@@ -18,32 +16,6 @@
 namespace {
 namespace data = vqgrasp::data;
 namespace fs = std::filesystem;
-
-nlohmann::json to_json(const data::Counts& c) {
-  return {{"images", c.images},
-          {"positive", c.positive},
-          {"negative", c.negative},
-          {"dropped_nan_positive", c.dropped_nan_positive},
-          {"dropped_nan_negative", c.dropped_nan_negative},
-          {"incomplete", c.incomplete}};
-}
-
-nlohmann::json to_json(const data::Spread& s) {
-  return {{"n", s.n}, {"min", s.min}, {"max", s.max}, {"mean", s.mean}, {"stddev", s.stddev}};
-}
-
-void print_counts(const std::string& name, const data::Counts& c) {
-  std::cout << std::left << std::setw(8) << name << std::right << std::setw(7) << c.images
-            << std::setw(10) << c.positive << std::setw(10) << c.negative << std::setw(9)
-            << c.dropped_nan_positive << std::setw(9) << c.dropped_nan_negative << std::setw(12)
-            << c.incomplete << "\n";
-}
-
-void print_spread(const std::string& name, const data::Spread& s, const std::string& unit) {
-  std::cout << name << ": " << std::fixed << std::setprecision(1) << "min " << s.min << ", mean "
-            << s.mean << ", max " << s.max << ", stddev " << s.stddev << " " << unit
-            << " (n = " << s.n << ")\n";
-}
 
 // True when `path` would land inside `dir` (after resolving both as far as they exist).
 bool inside(const fs::path& path, const fs::path& dir) {
@@ -84,40 +56,10 @@ int main(int argc, char** argv) {
         throw vqgrasp::FileError(sheet, "cannot write the contact sheet");
     }
     if (json) {
-      nlohmann::json folders = nlohmann::json::object();
-      for (const auto& [name, counts] : s.folders) folders[name] = to_json(counts);
-      std::vector<nlohmann::json> incomplete;
-      for (const data::IncompleteSample& i : dataset.incomplete())
-        incomplete.push_back({{"id", i.id}, {"folder", i.folder}, {"missing", i.missing}});
-      std::cout << nlohmann::json{{"path", root.string()},
-                                  {"total", to_json(s.total)},
-                                  {"folders", folders},
-                                  {"image_sizes", s.image_sizes},
-                                  {"opening_px", to_json(s.opening)},
-                                  {"jaw_px", to_json(s.jaw)},
-                                  {"angle_deg", to_json(s.angle_degrees)},
-                                  {"angle_histogram_30deg_from_-90", s.angle_histogram},
-                                  {"incomplete_samples", incomplete}}
-                       .dump()
-                << "\n";
+      std::cout << data::summary_json(dataset, s) << "\n";
       return 0;
     }
-    std::cout << root.string() << "\n"
-              << "folder   images  positive  negative  nan_pos  nan_neg  incomplete\n";
-    for (const auto& [name, counts] : s.folders) print_counts(name, counts);
-    print_counts("total", s.total);
-    std::cout << "image sizes:";
-    for (const auto& [size, n] : s.image_sizes) std::cout << " " << size << " x" << n;
-    std::cout << "\n";
-    print_spread("opening", s.opening, "px");
-    print_spread("jaw", s.jaw, "px");
-    print_spread("angle", s.angle_degrees, "deg");
-    std::cout << "angle histogram (30 deg bins from -90):";
-    for (int n : s.angle_histogram) std::cout << " " << n;
-    std::cout << "\n";
-    for (const data::IncompleteSample& i : dataset.incomplete())
-      std::cout << "incomplete: " << (i.folder.empty() ? "" : i.folder + "/") << "pcd" << i.id
-                << " lacks " << i.missing << "\n";
+    std::cout << data::summary_text(dataset, s);
     if (!sheet.empty()) std::cout << "contact sheet: " << sheet << "\n";
     return 0;
   });

@@ -3,7 +3,6 @@
 // with a Wilson 95% interval; --out writes per-image CSV/JSON and overlay PNGs (and, for a
 // checkpoint, its grasps as prediction files that --predictions can score again).
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
@@ -11,12 +10,12 @@
 #include "tool_app.hpp"
 #include "vqgrasp/data/cornell.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
+#include "vqgrasp/data/split_spec.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
 #include "vqgrasp/detect/detector.hpp"
 #include "vqgrasp/detect/evaluation.hpp"
-#include "vqgrasp/data/split_spec.hpp"
-#include "vqgrasp/grasp/overlay.hpp"
 #include "vqgrasp/detect/prediction_files.hpp"
+#include "vqgrasp/grasp/overlay.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace fs = std::filesystem;
@@ -30,12 +29,6 @@ std::vector<std::size_t> select(const data::CornellDataset& dataset, const std::
   } catch (const ValueError& e) {
     throw UsageError(e.what());
   }
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw FileError(path.string(), "cannot write");
 }
 
 }  // namespace
@@ -72,7 +65,7 @@ int main(int argc, char** argv) {
     grasp::MetricOptions options;
     options.top_n = top_n;
     options.iou_method =
-        iou_name == "exact" ? grasp::IouMethod::exact : grasp::IouMethod::rasterised;
+        iou_name == "exact" ? grasp::IouMethod::kExact : grasp::IouMethod::kRasterised;
 
     std::vector<std::size_t> images;
     detect::Predictor predict;
@@ -104,7 +97,7 @@ int main(int argc, char** argv) {
         if (static_cast<int>(position) >= overlays) return;
         const cv::Mat panel = grasp::overlay_panel(
             data::load_image(s), s.positives, p ? p->grasps : std::vector<grasp::GraspRectangle>{},
-            p ? p->maps : grasp::GraspMaps{});
+            p ? p->maps : grasp::DetectionMaps{});
         const fs::path png = fs::path(out_dir) / "overlays" / (r.id + ".png");
         if (!cv::imwrite(png.string(), panel)) throw FileError(png.string(), "cannot write");
       };
@@ -113,8 +106,9 @@ int main(int argc, char** argv) {
     const detect::Evaluation evaluation =
         detect::evaluate(dataset, images, predict, options, on_image);
     if (!out_dir.empty()) {
-      write_text(fs::path(out_dir) / "results.csv", detect::to_csv(evaluation));
-      write_text(fs::path(out_dir) / "results.json", detect::to_json(evaluation, 2) + "\n");
+      tools::write_text_file(fs::path(out_dir) / "results.csv", detect::to_csv(evaluation));
+      tools::write_text_file(fs::path(out_dir) / "results.json",
+                             detect::to_json(evaluation, 2) + "\n");
     }
     if (json)
       std::cout << detect::to_json(evaluation) << "\n";

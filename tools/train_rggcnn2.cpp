@@ -4,7 +4,6 @@
 // checkpoint (with the split and held-out ids, for evaluate_iou), the loss history as JSON and a
 // loss-curve PNG into --out. `--describe NAME` prints a model's summary instead.
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -12,12 +11,12 @@
 #include "vqgrasp/data/cornell.hpp"
 #include "vqgrasp/data/split_spec.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
-#include "vqgrasp/io/line_chart.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/models/summary.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/support/version.hpp"
+#include "vqgrasp/train/report.hpp"
 #include "vqgrasp/train/two_phase.hpp"
 
 namespace {
@@ -37,23 +36,6 @@ int describe(const std::string& name, const std::string& options, bool json) {
   return 0;
 }
 
-void write_loss_chart(const fs::path& path, const std::vector<train::EpochRecord>& history,
-                      const std::string& model, double ratio) {
-  std::vector<io::Series> series;
-  for (const std::string phase : {"pretrain", "grasp"}) {
-    io::Series s{phase == "pretrain" ? "phase 1: VQ-VAE" : "phase 2: grasp", {}, {}};
-    for (const auto& r : history)
-      if (r.phase == phase && r.mean_loss > 0) {
-        s.x.push_back(r.epoch);
-        s.y.push_back(r.mean_loss);
-      }
-    if (!s.x.empty()) series.push_back(s);
-  }
-  char title[128];
-  std::snprintf(title, sizeof title, "%s training loss (labelled ratio %.2f)", model.c_str(),
-                ratio);
-  io::save_line_chart(path, series, {title, "epoch", "mean loss (log)", 800, 500, true});
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -62,11 +44,12 @@ int main(int argc, char** argv) {
                              split = "image", input = "rgb";
   bool json = false, augment = false;
   train::TrainOptions options;
-  app.add_option("--describe", describe_name,
-                 "print the summary of a model (ggcnn, ggcnn2, vqvae, rggcnn, rggcnn2) and exit");
+  app.add_option(
+      "--describe", describe_name,
+      "print the summary of a model (" + models::join_names(models::model_names()) + ") and exit");
   app.add_option("--options", model_options, "model options as a JSON object");
   app.add_option("--model", options.model, "the model to train")
-      ->check(CLI::IsMember({"rggcnn2", "rggcnn", "ggcnn2", "ggcnn"}));
+      ->check(CLI::IsMember(models::model_names(true)));
   app.add_option("--data", data_dir, "Cornell-format folder (default: the built-in synthetic set)");
   app.add_option("--split", split, "all, image, object or kfold:K:I (training part is used)");
   app.add_option("--labelled-ratio", options.labelled_ratio,
@@ -124,25 +107,12 @@ int main(int argc, char** argv) {
     info.extra["unlabelled_images"] = std::to_string(run.partition.unlabelled.size());
     models::save_checkpoint(checkpoint, *run.model, info);
 
-    Json history = Json::array();
-    for (const auto& r : run.history)
-      history.push_back({{"phase", r.phase},
-                         {"epoch", r.epoch},
-                         {"mean_loss", r.mean_loss},
-                         {"images", r.images},
-                         {"seconds", r.seconds}});
-    std::ofstream(fs::path(out_dir) / "history.json") << history.dump(2) << "\n";
-    write_loss_chart(fs::path(out_dir) / "loss.png", run.history, options.model,
-                     options.labelled_ratio);
-    const Json summary = {{"checkpoint", checkpoint.string()},
-                          {"model", options.model},
-                          {"labelled_ratio", options.labelled_ratio},
-                          {"labelled_images", run.partition.labelled.size()},
-                          {"unlabelled_images", run.partition.unlabelled.size()},
-                          {"held_out_images", parts.test.size()},
-                          {"history", history}};
+    tools::write_text_file(fs::path(out_dir) / "history.json",
+                           train::history_json(run.history, 2) + "\n");
+    train::save_loss_chart(fs::path(out_dir) / "loss.png", run.history, options.model,
+                           options.labelled_ratio);
     if (json)
-      std::cout << summary.dump() << "\n";
+      std::cout << train::run_summary_json(run, options, checkpoint, parts.test.size()) << "\n";
     else
       std::cout << "checkpoint: " << checkpoint.string()
                 << "\nloss curve: " << (fs::path(out_dir) / "loss.png").string() << "\n";

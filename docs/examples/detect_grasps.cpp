@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
-#include <vqgrasp/grasp/detector.hpp>
+#include <vqgrasp/detect/detector.hpp>
 #include <vqgrasp/support/error.hpp>
 
 int main(int argc, char** argv) {
@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
     // An RGB model needs no depth; the window is the image's centre 300 x 300.
     const vqgrasp::detect::Detection detection = detector.detect(image);
     for (const vqgrasp::grasp::DetectedGrasp& d : detection.grasps)
-      std::cout << "centre " << d.grasp.center << " angle " << d.grasp.angle << " rad, opening "
+      std::cout << "centre " << d.grasp.centre << " angle " << d.grasp.angle << " rad, opening "
                 << d.grasp.opening << " px, jaw " << d.grasp.jaw << " px, quality " << d.quality
                 << "\n";
     if (detection.grasps.empty()) std::cout << "no grasp above the threshold\n";

@@ -1,8 +1,8 @@
 // conv2d and conv_transpose2d: shape checks, the kernel calls, and their backward functions.
 #include "vqgrasp/core/conv.hpp"
 
+#include "conv_kernels.hpp"
 #include "vqgrasp/core/autograd.hpp"
-#include "vqgrasp/core/conv_kernels.hpp"
 #include "vqgrasp/core/profiler.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -56,10 +56,36 @@ ConvGeometry window_geometry(const Tensor& x, const Tensor& weight, std::int64_t
 std::string geometry_text(const Tensor& x, const Tensor& w) {
   return "input " + shape_string(x.shape()) + ", weight " + shape_string(w.shape());
 }
+
+// Records the backward function both ops share: the input's gradient by `input_grad` and the
+// weight's by `weight_grad` (the kernels with the op's roles of image and columns), the bias's by
+// channel sums of the output gradient.
+template <typename InputGrad, typename WeightGrad>
+Tensor record_conv(const Tensor& out, const char* name, const Tensor& x, const Tensor& weight,
+                   const Tensor& bias, const ConvGeometry& g, InputGrad input_grad,
+                   WeightGrad weight_grad) {
+  return autograd::record(
+      out, name, {x, weight, bias},
+      [g, xd = x.detach(), wd = weight.detach(), input_grad, weight_grad](const Tensor& grad,
+                                                                          const auto& need) {
+        std::vector<Tensor> grads(3);
+        if (need[0]) {
+          grads[0] = Tensor::empty(xd.shape());
+          input_grad(g, grad.data(), wd.data(), grads[0].data());
+        }
+        if (need[1]) {
+          grads[1] = Tensor::empty(wd.shape());
+          weight_grad(g, xd.data(), grad.data(), grads[1].data());
+        }
+        if (need[2]) grads[2] = channel_sums(grad);
+        profiler::count_flops(2 * g.macs() * ((need[0] ? 1 : 0) + (need[1] ? 1 : 0)));
+        return grads;
+      });
+}
 }  // namespace
 
 Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
-              const Conv2dOptions& options) {
+              const Conv2dParams& options) {
   profiler::Scope scope("conv2d");
   check_rank4(x, "conv2d", "input");
   check_rank4(weight, "conv2d", "weight");
@@ -82,26 +108,13 @@ Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
   Tensor out = Tensor::empty({g.batch, g.column_channels, g.column_height, g.column_width});
   kernels::forward(g, x.data(), weight.data(), bias.defined() ? bias.data() : nullptr, out.data());
   profiler::count_flops(2 * g.macs());
-  return autograd::record(
-      out, "conv2d", {x, weight, bias},
-      [g, xd = x.detach(), wd = weight.detach()](const Tensor& grad, const auto& need) {
-        std::vector<Tensor> grads(3);
-        if (need[0]) {
-          grads[0] = Tensor::empty(xd.shape());
-          kernels::backward_image(g, grad.data(), wd.data(), grads[0].data());
-        }
-        if (need[1]) {
-          grads[1] = Tensor::empty(wd.shape());
-          kernels::backward_weight(g, xd.data(), grad.data(), grads[1].data());
-        }
-        if (need[2]) grads[2] = channel_sums(grad);
-        profiler::count_flops(2 * g.macs() * ((need[0] ? 1 : 0) + (need[1] ? 1 : 0)));
-        return grads;
-      });
+  // conv2d's adjoint: the input gradient is the image side, the weight gradient as usual.
+  return record_conv(out, "conv2d", x, weight, bias, g, kernels::backward_image,
+                     kernels::backward_weight);
 }
 
 Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
-                        const ConvTranspose2dOptions& options) {
+                        const ConvTranspose2dParams& options) {
   profiler::Scope scope("conv_transpose2d");
   check_rank4(x, "conv_transpose2d", "input");
   check_rank4(weight, "conv_transpose2d", "weight");
@@ -138,21 +151,15 @@ Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bia
         for (std::int64_t e = 0; e < plane; ++e) p[e] += b;
       }
   }
-  return autograd::record(
-      out, "conv_transpose2d", {x, weight, bias},
-      [g, xd = x.detach(), wd = weight.detach()](const Tensor& grad, const auto& need) {
-        std::vector<Tensor> grads(3);
-        if (need[0]) {
-          grads[0] = Tensor::empty(xd.shape());
-          kernels::forward(g, grad.data(), wd.data(), nullptr, grads[0].data());
-        }
-        if (need[1]) {
-          grads[1] = Tensor::empty(wd.shape());
-          kernels::backward_weight(g, grad.data(), xd.data(), grads[1].data());
-        }
-        if (need[2]) grads[2] = channel_sums(grad);
-        profiler::count_flops(2 * g.macs() * ((need[0] ? 1 : 0) + (need[1] ? 1 : 0)));
-        return grads;
+  // The roles swapped: x is the columns side, so its gradient is conv2d's forward of the output
+  // gradient, and the weight gradient takes the output gradient as the image.
+  return record_conv(
+      out, "conv_transpose2d", x, weight, bias, g,
+      [](const ConvGeometry& geometry, const float* grad, const float* w, float* x_grad) {
+        kernels::forward(geometry, grad, w, nullptr, x_grad);
+      },
+      [](const ConvGeometry& geometry, const float* columns, const float* grad, float* w_grad) {
+        kernels::backward_weight(geometry, grad, columns, w_grad);
       });
 }
 

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <vector>
 
-#include "vqgrasp/core/conv_kernels.hpp"
+#include "conv_kernels.hpp"
 #include "vqgrasp/core/tensor.hpp"
 #include "vqgrasp/support/threads.hpp"
 

@@ -1,7 +1,7 @@
 // Naive convolution kernels: the definition of ConvGeometry written out as loops.
 #include <vector>
 
-#include "vqgrasp/core/conv_kernels.hpp"
+#include "conv_kernels.hpp"
 
 namespace vqgrasp::kernels::reference {
 namespace {

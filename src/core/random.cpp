@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp {
 namespace {
@@ -63,7 +64,7 @@ double Generator::normal() {
   const double u1 = 1.0 - uniform_double();  // (0, 1]
   const double u2 = uniform_double();
   const double radius = std::sqrt(-2.0 * std::log(u1));
-  const double angle = 2.0 * M_PI * u2;
+  const double angle = 2.0 * kPi * u2;
   spare_normal_ = radius * std::sin(angle);
   has_spare_normal_ = true;
   return radius * std::cos(angle);

@@ -8,10 +8,10 @@
 
 #include "vqgrasp/grasp/affine.hpp"
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::data {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 // Left (or top) edge of a window of `crop` pixels centred on `centre`, kept inside `extent`.
 int window_start(double centre, int crop, int extent) {

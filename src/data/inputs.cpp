@@ -20,22 +20,22 @@ int input_channels(InputKind kind) {
 }
 
 bool needs_depth(InputKind kind) {
-  return kind != InputKind::rgb;
+  return kind != InputKind::kRgb;
 }
 
 bool needs_rgb(InputKind kind) {
-  return kind != InputKind::depth;
+  return kind != InputKind::kDepth;
 }
 
 InputKind parse_input_kind(const std::string& name) {
-  if (name == "rgb") return InputKind::rgb;
-  if (name == "depth") return InputKind::depth;
-  if (name == "rgbd") return InputKind::rgbd;
+  if (name == "rgb") return InputKind::kRgb;
+  if (name == "depth") return InputKind::kDepth;
+  if (name == "rgbd") return InputKind::kRgbd;
   throw ValueError("unknown input kind \"" + name + "\" (expected rgb, depth or rgbd)");
 }
 
 std::string to_string(InputKind kind) {
-  return kind == InputKind::rgb ? "rgb" : kind == InputKind::depth ? "depth" : "rgbd";
+  return kind == InputKind::kRgb ? "rgb" : kind == InputKind::kDepth ? "depth" : "rgbd";
 }
 
 cv::Mat normalise_rgb(const cv::Mat& bgr) {

@@ -126,7 +126,8 @@ Batch BatchLoader::make_batch(std::uint64_t epoch_seed, std::size_t first_positi
       batch.input =
           Tensor::zeros({b, static_cast<std::int64_t>(s.input.size()) / plane, size, size});
       if (labelled_)
-        for (Tensor* t : {&batch.quality, &batch.cos2, &batch.sin2, &batch.width})
+        for (Tensor* t : {&batch.targets.quality, &batch.targets.cos2, &batch.targets.sin2,
+                          &batch.targets.width})
           *t = Tensor::zeros({b, 1, size, size});
     }
     std::copy(s.input.begin(), s.input.end(),
@@ -134,10 +135,10 @@ Batch BatchLoader::make_batch(std::uint64_t epoch_seed, std::size_t first_positi
                   static_cast<std::int64_t>(k) * static_cast<std::int64_t>(s.input.size()));
     if (labelled_) {
       const std::int64_t at = static_cast<std::int64_t>(k) * plane;
-      copy_plane(s.targets.quality, batch.quality.data() + at);
-      copy_plane(s.targets.cos2, batch.cos2.data() + at);
-      copy_plane(s.targets.sin2, batch.sin2.data() + at);
-      copy_plane(s.targets.width, batch.width.data() + at);
+      copy_plane(s.targets.quality, batch.targets.quality.data() + at);
+      copy_plane(s.targets.cos2, batch.targets.cos2.data() + at);
+      copy_plane(s.targets.sin2, batch.targets.sin2.data() + at);
+      copy_plane(s.targets.width, batch.targets.width.data() + at);
       batch.positives.push_back(std::move(s.positives));
     }
   }

@@ -8,7 +8,7 @@ PreparedSample prepare_sample(const Sample& sample, const SampleOptions& options
   const cv::Mat image = load_image(sample);
   const bool use_grasps = labelled && !sample.positives.empty();
   const cv::Point2d centre = use_grasps
-                                 ? grasp::mean_center(sample.positives)
+                                 ? grasp::mean_centre(sample.positives)
                                  : cv::Point2d((image.cols - 1) / 2.0, (image.rows - 1) / 2.0);
   PreparedSample out{
       CropTransform::random(centre, image.size(), options.crop, rng), {}, labelled, {}, {}};

@@ -1,15 +1,45 @@
-// Counting and statistics over a Cornell dataset.
+// Counting and statistics over a Cornell dataset, and their text and JSON reports.
 #include "vqgrasp/data/summary.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::data {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+
+nlohmann::json to_json(const Counts& c) {
+  return {{"images", c.images},
+          {"positive", c.positive},
+          {"negative", c.negative},
+          {"dropped_nan_positive", c.dropped_nan_positive},
+          {"dropped_nan_negative", c.dropped_nan_negative},
+          {"incomplete", c.incomplete}};
+}
+
+nlohmann::json to_json(const Spread& s) {
+  return {{"n", s.n}, {"min", s.min}, {"max", s.max}, {"mean", s.mean}, {"stddev", s.stddev}};
+}
+
+void print_counts(std::ostream& out, const std::string& name, const Counts& c) {
+  out << std::left << std::setw(8) << name << std::right << std::setw(7) << c.images
+      << std::setw(10) << c.positive << std::setw(10) << c.negative << std::setw(9)
+      << c.dropped_nan_positive << std::setw(9) << c.dropped_nan_negative << std::setw(12)
+      << c.incomplete << "\n";
+}
+
+void print_spread(std::ostream& out, const std::string& name, const Spread& s,
+                  const std::string& unit) {
+  out << name << ": " << std::fixed << std::setprecision(1) << "min " << s.min << ", mean "
+      << s.mean << ", max " << s.max << ", stddev " << s.stddev << " " << unit << " (n = " << s.n
+      << ")\n";
+}
 
 Spread spread(const std::vector<double>& v) {
   Spread s;
@@ -66,7 +96,7 @@ DatasetSummary summarise(const CornellDataset& dataset) {
     for (const grasp::GraspRectangle& r : sample.positives) {
       openings.push_back(r.opening());
       jaws.push_back(r.jaw());
-      const double degrees = r.angle() * 180 / kPi;
+      const double degrees = rad_to_deg(r.angle());
       angles.push_back(degrees);
       s.angle_histogram[static_cast<std::size_t>(
           std::clamp(static_cast<int>((degrees + 90) / 30), 0, 5))] += 1;
@@ -80,6 +110,45 @@ DatasetSummary summarise(const CornellDataset& dataset) {
   s.jaw = spread(jaws);
   s.angle_degrees = spread(angles);
   return s;
+}
+
+std::string summary_json(const CornellDataset& dataset, const DatasetSummary& s) {
+  nlohmann::json folders = nlohmann::json::object();
+  for (const auto& [name, counts] : s.folders) folders[name] = to_json(counts);
+  std::vector<nlohmann::json> incomplete;
+  for (const IncompleteSample& i : dataset.incomplete())
+    incomplete.push_back({{"id", i.id}, {"folder", i.folder}, {"missing", i.missing}});
+  return nlohmann::json{{"path", dataset.root().string()},
+                        {"total", to_json(s.total)},
+                        {"folders", folders},
+                        {"image_sizes", s.image_sizes},
+                        {"opening_px", to_json(s.opening)},
+                        {"jaw_px", to_json(s.jaw)},
+                        {"angle_deg", to_json(s.angle_degrees)},
+                        {"angle_histogram_30deg_from_-90", s.angle_histogram},
+                        {"incomplete_samples", incomplete}}
+      .dump();
+}
+
+std::string summary_text(const CornellDataset& dataset, const DatasetSummary& s) {
+  std::ostringstream out;
+  out << dataset.root().string() << "\n"
+      << "folder   images  positive  negative  nan_pos  nan_neg  incomplete\n";
+  for (const auto& [name, counts] : s.folders) print_counts(out, name, counts);
+  print_counts(out, "total", s.total);
+  out << "image sizes:";
+  for (const auto& [size, n] : s.image_sizes) out << " " << size << " x" << n;
+  out << "\n";
+  print_spread(out, "opening", s.opening, "px");
+  print_spread(out, "jaw", s.jaw, "px");
+  print_spread(out, "angle", s.angle_degrees, "deg");
+  out << "angle histogram (30 deg bins from -90):";
+  for (int n : s.angle_histogram) out << " " << n;
+  out << "\n";
+  for (const IncompleteSample& i : dataset.incomplete())
+    out << "incomplete: " << (i.folder.empty() ? "" : i.folder + "/") << "pcd" << i.id << " lacks "
+        << i.missing << "\n";
+  return out.str();
 }
 
 }  // namespace vqgrasp::data

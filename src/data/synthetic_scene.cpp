@@ -7,10 +7,10 @@
 
 #include "seeds.hpp"
 #include "vqgrasp/core/random.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::data {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 const cv::Size kSize(640, 480);
 constexpr double kMaxOpening = 140.0;  // the widest the simulated gripper opens, pixels
 constexpr int kShift = 4;              // sub-pixel bits of OpenCV's drawing functions
@@ -18,7 +18,7 @@ constexpr int kShift = 4;              // sub-pixel bits of OpenCV's drawing fun
 // A piece of an object. bar: `length` along `angle`, `width` across; disk: diameter `length`;
 // ring: outer diameter `length`, wall `width` (a mug's body, open inside).
 struct Part {
-  enum class Kind { bar, disk, ring } kind;
+  enum class Kind { kBar, kDisk, kRing } kind;
   cv::Point2d centre;
   double angle = 0.0;
   double length = 0.0;
@@ -53,7 +53,7 @@ cv::Scalar random_colour(Generator& g) {
 
 Part bar(cv::Point2d centre, double angle, double length, double width, cv::Scalar colour,
          double height) {
-  return {Part::Kind::bar, centre, angle, length, width, colour, height};
+  return {Part::Kind::kBar, centre, angle, length, width, colour, height};
 }
 
 // The main object of an object id, in its own frame (centred near the origin, angle 0).
@@ -68,7 +68,7 @@ Object make_object(std::uint64_t seed, int object_id) {
     o.parts.push_back(
         bar({0, 0}, 0, length, uniform(g, 28, std::min(75.0, 0.8 * length)), colour, height));
   } else if (o.kind == "cylinder") {
-    o.parts.push_back({Part::Kind::disk, {0, 0}, 0, uniform(g, 36, 118), 0, colour, height});
+    o.parts.push_back({Part::Kind::kDisk, {0, 0}, 0, uniform(g, 36, 118), 0, colour, height});
   } else if (o.kind == "l_shape") {
     const double w = uniform(g, 22, 40), a = uniform(g, 70, 130), b = uniform(g, 50, 100);
     o.parts.push_back(bar({0, 0}, 0, a, w, colour, height));
@@ -81,7 +81,7 @@ Object make_object(std::uint64_t seed, int object_id) {
     const double d = uniform(g, 60, 100), wall = uniform(g, 6, 10), handle = uniform(g, 24, 34);
     o.parts.push_back(
         bar({d / 2 + handle / 2 - 3, 0}, 0, handle, uniform(g, 9, 14), colour, height * 0.8));
-    o.parts.push_back({Part::Kind::ring, {0, 0}, 0, d, wall, colour, height});
+    o.parts.push_back({Part::Kind::kRing, {0, 0}, 0, d, wall, colour, height});
   } else {  // a hammer or a screwdriver: a handle and a grey metal head or shaft
     const double length = uniform(g, 90, 150), w = uniform(g, 14, 24);
     const cv::Scalar metal = cv::Scalar::all(uniform(g, 90, 150));
@@ -118,13 +118,13 @@ double radius(const Object& o) {
 
 // Draws the part's footprint (for a ring: its wall) into `target` with `value`.
 void draw_part(cv::Mat& target, const Part& p, const cv::Scalar& value) {
-  if (p.kind == Part::Kind::bar) {
+  if (p.kind == Part::Kind::kBar) {
     const grasp::GraspRectangle r =
         grasp::Grasp{p.centre, p.angle, p.length, p.width}.as_rectangle();
     std::vector<cv::Point> poly;
     for (const cv::Point2d& c : r.corners()) poly.push_back(fixed(c));
     cv::fillConvexPoly(target, poly, value, cv::LINE_8, kShift);
-  } else if (p.kind == Part::Kind::disk) {
+  } else if (p.kind == Part::Kind::kDisk) {
     cv::circle(target, fixed(p.centre), static_cast<int>(std::lround(p.length / 2 * (1 << kShift))),
                value, cv::FILLED, cv::LINE_8, kShift);
   } else {
@@ -136,7 +136,7 @@ void draw_part(cv::Mat& target, const Part& p, const cv::Scalar& value) {
 
 // The inside of a ring (a mug's floor), drawn after the wall.
 void draw_inside(cv::Mat& target, const Part& p, const cv::Scalar& value) {
-  if (p.kind != Part::Kind::ring) return;
+  if (p.kind != Part::Kind::kRing) return;
   cv::circle(target, fixed(p.centre),
              static_cast<int>(std::lround((p.length / 2 - p.width) * (1 << kShift))), value,
              cv::FILLED, cv::LINE_8, kShift);
@@ -177,7 +177,7 @@ void candidates(const Part& p, Generator& g, std::vector<grasp::Grasp>& good,
   const double jaw = uniform(g, 14, 32);
   const auto jitter = [&] { return uniform(g, -0.14, 0.14); };
   const cv::Point2d axis(std::cos(p.angle), -std::sin(p.angle));
-  if (p.kind == Part::Kind::bar) {
+  if (p.kind == Part::Kind::kBar) {
     const double reach = std::max(0.0, p.length / 2 - jaw / 2 - 2);
     for (int i = 0; i < 4; ++i)
       good.push_back({p.centre + uniform(g, -reach, reach) * axis, p.angle + kPi / 2 + jitter(),
@@ -187,7 +187,7 @@ void candidates(const Part& p, Generator& g, std::vector<grasp::Grasp>& good,
     // Across, but narrower than the part: too wide for this opening.
     bad.push_back({p.centre + uniform(g, -reach, reach) * axis, p.angle + kPi / 2 + jitter(),
                    p.width * uniform(g, 0.4, 0.8), jaw});
-  } else if (p.kind == Part::Kind::disk) {
+  } else if (p.kind == Part::Kind::kDisk) {
     const double opening = p.length + uniform(g, 14, 26);
     for (int i = 0; i < 3; ++i) {
       const double a = uniform(g, -kPi / 2, kPi / 2);
@@ -321,8 +321,8 @@ SyntheticScene render_synthetic_scene(std::uint64_t seed, int index) {
     for (const Part& p : o.parts) {
       draw_part(colour, p, p.colour * 0.6);  // a darker rim, then the face inset
       Part face = p;
-      face.length = p.kind == Part::Kind::ring ? p.length - 1 : std::max(1.0, p.length - 3);
-      face.width = p.kind == Part::Kind::ring ? p.width - 2 : std::max(1.0, p.width - 3);
+      face.length = p.kind == Part::Kind::kRing ? p.length - 1 : std::max(1.0, p.length - 3);
+      face.width = p.kind == Part::Kind::kRing ? p.width - 2 : std::max(1.0, p.width - 3);
       draw_part(colour, face, p.colour * uniform(g, 0.95, 1.1));
       draw_inside(colour, p, p.colour * 0.45);
       draw_part(depth, p, cv::Scalar(board_depth - p.height));

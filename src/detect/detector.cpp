@@ -7,6 +7,7 @@
 #include "vqgrasp/core/autograd.hpp"
 #include "vqgrasp/core/tensor.hpp"
 #include "vqgrasp/grasp/grasp_report.hpp"
+#include "vqgrasp/models/registry.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::detect {
@@ -15,11 +16,11 @@ namespace {
 data::InputKind input_kind_of(std::int64_t channels) {
   switch (channels) {
     case 1:
-      return data::InputKind::depth;
+      return data::InputKind::kDepth;
     case 3:
-      return data::InputKind::rgb;
+      return data::InputKind::kRgb;
     case 4:
-      return data::InputKind::rgbd;
+      return data::InputKind::kRgbd;
     default:
       throw ValueError("GraspDetector: a model with " + std::to_string(channels) +
                        " input channels takes none of rgb (3), depth (1) or rgbd (4)");
@@ -32,7 +33,8 @@ std::shared_ptr<models::GraspModel> grasp_model(const std::filesystem::path& pat
   auto grasp = std::dynamic_pointer_cast<models::GraspModel>(model);
   if (!grasp)
     throw ValueError(path.string() + ": a '" + model->name() +
-                     "' model predicts no grasp maps (expected ggcnn, ggcnn2, rggcnn or rggcnn2)");
+                     "' model predicts no grasp maps (expected " +
+                     models::join_names(models::model_names(true), " or ") + ")");
   return grasp;
 }
 
@@ -102,11 +104,11 @@ Detection GraspDetector::run(const cv::Mat& bgr, const cv::Mat& depth,
   Tensor x = Tensor::empty({1, data::input_channels(input_), size, size});
   data::write_planes(input_, rgb, d, x.data());
   autograd::NoGradGuard no_grad;
-  const models::GraspMaps out = model_->forward(x);
+  const grasp::NetworkMaps<Tensor> out = model_->forward(x);
   Detection detection;
-  detection.maps =
-      grasp::post_process({to_mat(out.pos), to_mat(out.cos), to_mat(out.sin), to_mat(out.width)},
-                   options_.post_process);
+  detection.maps = grasp::post_process(
+      {to_mat(out.quality), to_mat(out.cos2), to_mat(out.sin2), to_mat(out.width)},
+      options_.post_process);
   detection.image_to_maps = crop.matrix();
   detection.grasps = grasp::detect_grasps(detection.maps, options_.peaks, crop.matrix());
   return detection;
@@ -117,7 +119,7 @@ ImagePrediction detect_sample(const GraspDetector& detector, const data::Sample&
   const cv::Mat depth = data::needs_depth(detector.input()) ? data::load_depth(sample) : cv::Mat();
   const Detection d = sample.positives.empty()
                           ? detector.detect(image, depth)
-                          : detector.detect_at(image, depth, grasp::mean_center(sample.positives));
+                          : detector.detect_at(image, depth, grasp::mean_centre(sample.positives));
   return {grasp::rectangles_of(d.grasps), d.maps};
 }
 

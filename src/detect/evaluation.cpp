@@ -7,10 +7,10 @@
 #include <sstream>
 
 #include "vqgrasp/support/progress.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::detect {
 namespace {
-constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
 
 std::string percent(double fraction) {
   char buffer[32];
@@ -43,8 +43,9 @@ Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::
     result.id = "pcd" + sample.id;
     result.folder = sample.folder;
     result.missing = !prediction.has_value();
-    result.score = grasp::score_image(prediction ? prediction->grasps : std::vector<grasp::GraspRectangle>{},
-                               sample.positives, options);
+    result.score =
+        grasp::score_image(prediction ? prediction->grasps : std::vector<grasp::GraspRectangle>{},
+                           sample.positives, options);
     if (result.missing) out.missing.push_back(result.id);
     scores.push_back(result.score);
     out.images.push_back(result);
@@ -64,7 +65,7 @@ std::string to_json(const Evaluation& e, int indent) {
   j["successes"] = e.summary.successes;
   j["missing"] = e.missing;
   j["top_n"] = e.options.top_n;
-  j["iou"] = e.options.iou_method == grasp::IouMethod::exact ? "exact" : "rasterised";
+  j["iou"] = e.options.iou_method == grasp::IouMethod::kExact ? "exact" : "rasterised";
   j["per_image"] = nlohmann::ordered_json::array();
   for (const ImageResult& r : e.images) {
     nlohmann::ordered_json row;
@@ -74,7 +75,7 @@ std::string to_json(const Evaluation& e, int indent) {
     if (std::isnan(r.score.angle_error))
       row["angle_error_deg"] = nullptr;
     else
-      row["angle_error_deg"] = r.score.angle_error * kDegreesPerRadian;
+      row["angle_error_deg"] = rad_to_deg(r.score.angle_error);
     row["missing"] = r.missing;
     j["per_image"].push_back(row);
   }
@@ -88,7 +89,7 @@ std::string to_csv(const Evaluation& e) {
   for (const ImageResult& r : e.images) {
     out << r.id << ',' << r.folder << ',' << (r.score.success ? 1 : 0) << ',' << r.score.best_iou
         << ',';
-    if (!std::isnan(r.score.angle_error)) out << r.score.angle_error * kDegreesPerRadian;
+    if (!std::isnan(r.score.angle_error)) out << rad_to_deg(r.score.angle_error);
     out << ',' << (r.missing ? 1 : 0) << '\n';
   }
   return out.str();

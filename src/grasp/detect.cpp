@@ -41,7 +41,7 @@ std::vector<cv::Point> find_peaks(const cv::Mat& image, const PeakOptions& optio
   return peaks;
 }
 
-std::vector<DetectedGrasp> detect_grasps(const GraspMaps& maps, const PeakOptions& options,
+std::vector<DetectedGrasp> detect_grasps(const DetectionMaps& maps, const PeakOptions& options,
                                          const cv::Matx23d& to_maps) {
   cv::Matx23d to_source;
   cv::invertAffineTransform(to_maps, to_source);

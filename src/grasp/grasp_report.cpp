@@ -1,14 +1,11 @@
 // Text and JSON forms of detected grasps.
 #include "vqgrasp/grasp/grasp_report.hpp"
+#include "vqgrasp/support/units.hpp"
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
 namespace vqgrasp::grasp {
-namespace {
-constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
-}
-
 std::string grasps_text(const std::vector<DetectedGrasp>& grasps) {
   std::string text;
   char part[200];
@@ -17,7 +14,7 @@ std::string grasps_text(const std::vector<DetectedGrasp>& grasps) {
     std::snprintf(part, sizeof part,
                   "%zu: centre (%.1f, %.1f) angle %.1f deg opening %.1f jaw %.1f quality %.3f "
                   "corners",
-                  i + 1, g.center.x, g.center.y, g.angle * kDegreesPerRadian, g.opening, g.jaw,
+                  i + 1, g.centre.x, g.centre.y, rad_to_deg(g.angle), g.opening, g.jaw,
                   grasps[i].quality);
     text += part;
     const GraspRectangle rectangle = g.as_rectangle();
@@ -37,9 +34,9 @@ std::string grasps_json(const std::vector<DetectedGrasp>& grasps) {
     nlohmann::ordered_json corners = nlohmann::ordered_json::array();
     const GraspRectangle rectangle = g.as_rectangle();
     for (const cv::Point2d& c : rectangle.corners()) corners.push_back({c.x, c.y});
-    out.push_back({{"center", {g.center.x, g.center.y}},
+    out.push_back({{"center", {g.centre.x, g.centre.y}},
                    {"angle", g.angle},
-                   {"angle_deg", g.angle * kDegreesPerRadian},
+                   {"angle_deg", rad_to_deg(g.angle)},
                    {"opening", g.opening},
                    {"jaw", g.jaw},
                    {"quality", d.quality},

@@ -68,7 +68,7 @@ double iou_rasterised(const GraspRectangle& a, const GraspRectangle& b) {
 }
 
 double iou(const GraspRectangle& a, const GraspRectangle& b, IouMethod method) {
-  return method == IouMethod::exact ? iou_exact(a, b) : iou_rasterised(a, b);
+  return method == IouMethod::kExact ? iou_exact(a, b) : iou_rasterised(a, b);
 }
 
 }  // namespace vqgrasp::grasp

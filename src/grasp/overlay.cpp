@@ -4,11 +4,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::grasp {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 void draw_rectangle(cv::Mat& image, const GraspRectangle& r, const cv::Scalar& colour,
                     int thickness) {
@@ -46,7 +45,7 @@ cv::Mat heat_map(const cv::Mat& map, double low, double high, int colormap, cons
 }
 
 cv::Mat overlay_panel(const cv::Mat& bgr, const std::vector<GraspRectangle>& truths,
-                      const std::vector<GraspRectangle>& predictions, const GraspMaps& maps) {
+                      const std::vector<GraspRectangle>& predictions, const DetectionMaps& maps) {
   cv::Mat panel = draw_grasps(bgr, truths, predictions);
   if (maps.quality.empty()) return panel;
   const cv::Mat tiles[] = {heat_map(maps.quality, 0, 1, cv::COLORMAP_JET, "Q"),

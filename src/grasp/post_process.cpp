@@ -41,7 +41,7 @@ cv::Mat gaussian_filter(const cv::Mat& image, double sigma, double truncate) {
   return out;
 }
 
-GraspMaps post_process(const NetworkOutput& output, const PostProcessOptions& options) {
+DetectionMaps post_process(const NetworkMaps<cv::Mat>& output, const PostProcessOptions& options) {
   const cv::Mat* maps[] = {&output.quality, &output.cos2, &output.sin2, &output.width};
   for (const cv::Mat* m : maps)
     if (m->type() != CV_32FC1 || m->size() != output.quality.size() || m->empty())

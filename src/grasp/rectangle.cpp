@@ -6,10 +6,10 @@
 
 #include "vqgrasp/grasp/affine.hpp"
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::grasp {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 double cross(const cv::Point2d& a, const cv::Point2d& b) {
   return a.x * b.y - a.y * b.x;
@@ -23,7 +23,7 @@ double fold_angle(double angle) {
   return r - kPi / 2;
 }
 
-cv::Point2d GraspRectangle::center() const {
+cv::Point2d GraspRectangle::centre() const {
   cv::Point2d sum(0.0, 0.0);
   for (const cv::Point2d& c : corners_) sum += c;
   return sum * 0.25;
@@ -73,7 +73,7 @@ bool GraspRectangle::contains(const cv::Point2d& p) const {
 }
 
 Grasp GraspRectangle::as_grasp() const {
-  return {center(), angle(), opening(), jaw()};
+  return {centre(), angle(), opening(), jaw()};
 }
 
 GraspRectangle GraspRectangle::middle_third() const {
@@ -104,17 +104,17 @@ GraspRectangle GraspRectangle::transformed(const cv::Matx23d& a) const {
 GraspRectangle Grasp::as_rectangle() const {
   const double xo = std::cos(angle), yo = std::sin(angle);
   const double l = opening / 2, w = jaw / 2;
-  const cv::Point2d& c = center;
+  const cv::Point2d& c = centre;
   return GraspRectangle({cv::Point2d(c.x - l * xo - w * yo, c.y + l * yo - w * xo),
                          cv::Point2d(c.x + l * xo - w * yo, c.y - l * yo - w * xo),
                          cv::Point2d(c.x + l * xo + w * yo, c.y - l * yo + w * xo),
                          cv::Point2d(c.x - l * xo + w * yo, c.y + l * yo + w * xo)});
 }
 
-cv::Point2d mean_center(const std::vector<GraspRectangle>& rectangles) {
-  if (rectangles.empty()) throw ValueError("mean_center: no rectangles");
+cv::Point2d mean_centre(const std::vector<GraspRectangle>& rectangles) {
+  if (rectangles.empty()) throw ValueError("mean_centre: no rectangles");
   cv::Point2d sum(0.0, 0.0);
-  for (const GraspRectangle& r : rectangles) sum += r.center();
+  for (const GraspRectangle& r : rectangles) sum += r.centre();
   return sum * (1.0 / static_cast<double>(rectangles.size()));
 }
 

@@ -23,10 +23,11 @@ TargetMaps draw_targets(const std::vector<GraspRectangle>& positives, const cv::
   return maps;
 }
 
-NetworkTargets network_targets(const TargetMaps& maps, double width_scale) {
+NetworkMaps<cv::Mat> network_targets(const TargetMaps& maps, double width_scale) {
   if (!(width_scale > 0)) throw ValueError("network_targets: width_scale must be positive");
-  NetworkTargets t{maps.quality.clone(), cv::Mat(maps.angle.size(), CV_32FC1),
-                   cv::Mat(maps.angle.size(), CV_32FC1), cv::Mat(maps.width.size(), CV_32FC1)};
+  NetworkMaps<cv::Mat> t{maps.quality.clone(), cv::Mat(maps.angle.size(), CV_32FC1),
+                         cv::Mat(maps.angle.size(), CV_32FC1),
+                         cv::Mat(maps.width.size(), CV_32FC1)};
   const auto scale = static_cast<float>(1.0 / width_scale);
   for (int y = 0; y < maps.angle.rows; ++y) {
     const float* a = maps.angle.ptr<float>(y);

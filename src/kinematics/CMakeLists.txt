@@ -1,6 +1,7 @@
 # Sources of vqgrasp::kinematics (camera, orientation, mappings, Baxter FK/IK, trajectory).
 target_sources(vqgrasp_kinematics PRIVATE
   affine_mapping.cpp
+  arm_report.cpp
   baxter_model.cpp
   camera.cpp
   csv_table.cpp
@@ -9,9 +10,11 @@ target_sources(vqgrasp_kinematics PRIVATE
   ik.cpp
   least_squares.cpp
   mapping_file.cpp
+  mapping_fit.cpp
   observations.cpp
   orientation.cpp
   pose.cpp
+  public_layout.cpp
   rigid_mapping.cpp
   synthetic_observations.cpp
   trajectory.cpp)

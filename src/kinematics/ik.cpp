@@ -4,9 +4,11 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::kinematics {
 namespace {
@@ -107,7 +109,7 @@ JointVector solve_ik_or_throw(const ArmModel& model, const Pose& target, const s
                 "deg away after %d seeds",
                 arm_name(model.arm()), frame.c_str(), target.position.x(), target.position.y(),
                 target.position.z(), q.x, q.y, q.z, q.w, r.position_error_m,
-                r.orientation_error_rad * 180.0 / M_PI, r.attempts);
+                rad_to_deg(r.orientation_error_rad), r.attempts);
   throw ValueError(message);
 }
 

@@ -5,6 +5,7 @@
 #include <Eigen/QR>
 #include <string>
 
+#include "vqgrasp/support/config.hpp"
 #include "vqgrasp/support/error.hpp"
 
 #if VQG_WITH_SPQR

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::kinematics {
 
@@ -74,13 +75,13 @@ double rotation_angle_between(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b
 }
 
 double fold_grasp_angle(double theta) {
-  double folded = std::remainder(theta, M_PI);  // in [-pi/2, pi/2]
-  if (folded <= -M_PI / 2) folded += M_PI;
+  double folded = std::remainder(theta, kPi);  // in [-pi/2, pi/2]
+  if (folded <= -kPi / 2) folded += kPi;
   return folded;
 }
 
 Eigen::Matrix3d grasp_rotation(double theta) {
-  return rpy_to_rotation(Rpy{M_PI, 0.0, fold_grasp_angle(theta)});
+  return rpy_to_rotation(Rpy{kPi, 0.0, fold_grasp_angle(theta)});
 }
 
 double grasp_angle_of(const Eigen::Matrix3d& rotation) {
@@ -89,7 +90,7 @@ double grasp_angle_of(const Eigen::Matrix3d& rotation) {
 
 double grasp_orientation_error(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   const Eigen::Matrix3d half_turn =
-      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return std::min(rotation_angle_between(a, b), rotation_angle_between(a, b * half_turn));
 }
 

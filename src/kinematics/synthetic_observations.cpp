@@ -6,13 +6,14 @@
 #include <string>
 
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::kinematics {
 
 SyntheticScene::SyntheticScene() {
   Eigen::Matrix3d down;  // columns: camera x, y, z in the robot frame
   down << 0, -1, 0, -1, 0, 0, 0, 0, -1;
-  camera_rotation = down * Eigen::AngleAxisd(3.0 * M_PI / 180.0, Eigen::Vector3d::UnitX());
+  camera_rotation = down * Eigen::AngleAxisd(deg_to_rad(3.0), Eigen::Vector3d::UnitX());
 }
 
 double SyntheticScene::yaw_offset() const {
@@ -38,7 +39,7 @@ std::vector<Observation> synthesize_observations(const SyntheticScene& scene, in
       const double camera_angle = fold_grasp_angle(angle);
       Observation o;
       o.robot = to_vector7(
-          Pose{robot_position, rpy_to_rotation(Rpy{M_PI, 0.0, camera_angle + scene.yaw_offset()})});
+          Pose{robot_position, rpy_to_rotation(Rpy{kPi, 0.0, camera_angle + scene.yaw_offset()})});
       const Eigen::Vector3d noise(gauss(rng), gauss(rng), gauss(rng));
       o.camera =
           to_vector7(Pose{camera_position + scene.position_noise_m * noise,

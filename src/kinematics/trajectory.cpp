@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::kinematics {
 namespace {
@@ -109,10 +110,10 @@ GraspPlan plan_grasp(const ArmModel& model, const Pose& grasp, double object_hei
   const Pose home = plan.waypoints.front().pose;
   // Top-down with the home yaw while travelling; at the grasp, the jaw angle nearer that yaw.
   const double home_yaw = std::atan2(home.rotation(1, 0), home.rotation(0, 0));
-  const Eigen::Matrix3d travel = rpy_to_rotation(Rpy{M_PI, 0.0, home_yaw});
+  const Eigen::Matrix3d travel = rpy_to_rotation(Rpy{kPi, 0.0, home_yaw});
   double grasp_yaw = grasp_angle_of(grasp.rotation);
-  grasp_yaw += M_PI * std::round((home_yaw - grasp_yaw) / M_PI);
-  const Eigen::Matrix3d at_grasp = rpy_to_rotation(Rpy{M_PI, 0.0, grasp_yaw});
+  grasp_yaw += kPi * std::round((home_yaw - grasp_yaw) / kPi);
+  const Eigen::Matrix3d at_grasp = rpy_to_rotation(Rpy{kPi, 0.0, grasp_yaw});
   const Eigen::Vector3d above_grasp(grasp.position.x(), grasp.position.y(), plan.safe_z);
   // A home below the safe height first rises straight up; from a home above it the straight line
   // to the point above the grasp stays above the safe height anyway.

@@ -1,2 +1,2 @@
 target_sources(vqgrasp PRIVATE cascade.cpp checkpoint.cpp factory.cpp ggcnn.cpp ggcnn2.cpp model.cpp
-                               options_json.cpp summary.cpp vqvae.cpp)
+                               options_json.cpp registry.cpp summary.cpp vqvae.cpp)

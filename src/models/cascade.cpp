@@ -17,7 +17,7 @@ Cascade::Cascade(const VQVAEOptions& vqvae, std::shared_ptr<GraspModel> grasp, G
   grasp_ = register_module("grasp", std::move(grasp));
 }
 
-GraspMaps Cascade::forward(const Tensor& x) {
+grasp::NetworkMaps<Tensor> Cascade::forward(const Tensor& x) {
   return grasp_->forward(vqvae_->decoder()(vqvae_->encode(x).quantized));
 }
 

@@ -1,43 +1,17 @@
-// The model factory: name + JSON options -> model.
+// The model factory: name + JSON options -> model, through the registry.
 #include "vqgrasp/models/factory.hpp"
 
-#include "../nn/json_options.hpp"
-#include "options_json.hpp"
-#include "vqgrasp/core/random.hpp"
-#include "vqgrasp/models/cascade.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::models {
-namespace {
-using nlohmann::json;
-
-std::shared_ptr<GraspModel> make_grasp(const std::string& name, const json& j, Generator& gen) {
-  if (name == "ggcnn") return std::make_shared<GGCNN>(ggcnn_options(j, "ggcnn options"), gen);
-  return std::make_shared<GGCNN2>(ggcnn2_options(j, "ggcnn2 options"), gen);
-}
-}  // namespace
-
-const std::vector<std::string>& model_names() {
-  static const std::vector<std::string> names = {"ggcnn", "ggcnn2", "vqvae", "rggcnn", "rggcnn2"};
-  return names;
-}
 
 std::shared_ptr<Model> make_model(const std::string& name, const std::string& options_json,
                                   std::uint64_t seed) {
-  const json j = detail::parse_options(options_json, "options for model '" + name + "'");
+  const ModelEntry* entry = find_model(name);
+  if (!entry)
+    throw ValueError("unknown model '" + name + "' (known: " + join_names(model_names()) + ")");
   Generator gen(seed);
-  if (name == "ggcnn" || name == "ggcnn2") return make_grasp(name, j, gen);
-  if (name == "vqvae") return std::make_shared<VQVAE>(vqvae_options(j, "vqvae options"), gen);
-  if (name == "rggcnn" || name == "rggcnn2") {
-    const std::string grasp = name.substr(1);
-    detail::check_keys(j, {"vqvae", grasp}, name + " options");
-    const VQVAEOptions vqvae = vqvae_options(j.value("vqvae", json::object()), "vqvae options");
-    return std::make_shared<Cascade>(vqvae, make_grasp(grasp, j.value(grasp, json::object()), gen),
-                                     gen);
-  }
-  std::string known;
-  for (const std::string& n : model_names()) known += (known.empty() ? "" : ", ") + n;
-  throw ValueError("unknown model '" + name + "' (known: " + known + ")");
+  return entry->make(options_json, gen);
 }
 
 }  // namespace vqgrasp::models

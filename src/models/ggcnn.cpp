@@ -36,7 +36,7 @@ GGCNN::GGCNN(const GGCNNOptions& o, Generator& gen) : GraspModel("GGCNN"), optio
   register_heads(f[5], 2, xavier, gen);
 }
 
-GraspMaps GGCNN::forward(const Tensor& x) {
+grasp::NetworkMaps<Tensor> GGCNN::forward(const Tensor& x) {
   Tensor y = relu((*conv1_)(x));
   y = relu((*conv2_)(y));
   y = relu((*conv3_)(y));

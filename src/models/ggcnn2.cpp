@@ -50,7 +50,7 @@ GGCNN2::GGCNN2(const GGCNN2Options& o, Generator& gen) : GraspModel("GGCNN2"), o
   register_heads(f[3], 1, xavier, gen);
 }
 
-GraspMaps GGCNN2::forward(const Tensor& x) {
+grasp::NetworkMaps<Tensor> GGCNN2::forward(const Tensor& x) {
   return apply_heads((*features_)(x));
 }
 

@@ -4,8 +4,8 @@
 namespace vqgrasp::models {
 
 nn::NamedTensors GraspModel::forward_outputs(const Tensor& x) {
-  GraspMaps maps = forward(x);
-  return {{"pos", maps.pos}, {"cos", maps.cos}, {"sin", maps.sin}, {"width", maps.width}};
+  grasp::NetworkMaps<Tensor> maps = forward(x);
+  return {{"pos", maps.quality}, {"cos", maps.cos2}, {"sin", maps.sin2}, {"width", maps.width}};
 }
 
 void GraspModel::register_heads(std::int64_t channels, std::int64_t kernel, nn::WeightInit init,
@@ -20,7 +20,7 @@ void GraspModel::register_heads(std::int64_t channels, std::int64_t kernel, nn::
   width_ = head("width_output");
 }
 
-GraspMaps GraspModel::apply_heads(const Tensor& features) {
+grasp::NetworkMaps<Tensor> GraspModel::apply_heads(const Tensor& features) {
   return {(*pos_)(features), (*cos_)(features), (*sin_)(features), (*width_)(features)};
 }
 

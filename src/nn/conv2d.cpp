@@ -12,7 +12,7 @@ Conv2d::Conv2d(const Conv2dOptions& o, Generator& gen)
 
 Tensor Conv2d::forward(const Tensor& x) {
   return conv2d(x, weight(), bias(),
-                vqgrasp::Conv2dOptions{options_.stride, options_.padding, options_.dilation});
+                Conv2dParams{options_.stride, options_.padding, options_.dilation});
 }
 
 }  // namespace vqgrasp::nn

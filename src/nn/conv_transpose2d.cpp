@@ -11,10 +11,9 @@ ConvTranspose2d::ConvTranspose2d(const ConvTranspose2dOptions& o, Generator& gen
       options_(o) {}
 
 Tensor ConvTranspose2d::forward(const Tensor& x) {
-  return conv_transpose2d(
-      x, weight(), bias(),
-      vqgrasp::ConvTranspose2dOptions{options_.stride, options_.padding, options_.output_padding,
-                                      options_.dilation});
+  return conv_transpose2d(x, weight(), bias(),
+                          ConvTranspose2dParams{options_.stride, options_.padding,
+                                                options_.output_padding, options_.dilation});
 }
 
 }  // namespace vqgrasp::nn

@@ -6,6 +6,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "vqgrasp/support/config.hpp"
 #include "vqgrasp/support/threads.hpp"
 #include "vqgrasp/support/version.hpp"
 
@@ -23,7 +24,7 @@ BuildInfo build_info() {
 #else
   info.optimised = false;
 #endif
-#ifdef VQG_WITH_SPQR
+#if VQG_WITH_SPQR
   info.with_spqr = true;
 #else
   info.with_spqr = false;

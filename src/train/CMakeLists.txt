@@ -1,1 +1,1 @@
-target_sources(vqgrasp PRIVATE losses.cpp two_phase.cpp)
+target_sources(vqgrasp PRIVATE losses.cpp report.cpp two_phase.cpp)

@@ -6,16 +6,17 @@
 
 namespace vqgrasp::train {
 
-GraspLoss grasp_loss(const models::GraspMaps& prediction, const models::GraspMaps& target) {
+GraspLoss grasp_loss(const grasp::NetworkMaps<Tensor>& prediction,
+                     const grasp::NetworkMaps<Tensor>& target) {
   GraspLoss loss;
-  const Tensor pos = mse_loss(prediction.pos, target.pos);
-  const Tensor cos = mse_loss(prediction.cos, target.cos);
-  const Tensor sin = mse_loss(prediction.sin, target.sin);
+  const Tensor quality = mse_loss(prediction.quality, target.quality);
+  const Tensor cos2 = mse_loss(prediction.cos2, target.cos2);
+  const Tensor sin2 = mse_loss(prediction.sin2, target.sin2);
   const Tensor width = mse_loss(prediction.width, target.width);
-  loss.total = pos + cos + sin + width;
-  loss.pos = pos.item();
-  loss.cos = cos.item();
-  loss.sin = sin.item();
+  loss.total = quality + cos2 + sin2 + width;
+  loss.quality = quality.item();
+  loss.cos2 = cos2.item();
+  loss.sin2 = sin2.item();
   loss.width = width.item();
   return loss;
 }

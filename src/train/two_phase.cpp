@@ -59,23 +59,20 @@ void run_phase(const std::string& phase, int epochs, data::BatchLoader& loader,
 }
 }  // namespace
 
-bool has_pretraining(const std::string& model) {
-  return model == "rggcnn" || model == "rggcnn2";
-}
-
 TrainingRun train_two_phase(const data::CornellDataset& dataset,
                             const std::vector<std::size_t>& train, const TrainOptions& options,
                             const EpochCallback& on_epoch) {
-  if (options.model != "ggcnn" && options.model != "ggcnn2" && !has_pretraining(options.model))
-    throw ValueError("train: model '" + options.model +
-                     "' is not a grasp model (ggcnn, ggcnn2, rggcnn, rggcnn2)");
+  const models::ModelEntry* entry = models::find_model(options.model);
+  if (!entry || !entry->is_grasp_model)
+    throw ValueError("train: model '" + options.model + "' is not a grasp model (" +
+                     models::join_names(models::model_names(true)) + ")");
   TrainingRun run;
   run.partition = data::partition_labelled(train, options.labelled_ratio, options.seed);
   run.model = models::make_model(options.model, options.model_options, options.seed);
   run.model->train();
   Generator gen(options.seed + 1);
 
-  if (has_pretraining(options.model)) {
+  if (entry->has_pretraining) {
     auto& cascade = dynamic_cast<models::Cascade&>(*run.model);
     // Phase 1: every training image, its labels unused.
     data::BatchLoader images(dataset, train, false, loader_options(options, options.seed + 2));
@@ -103,8 +100,7 @@ TrainingRun train_two_phase(const data::CornellDataset& dataset,
       "grasp", options.grasp_epochs, labelled, *run.model,
       [&](const data::Batch& batch) {
         adam.zero_grad();
-        const models::GraspMaps target{batch.quality, batch.cos2, batch.sin2, batch.width};
-        const GraspLoss loss = grasp_loss(model.forward(batch.input), target);
+        const GraspLoss loss = grasp_loss(model.forward(batch.input), batch.targets);
         loss.total.backward();
         adam.step();
         return loss.total.item();

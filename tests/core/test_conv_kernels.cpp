@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "vqgrasp/core/conv_kernels.hpp"
+#include "core/conv_kernels.hpp"
 #include "vqgrasp/core/random.hpp"
 #include "vqgrasp/support/threads.hpp"
 

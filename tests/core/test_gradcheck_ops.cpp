@@ -83,7 +83,7 @@ TEST(Gradcheck, Conv2dAllInputs) {
   Generator gen(5);
   struct Case {
     Shape x, w;
-    Conv2dOptions options;
+    Conv2dParams options;
   };
   const std::vector<Case> cases = {
       {{2, 3, 7, 6}, {4, 3, 3, 3}, {1, 1, 1}},  {{1, 2, 9, 8}, {3, 2, 3, 3}, {2, 1, 1}},
@@ -92,7 +92,7 @@ TEST(Gradcheck, Conv2dAllInputs) {
   };
   for (const Case& c : cases) {
     Tensor x = leaf(c.x, gen), w = leaf(c.w, gen), b = leaf({c.w[0]}, gen);
-    const Conv2dOptions o = c.options;
+    const Conv2dParams o = c.options;
     expect_gradients([o](const auto& in) { return conv2d(in[0], in[1], in[2], o); }, {x, w, b});
   }
 }
@@ -101,7 +101,7 @@ TEST(Gradcheck, ConvTranspose2dAllInputs) {
   Generator gen(6);
   struct Case {
     Shape x, w;
-    ConvTranspose2dOptions options;
+    ConvTranspose2dParams options;
   };
   const std::vector<Case> cases = {
       {{2, 3, 4, 5}, {3, 2, 3, 3}, {2, 1, 1, 1}}, {{1, 2, 3, 3}, {2, 3, 5, 5}, {2, 2, 1, 1}},
@@ -110,7 +110,7 @@ TEST(Gradcheck, ConvTranspose2dAllInputs) {
   };
   for (const Case& c : cases) {
     Tensor x = leaf(c.x, gen), w = leaf(c.w, gen), b = leaf({c.w[1]}, gen);
-    const ConvTranspose2dOptions o = c.options;
+    const ConvTranspose2dParams o = c.options;
     expect_gradients([o](const auto& in) { return conv_transpose2d(in[0], in[1], in[2], o); },
                      {x, w, b});
   }

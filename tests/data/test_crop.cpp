@@ -10,10 +10,10 @@
 #include "vqgrasp/data/crop.hpp"
 #include "vqgrasp/grasp/target_maps.hpp"
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::data {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 const cv::Size kImage(640, 480);
 
 cv::Mat random_image(cv::Size size, int type, std::uint64_t seed) {
@@ -80,8 +80,8 @@ TEST(CropTransform, RotationTurnsGraspsCounterClockwiseAboutTheCentre) {
   EXPECT_NEAR(r.angle(), grasp::fold_angle(0.25 + kPi / 2), 1e-9);
   EXPECT_NEAR(r.opening(), 40, 1e-9);
   // 10 px right of the pivot becomes 10 px above it; the pivot (320, 240) lands at (150, 150).
-  EXPECT_NEAR(r.center().x, 150, 1e-9);
-  EXPECT_NEAR(r.center().y, 140, 1e-9);
+  EXPECT_NEAR(r.centre().x, 150, 1e-9);
+  EXPECT_NEAR(r.centre().y, 140, 1e-9);
 }
 
 TEST(CropTransform, ZoomMagnifiesAboutTheWindowCentreAndResizeScales) {
@@ -92,7 +92,7 @@ TEST(CropTransform, ZoomMagnifiesAboutTheWindowCentreAndResizeScales) {
   const grasp::GraspRectangle r = zoomed.apply(g.as_rectangle());
   EXPECT_NEAR(r.opening(), 60, 1e-9);
   EXPECT_NEAR(r.angle(), -0.4, 1e-9);
-  EXPECT_NEAR(r.center().x, 149.5 + 2 * 20.5, 1e-9);
+  EXPECT_NEAR(r.centre().x, 149.5 + 2 * 20.5, 1e-9);
   CropOptions small;
   small.output_size = 150;
   const CropTransform resized({320, 240}, kImage, small);
@@ -139,7 +139,7 @@ TEST(CropTransform, MapsOfAugmentedRectanglesEqualAugmentedMaps) {
                                    rng.uniform(20.0f, 80.0f),
                                    rng.uniform(10.0f, 30.0f)}
                           .as_rectangle());
-    const CropTransform t = CropTransform::random(grasp::mean_center(rects), kImage, options, rng);
+    const CropTransform t = CropTransform::random(grasp::mean_centre(rects), kImage, options, rng);
     const int s = t.output_size();
     const grasp::TargetMaps full = grasp::draw_targets(rects, kImage);
     std::vector<grasp::GraspRectangle> moved;

@@ -12,10 +12,10 @@
 namespace vqgrasp::data {
 
 TEST(Inputs, KindsAndChannels) {
-  EXPECT_EQ(input_channels(InputKind::rgb), 3);
-  EXPECT_EQ(input_channels(InputKind::depth), 1);
-  EXPECT_EQ(input_channels(InputKind::rgbd), 4);
-  for (InputKind k : {InputKind::rgb, InputKind::depth, InputKind::rgbd})
+  EXPECT_EQ(input_channels(InputKind::kRgb), 3);
+  EXPECT_EQ(input_channels(InputKind::kDepth), 1);
+  EXPECT_EQ(input_channels(InputKind::kRgbd), 4);
+  for (InputKind k : {InputKind::kRgb, InputKind::kDepth, InputKind::kRgbd})
     EXPECT_EQ(parse_input_kind(to_string(k)), k);
   EXPECT_THROW(parse_input_kind("rgbdx"), ValueError);
 }
@@ -50,14 +50,14 @@ TEST(Inputs, PlanesPutDepthFirstInRgbd) {
   const cv::Mat rgb(2, 3, CV_32FC3, cv::Scalar(1, 2, 3));
   const cv::Mat depth(2, 3, CV_32FC1, cv::Scalar(9));
   std::vector<float> out(4 * 6, -1.0f);
-  write_planes(InputKind::rgbd, rgb, depth, out.data());
+  write_planes(InputKind::kRgbd, rgb, depth, out.data());
   EXPECT_EQ(out[0], 9.0f);
   EXPECT_EQ(out[5], 9.0f);
   EXPECT_EQ(out[6], 1.0f);
   EXPECT_EQ(out[12], 2.0f);
   EXPECT_EQ(out[23], 3.0f);
   std::vector<float> only(6, -1.0f);
-  write_planes(InputKind::depth, {}, depth, only.data());
+  write_planes(InputKind::kDepth, {}, depth, only.data());
   EXPECT_EQ(only[5], 9.0f);
 }
 
@@ -72,7 +72,7 @@ TEST(SamplePrep, LabelledSampleHasTargetsOnTheGraspsAndUnlabelledOnlyTheImage) {
                        {grasp::Grasp{{430, 320}, 0.0, 60, 20}.as_rectangle()});
   const CornellDataset d(dir.path());
   SampleOptions options;
-  options.input = InputKind::rgbd;
+  options.input = InputKind::kRgbd;
   options.crop.crop_size = 200;
   Generator rng(1);
   const PreparedSample s = prepare_sample(d[0], options, true, rng);
@@ -80,8 +80,8 @@ TEST(SamplePrep, LabelledSampleHasTargetsOnTheGraspsAndUnlabelledOnlyTheImage) {
   EXPECT_TRUE(s.labelled);
   ASSERT_EQ(s.positives.size(), 1u);
   // The crop is centred on the grasp: its centre (430, 320) lands at the window's centre.
-  EXPECT_NEAR(s.positives[0].center().x, 100, 1.0);
-  EXPECT_NEAR(s.positives[0].center().y, 100, 1.0);
+  EXPECT_NEAR(s.positives[0].centre().x, 100, 1.0);
+  EXPECT_NEAR(s.positives[0].centre().y, 100, 1.0);
   EXPECT_EQ(s.targets.quality.at<float>(100, 100), 1.0f);
   EXPECT_NEAR(s.targets.width.at<float>(100, 100), 60 / 150.0, 1e-6);
   EXPECT_EQ(s.input[100 * 200 + 100], 0.0f);  // constant depth, centred
@@ -112,7 +112,7 @@ TEST(SamplePrep, RealSampleAugmentedKeepsItsGraspsOnTheCrop) {
     const PreparedSample s = prepare_sample(d[i], options, true, rng);
     ASSERT_EQ(s.positives.size(), d[i].positives.size());
     // The grasps' mean centre stays at the middle of the 300 x 300 crop whatever the augmentation.
-    const cv::Point2d c = grasp::mean_center(s.positives);
+    const cv::Point2d c = grasp::mean_centre(s.positives);
     EXPECT_NEAR(c.x, 149.5, 2.0) << d[i].id;
     EXPECT_NEAR(c.y, 149.5, 2.0) << d[i].id;
     EXPECT_GT(cv::countNonZero(s.targets.quality), 50) << d[i].id;

@@ -26,7 +26,7 @@ class Loader : public ::testing::Test {
     o.batch_size = 5;
     o.workers = workers;
     o.seed = 3;
-    o.sample.input = InputKind::rgbd;
+    o.sample.input = InputKind::kRgbd;
     o.sample.crop.crop_size = 240;
     o.sample.crop.output_size = 48;
     o.sample.crop.random_rotate = true;
@@ -59,8 +59,8 @@ TEST_F(Loader, BatchesHaveTheDocumentedShapesAndCoverTheEpochOnce) {
   const std::vector<Batch> batches = epoch(loader, 0);
   ASSERT_EQ(batches.size(), 3u);
   EXPECT_EQ(batches[0].input.shape(), (Shape{5, 4, 48, 48}));
-  EXPECT_EQ(batches[0].quality.shape(), (Shape{5, 1, 48, 48}));
-  EXPECT_EQ(batches[0].width.shape(), (Shape{5, 1, 48, 48}));
+  EXPECT_EQ(batches[0].targets.quality.shape(), (Shape{5, 1, 48, 48}));
+  EXPECT_EQ(batches[0].targets.width.shape(), (Shape{5, 1, 48, 48}));
   EXPECT_EQ(batches[2].input.shape(), (Shape{2, 4, 48, 48}));
   EXPECT_EQ(batches[2].positives.size(), 2u);
   std::multiset<std::size_t> seen;
@@ -68,7 +68,7 @@ TEST_F(Loader, BatchesHaveTheDocumentedShapesAndCoverTheEpochOnce) {
   EXPECT_EQ(seen.size(), 12u);
   EXPECT_EQ(std::set<std::size_t>(seen.begin(), seen.end()).size(), 12u);
   float q = 0;
-  for (float v : batches[0].quality.to_vector()) q += v;
+  for (float v : batches[0].targets.quality.to_vector()) q += v;
   EXPECT_GT(q, 0.0f);  // grasps are drawn
   LoaderOptions drop = small(1);
   drop.drop_last = true;
@@ -84,7 +84,7 @@ TEST_F(Loader, SameBatchesWhateverTheWorkersAndNewOrdersPerEpoch) {
     for (std::size_t i = 0; i < a.size(); ++i) {
       EXPECT_EQ(a[i].indices, b[i].indices);
       EXPECT_TRUE(same(a[i].input, b[i].input));
-      EXPECT_TRUE(same(a[i].cos2, b[i].cos2));
+      EXPECT_TRUE(same(a[i].targets.cos2, b[i].targets.cos2));
     }
   }
   EXPECT_NE(epoch(one, 0)[0].indices, epoch(one, 1)[0].indices);
@@ -109,12 +109,12 @@ TEST_F(Loader, RestartingAnEpochMidwayGivesItFromTheStart) {
 
 TEST_F(Loader, UnlabelledBatchesHoldImagesOnly) {
   LoaderOptions o = small(2);
-  o.sample.input = InputKind::rgb;
+  o.sample.input = InputKind::kRgb;
   BatchLoader loader(*dataset_, {0, 1, 2, 3}, false, o);
   const std::vector<Batch> batches = epoch(loader, 0);
   ASSERT_EQ(batches.size(), 1u);
   EXPECT_EQ(batches[0].input.shape(), (Shape{4, 3, 48, 48}));
-  EXPECT_FALSE(batches[0].quality.defined());
+  EXPECT_FALSE(batches[0].targets.quality.defined());
   EXPECT_TRUE(batches[0].positives.empty());
 }
 

@@ -101,7 +101,7 @@ TEST(SyntheticDataset, PassesThroughTheReaderSplitsAndSamplePreparation) {
   EXPECT_EQ(objects[11], "2");
   EXPECT_EQ(split_object_wise(objects, 0.67).test.size(), 4u);
   SampleOptions options;
-  options.input = InputKind::rgbd;
+  options.input = InputKind::kRgbd;
   Generator rng(1);
   const PreparedSample s = prepare_sample(d[3], options, true, rng);
   EXPECT_GT(cv::countNonZero(s.targets.quality), 20);

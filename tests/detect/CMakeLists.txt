@@ -1,13 +1,13 @@
 # Tests of detect: the detector on PyTorch weights, and evaluate_iou / predict_grasp run as programs.
-vqg_add_test(test_detector SOURCES test_detector.cpp LIBS vqgrasp::vqgrasp)
+vqg_add_test(test_detector SOURCES test_detector.cpp LIBS vqgrasp::vqgrasp opencv_imgcodecs)
 vqg_add_test(test_evaluate_iou SOURCES test_evaluate_iou.cpp
-             LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json)
+             LIBS vqgrasp::vqgrasp opencv_imgcodecs nlohmann_json::nlohmann_json)
 if(TARGET evaluate_iou)
   add_dependencies(test_evaluate_iou evaluate_iou)
 endif()
 add_subdirectory("${PROJECT_SOURCE_DIR}/docs/examples" "${PROJECT_BINARY_DIR}/docs/examples")
 vqg_add_test(test_predict_grasp SOURCES test_predict_grasp.cpp
-             LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json)
+             LIBS vqgrasp::vqgrasp opencv_imgcodecs nlohmann_json::nlohmann_json)
 foreach(dependency IN ITEMS evaluate_iou predict_grasp example_detect_grasps)
   if(TARGET ${dependency})
     add_dependencies(test_predict_grasp ${dependency})

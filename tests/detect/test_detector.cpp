@@ -38,7 +38,7 @@ class Detector : public ::testing::Test {
 void expect_same_grasps(const Detection& a, const Detection& b, const cv::Point2d& offset) {
   ASSERT_EQ(a.grasps.size(), b.grasps.size());
   for (std::size_t i = 0; i < a.grasps.size(); ++i) {
-    EXPECT_NEAR(cv::norm(a.grasps[i].grasp.center + offset - b.grasps[i].grasp.center), 0, 1e-6);
+    EXPECT_NEAR(cv::norm(a.grasps[i].grasp.centre + offset - b.grasps[i].grasp.centre), 0, 1e-6);
     EXPECT_NEAR(a.grasps[i].grasp.angle, b.grasps[i].grasp.angle, 1e-6);
     EXPECT_NEAR(a.grasps[i].grasp.opening, b.grasps[i].grasp.opening, 1e-4);
     EXPECT_NEAR(a.grasps[i].quality, b.grasps[i].quality, 1e-6);
@@ -48,7 +48,7 @@ void expect_same_grasps(const Detection& a, const Detection& b, const cv::Point2
 }  // namespace
 
 TEST_F(Detector, LoadsTheCheckpointAndFindsGraspsInTheCentreWindow) {
-  EXPECT_EQ(detector_.input(), data::InputKind::rgb);
+  EXPECT_EQ(detector_.input(), data::InputKind::kRgb);
   EXPECT_EQ(detector_.info().model, "ggcnn2");
   const Detection d = detector_.detect(image_);
   EXPECT_EQ(d.maps.quality.size(), cv::Size(300, 300));
@@ -57,14 +57,14 @@ TEST_F(Detector, LoadsTheCheckpointAndFindsGraspsInTheCentreWindow) {
   for (std::size_t i = 0; i < d.grasps.size(); ++i) {
     const grasp::Grasp& g = d.grasps[i].grasp;
     // The centre window of a 640 x 480 image is [169.5, 469.5] x [89.5, 389.5].
-    EXPECT_GT(g.center.x, 169.5 + 20);
-    EXPECT_LT(g.center.x, 469.5 - 20);
-    EXPECT_GT(g.center.y, 89.5 + 20);
-    EXPECT_LT(g.center.y, 389.5 - 20);
+    EXPECT_GT(g.centre.x, 169.5 + 20);
+    EXPECT_LT(g.centre.x, 469.5 - 20);
+    EXPECT_GT(g.centre.y, 89.5 + 20);
+    EXPECT_LT(g.centre.y, 389.5 - 20);
     EXPECT_GT(d.grasps[i].quality, 0.2);
     EXPECT_DOUBLE_EQ(g.jaw, g.opening / 2);
     // The centre maps back onto the map pixel the quality was read from.
-    const cv::Point2d m = grasp::apply_affine(d.image_to_maps, g.center);
+    const cv::Point2d m = grasp::apply_affine(d.image_to_maps, g.centre);
     EXPECT_NEAR(m.x, std::round(m.x), 1e-6);
     EXPECT_NEAR(d.maps.quality.at<float>(cvRound(m.y), cvRound(m.x)), d.grasps[i].quality, 1e-6);
     if (i > 0) {
@@ -94,10 +94,10 @@ TEST_F(Detector, RegionOfInterestChoosesTheWindow) {
   const Detection small = detector_.detect(image_, {}, cv::Rect2d(250, 180, 150, 150));
   EXPECT_EQ(small.maps.quality.size(), cv::Size(300, 300));
   for (const grasp::DetectedGrasp& g : small.grasps) {
-    EXPECT_GT(g.grasp.center.x, 250);
-    EXPECT_LT(g.grasp.center.x, 400);
-    EXPECT_GT(g.grasp.center.y, 180);
-    EXPECT_LT(g.grasp.center.y, 330);
+    EXPECT_GT(g.grasp.centre.x, 250);
+    EXPECT_LT(g.grasp.centre.x, 400);
+    EXPECT_GT(g.grasp.centre.y, 180);
+    EXPECT_LT(g.grasp.centre.y, 330);
   }
   EXPECT_THROW(detector_.detect(image_, {}, cv::Rect2d(0, 0, 0, 10)), ValueError);
 }
@@ -110,7 +110,7 @@ TEST(DetectorErrors, RefusesModelsWithoutGraspMapsAndMissingDepth) {
       models::make_model("ggcnn2", R"({"input_channels": 1})"));
   ASSERT_TRUE(depth_model);
   const GraspDetector detector(depth_model);
-  EXPECT_EQ(detector.input(), data::InputKind::depth);
+  EXPECT_EQ(detector.input(), data::InputKind::kDepth);
   const cv::Mat image(480, 640, CV_8UC3, cv::Scalar(0));
   EXPECT_THROW(detector.detect(image), ValueError);
   const cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(0.7));

@@ -15,13 +15,13 @@
 #include "tool_runner.hpp"
 #include "vqgrasp/data/cornell.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp {
 namespace {
 namespace fs = std::filesystem;
 using grasp::GraspRectangle;
 using Json = nlohmann::json;
-constexpr double kPi = 3.14159265358979323846;
 
 const fs::path kCornell = testing::cornell_dir();
 
@@ -88,7 +88,7 @@ TEST_F(EvaluateIou, EveryPredictionTurnedBy45DegreesScoresNothing) {
   const data::CornellDataset dataset(kCornell);
   for (const double sense : {1.0, -1.0}) {
     write_predictions(
-        dataset, [&](const GraspRectangle& r) { return r.rotated(sense * kPi / 4, r.center()); });
+        dataset, [&](const GraspRectangle& r) { return r.rotated(sense * kPi / 4, r.centre()); });
     const testing::ToolRun run = evaluate();
     ASSERT_EQ(run.status, 0) << run.err;
     const Json j = Json::parse(run.out);
@@ -114,7 +114,7 @@ TEST_F(EvaluateIou, ShiftAlongTheGraspAxisMatchesAnIndependentComputation) {
     const GraspRectangle top =
         data::read_rectangle_file(dir_ / "predictions" / ("pcd" + s.id + "grasps.txt"))
             .rectangles.front();
-    EXPECT_NEAR(cv::norm(top.center() - shift(s.positives.front()).center()), 0.0, 1e-3);
+    EXPECT_NEAR(cv::norm(top.centre() - shift(s.positives.front()).centre()), 0.0, 1e-3);
     double best = 0, gap = 1e9;
     for (const GraspRectangle& t : s.positives) {
       const double g = angle_gap_degrees(top, t);

@@ -46,7 +46,7 @@ TEST_F(CheckpointTools, PredictGraspReturnsWhatEvaluateIouDetects) {
         data::read_rectangle_file(dir_ / "out" / "predictions" / ("pcd" + s.id + "grasps.txt"))
             .rectangles;
     // evaluate_iou windows the image about the mean centre of its positive rectangles.
-    const cv::Point2d centre = grasp::mean_center(s.positives);
+    const cv::Point2d centre = grasp::mean_centre(s.positives);
     const fs::path png = dir_ / ("overlay" + s.id + ".png");
     const testing::ToolRun run = testing::run_tool(
         "predict_grasp", quoted(s.files.rgb) + " --checkpoint " + quoted(kCheckpoint) +

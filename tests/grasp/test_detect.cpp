@@ -71,14 +71,14 @@ TEST(FindPeaks, PlateauGivesOnePeakAndBordersAreExcluded) {
 }
 
 TEST(DetectGrasps, ReadsTheMapsAtThePeak) {
-  GraspMaps maps{zeros(80), zeros(80), zeros(80)};
+  DetectionMaps maps{zeros(80), zeros(80), zeros(80)};
   add_blob(maps.quality, 44, 33, 0.7f);
   maps.angle.setTo(0.3);
   maps.width.setTo(60);
   const std::vector<DetectedGrasp> grasps = detect_grasps(maps);
   ASSERT_EQ(grasps.size(), 1u);
-  EXPECT_NEAR(grasps[0].grasp.center.x, 44, 1e-12);
-  EXPECT_NEAR(grasps[0].grasp.center.y, 33, 1e-12);
+  EXPECT_NEAR(grasps[0].grasp.centre.x, 44, 1e-12);
+  EXPECT_NEAR(grasps[0].grasp.centre.y, 33, 1e-12);
   EXPECT_NEAR(grasps[0].grasp.angle, 0.3, 1e-6);
   EXPECT_NEAR(grasps[0].grasp.opening, 60, 1e-4);
   EXPECT_NEAR(grasps[0].grasp.jaw, 30, 1e-4);
@@ -96,14 +96,14 @@ TEST(DetectGrasps, UndoesARotatedZoomedResizedCrop) {
   cv::Matx23d to_source;
   cv::invertAffineTransform(t.matrix(), to_source);
   const Grasp source = in_maps.as_rectangle().transformed(to_source).as_grasp();
-  GraspMaps maps{zeros(150), zeros(150), zeros(150)};
+  DetectionMaps maps{zeros(150), zeros(150), zeros(150)};
   maps.quality.at<float>(peak) = 1.0f;
   maps.angle.setTo(in_maps.angle);
   maps.width.setTo(in_maps.opening);
   const std::vector<DetectedGrasp> grasps = detect_grasps(maps, {}, t.matrix());
   ASSERT_EQ(grasps.size(), 1u);
-  EXPECT_NEAR(grasps[0].grasp.center.x, source.center.x, 1e-9);
-  EXPECT_NEAR(grasps[0].grasp.center.y, source.center.y, 1e-9);
+  EXPECT_NEAR(grasps[0].grasp.centre.x, source.centre.x, 1e-9);
+  EXPECT_NEAR(grasps[0].grasp.centre.y, source.centre.y, 1e-9);
   EXPECT_NEAR(angle_gap(grasps[0].grasp.angle, source.angle), 0.0, 1e-6);
   EXPECT_NEAR(grasps[0].grasp.opening, source.opening, 1e-4);
   EXPECT_NEAR(source.opening, 40.0 / t.length_scale(), 1e-9);

@@ -5,10 +5,10 @@
 
 #include "box.hpp"
 #include "vqgrasp/grasp/iou.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::grasp {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 using test::box;
 }  // namespace
@@ -41,7 +41,7 @@ TEST(IouExact, SquareRotatedAboutItsCentreMatchesTheOctagonFormula) {
     const double t = degrees * kPi / 180;
     const double octagon = 4 * r * r * (std::tan(t / 2) + std::tan((kPi / 2 - t) / 2));
     const double expected = octagon / (2 * 4 * r * r - octagon);
-    EXPECT_NEAR(iou_exact(square, square.rotated(t, square.center())), expected, 1e-12) << degrees;
+    EXPECT_NEAR(iou_exact(square, square.rotated(t, square.centre())), expected, 1e-12) << degrees;
   }
 }
 
@@ -93,8 +93,8 @@ TEST(IouRasterised, ApproachesTheExactValueForLargeRectangles) {
   const GraspRectangle a = Grasp{{200.3, 150.7}, 0.4, 120, 60}.as_rectangle();
   const GraspRectangle b = a.rotated(0.3, {210, 140}).translated({7.5, -3.2});
   EXPECT_NEAR(iou_rasterised(a, b), iou_exact(a, b), 0.01);
-  EXPECT_EQ(iou(a, b, IouMethod::rasterised), iou_rasterised(a, b));
-  EXPECT_EQ(iou(a, b, IouMethod::exact), iou_exact(a, b));
+  EXPECT_EQ(iou(a, b, IouMethod::kRasterised), iou_rasterised(a, b));
+  EXPECT_EQ(iou(a, b, IouMethod::kExact), iou_exact(a, b));
 }
 
 }  // namespace vqgrasp::grasp

@@ -6,10 +6,10 @@
 #include "box.hpp"
 #include "vqgrasp/grasp/metric.hpp"
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::grasp {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegree = kPi / 180;
 
 using test::box;
@@ -41,8 +41,8 @@ TEST(Metric, RotatedBy29DegreesPassesAnd31Fails) {
   const double r = 20;
   const GraspRectangle square = box(100 - r, 100 - r, 100 + r, 100 + r);
   const double t29 = 29 * kDegree, t31 = 31 * kDegree;
-  const GraspMatch m29 = match_grasp(square.rotated(t29, square.center()), {square});
-  const GraspMatch m31 = match_grasp(square.rotated(-t31, square.center()), {square});
+  const GraspMatch m29 = match_grasp(square.rotated(t29, square.centre()), {square});
+  const GraspMatch m31 = match_grasp(square.rotated(-t31, square.centre()), {square});
   const double octagon = 4 * r * r * (std::tan(t29 / 2) + std::tan((kPi / 2 - t29) / 2));
   EXPECT_NEAR(m29.best_iou, octagon / (8 * r * r - octagon), 1e-12);
   EXPECT_TRUE(m29.correct);
@@ -73,8 +73,8 @@ TEST(Metric, DisjointAndDegenerateAreWrong) {
 TEST(Metric, BestIouIsTakenOverTruthsWithinTheAngleLimit) {
   const GraspRectangle a = box(0, 0, 100, 20);
   const GraspRectangle near_shift = a.translated({50, 0});                  // IoU 1/3, 0 deg
-  const GraspRectangle turned = a.rotated(40 * kDegree, a.center());        // big IoU, 40 deg
-  const GraspRectangle turned_less = a.rotated(-20 * kDegree, a.center());  // within the limit
+  const GraspRectangle turned = a.rotated(40 * kDegree, a.centre());        // big IoU, 40 deg
+  const GraspRectangle turned_less = a.rotated(-20 * kDegree, a.centre());  // within the limit
   const GraspMatch m = match_grasp(a, {near_shift, turned});
   EXPECT_NEAR(m.best_iou, 1.0 / 3, 1e-12);
   EXPECT_DOUBLE_EQ(m.angle_error, 0.0);
@@ -105,7 +105,7 @@ TEST(ScoreImage, TopOneOrAnyOfTopN) {
 TEST(ScoreImage, RasterisedOptionUsesPixelCounts) {
   const GraspRectangle truth = box(0, 0, 9, 4);
   MetricOptions raster;
-  raster.iou_method = IouMethod::rasterised;
+  raster.iou_method = IouMethod::kRasterised;
   // Shifted by 5: rasterised IoU 1/3 (passes), exact 16/56 (also passes); by 6: 20/80 vs 12/60.
   EXPECT_NEAR(score_image({truth.translated({5, 0})}, {truth}, raster).best_iou, 1.0 / 3, 1e-12);
   EXPECT_NEAR(score_image({truth.translated({6, 0})}, {truth}, raster).best_iou, 0.25, 1e-12);

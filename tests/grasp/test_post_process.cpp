@@ -56,9 +56,10 @@ TEST(GaussianFilter, BordersRepeatTheEdgePixel) {
 TEST(PostProcess, ConvertsAngleAndWidthOfConstantMaps) {
   const cv::Size size(30, 20);
   const double angle = -0.7;
-  NetworkOutput raw{constant(size, 0.6f), constant(size, static_cast<float>(std::cos(2 * angle))),
-                    constant(size, static_cast<float>(std::sin(2 * angle))), constant(size, 0.4f)};
-  const GraspMaps maps = post_process(raw);
+  NetworkMaps<cv::Mat> raw{
+      constant(size, 0.6f), constant(size, static_cast<float>(std::cos(2 * angle))),
+      constant(size, static_cast<float>(std::sin(2 * angle))), constant(size, 0.4f)};
+  const DetectionMaps maps = post_process(raw);
   EXPECT_NEAR(maps.quality.at<float>(10, 15), 0.6, 1e-6);
   EXPECT_NEAR(maps.angle.at<float>(3, 4), angle, 1e-6);
   EXPECT_NEAR(maps.width.at<float>(19, 29), 0.4 * 150, 1e-4);
@@ -66,17 +67,18 @@ TEST(PostProcess, ConvertsAngleAndWidthOfConstantMaps) {
 
 TEST(PostProcess, SmoothsEachMapWithItsOwnSigma) {
   const cv::Size size(40, 40);
-  NetworkOutput raw{constant(size, 0), constant(size, 1), constant(size, 0), constant(size, 0)};
+  NetworkMaps<cv::Mat> raw{constant(size, 0), constant(size, 1), constant(size, 0),
+                           constant(size, 0)};
   raw.quality.at<float>(20, 20) = 1;
   raw.width.at<float>(20, 20) = 1;
-  const GraspMaps maps = post_process(raw);
+  const DetectionMaps maps = post_process(raw);
   EXPECT_NEAR(maps.quality.at<float>(20, 20), std::pow(weights(2.0, 8)[8], 2), 1e-7);
   EXPECT_NEAR(maps.width.at<float>(20, 20), 150 * std::pow(weights(1.0, 4)[4], 2), 1e-4);
 }
 
 TEST(PostProcess, RejectsMapsOfDifferentSizes) {
-  NetworkOutput raw{constant({10, 10}, 0), constant({10, 10}, 1), constant({10, 9}, 0),
-                    constant({10, 10}, 0)};
+  NetworkMaps<cv::Mat> raw{constant({10, 10}, 0), constant({10, 10}, 1), constant({10, 9}, 0),
+                           constant({10, 10}, 0)};
   EXPECT_THROW(post_process(raw), ShapeError);
 }
 

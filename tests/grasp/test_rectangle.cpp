@@ -6,10 +6,10 @@
 
 #include "vqgrasp/grasp/rectangle.hpp"
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::grasp {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 GraspRectangle box(double x0, double y0, double x1, double y1) {
   return GraspRectangle(
@@ -58,8 +58,8 @@ TEST(GraspRectangle, OpeningIsTheFirstEdgeAndJawTheSecond) {
   EXPECT_NEAR(r.opening(), std::hypot(1.0, 28.001), 1e-12);
   EXPECT_NEAR(r.jaw(), std::hypot(29.0, 1.0), 1e-12);
   EXPECT_NEAR(r.angle(), std::atan2(-28.001, 1.0), 1e-12);  // nearly vertical, just above -pi/2
-  EXPECT_NEAR(r.center().x, (283 + 284 + 313 + 312) / 4.0, 1e-12);
-  EXPECT_NEAR(r.center().y, (286.999 + 315 + 314 + 285.999) / 4.0, 1e-12);
+  EXPECT_NEAR(r.centre().x, (283 + 284 + 313 + 312) / 4.0, 1e-12);
+  EXPECT_NEAR(r.centre().y, (286.999 + 315 + 314 + 285.999) / 4.0, 1e-12);
 }
 
 TEST(GraspRectangle, AreaContainsAndBoundingBox) {
@@ -70,7 +70,7 @@ TEST(GraspRectangle, AreaContainsAndBoundingBox) {
   EXPECT_TRUE(r.contains({12, 5}));
   EXPECT_FALSE(r.contains({12.01, 5}));
   EXPECT_FALSE(r.contains({7, 2.99}));
-  const GraspRectangle turned = r.rotated(0.3, r.center());
+  const GraspRectangle turned = r.rotated(0.3, r.centre());
   const cv::Rect2d b = turned.bounding_box();
   EXPECT_GT(b.width, 10.0);
   for (const cv::Point2d& c : turned.corners()) {
@@ -89,8 +89,8 @@ TEST(Grasp, RoundTripsThroughTheRectangle) {
     const Grasp g{{pos(rng), pos(rng)}, ang(rng), len(rng), len(rng)};
     const GraspRectangle r = g.as_rectangle();
     const Grasp back = r.as_grasp();
-    EXPECT_NEAR(back.center.x, g.center.x, 1e-9);
-    EXPECT_NEAR(back.center.y, g.center.y, 1e-9);
+    EXPECT_NEAR(back.centre.x, g.centre.x, 1e-9);
+    EXPECT_NEAR(back.centre.y, g.centre.y, 1e-9);
     EXPECT_LT(angle_gap(back.angle, g.angle), 1e-9);
     EXPECT_NEAR(back.opening, g.opening, 1e-9);
     EXPECT_NEAR(back.jaw, g.jaw, 1e-9);
@@ -101,8 +101,8 @@ TEST(Grasp, RoundTripsThroughTheRectangle) {
 TEST(GraspRectangle, MiddleThirdKeepsCentreAngleAndJaw) {
   const Grasp g{{100, 80}, 0.4, 60, 20};
   const Grasp third = g.as_rectangle().middle_third().as_grasp();
-  EXPECT_NEAR(third.center.x, 100, 1e-9);
-  EXPECT_NEAR(third.center.y, 80, 1e-9);
+  EXPECT_NEAR(third.centre.x, 100, 1e-9);
+  EXPECT_NEAR(third.centre.y, 80, 1e-9);
   EXPECT_NEAR(third.angle, 0.4, 1e-9);
   EXPECT_NEAR(third.opening, 20, 1e-9);
   EXPECT_NEAR(third.jaw, 20, 1e-9);
@@ -119,22 +119,22 @@ TEST(GraspRectangle, RotateScaleTranslate) {
     const GraspRectangle t = r.rotated(a, pivot);
     EXPECT_LT(angle_gap(t.angle(), r.angle() + a), 1e-9) << a;
     EXPECT_NEAR(t.opening(), r.opening(), 1e-9);
-    EXPECT_NEAR(cv::norm(t.center() - pivot), cv::norm(r.center() - pivot), 1e-9);
+    EXPECT_NEAR(cv::norm(t.centre() - pivot), cv::norm(r.centre() - pivot), 1e-9);
   }
   const GraspRectangle s = r.scaled(2.5, pivot);
   EXPECT_NEAR(s.opening(), 75, 1e-9);
   EXPECT_NEAR(s.jaw(), 25, 1e-9);
   EXPECT_LT(angle_gap(s.angle(), 0.2), 1e-9);
-  EXPECT_NEAR(s.center().x, pivot.x + 2.5 * (50 - pivot.x), 1e-9);
+  EXPECT_NEAR(s.centre().x, pivot.x + 2.5 * (50 - pivot.x), 1e-9);
   const GraspRectangle m = r.translated({-5, 7});
-  EXPECT_NEAR(m.center().x, 45, 1e-9);
-  EXPECT_NEAR(m.center().y, 47, 1e-9);
+  EXPECT_NEAR(m.centre().x, 45, 1e-9);
+  EXPECT_NEAR(m.centre().y, 47, 1e-9);
   EXPECT_NEAR(m.angle(), r.angle(), 1e-12);
 }
 
 TEST(GraspRectangle, MeanCentreAndPixelsInside) {
-  EXPECT_THROW(mean_center({}), ValueError);
-  const cv::Point2d c = mean_center({box(0, 0, 10, 10), box(10, 0, 30, 10)});
+  EXPECT_THROW(mean_centre({}), ValueError);
+  const cv::Point2d c = mean_centre({box(0, 0, 10, 10), box(10, 0, 30, 10)});
   EXPECT_DOUBLE_EQ(c.x, 12.5);
   EXPECT_DOUBLE_EQ(c.y, 5.0);
   // Pixel centres are integer coordinates: columns 2..6 and rows 3..5.

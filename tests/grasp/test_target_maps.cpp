@@ -36,7 +36,7 @@ TEST(TargetMaps, LaterRectanglesOverwriteAndAnglesAreStored) {
 TEST(TargetMaps, NetworkTargetsEncodeAngleTwiceAndNormaliseWidth) {
   const Grasp g{{50, 40}, 0.5, 300, 20};  // wider than 150 px: clipped to 1
   const Grasp h{{10, 10}, -0.25, 75, 12};
-  const NetworkTargets t =
+  const NetworkMaps<cv::Mat> t =
       network_targets(draw_targets({g.as_rectangle(), h.as_rectangle()}, {100, 80}));
   EXPECT_NEAR(t.cos2.at<float>(40, 50), std::cos(1.0), 1e-6);
   EXPECT_NEAR(t.sin2.at<float>(40, 50), std::sin(1.0), 1e-6);

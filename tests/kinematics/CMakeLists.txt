@@ -1,7 +1,8 @@
 # Tests of vqgrasp::kinematics, and of its two tools run as programs.
 vqg_add_test(test_kinematics
   SOURCES urdf_chain.cpp test_baxter_model.cpp test_ik.cpp test_orientation.cpp test_camera.cpp test_least_squares.cpp test_mapping.cpp test_trajectory.cpp
-  LIBS vqgrasp::kinematics)
+          test_reports.cpp
+  LIBS vqgrasp::kinematics nlohmann_json::nlohmann_json)
 
 if(TARGET baxter_kinematics AND TARGET calibrate_mapping)
   vqg_add_test(test_kinematics_tools

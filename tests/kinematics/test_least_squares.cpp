@@ -6,6 +6,7 @@
 #include <random>
 
 #include "vqgrasp/kinematics/least_squares.hpp"
+#include "vqgrasp/support/config.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::kinematics {

@@ -8,6 +8,7 @@
 
 #include "vqgrasp/kinematics/mapping_file.hpp"
 #include "vqgrasp/kinematics/synthetic_observations.hpp"
+#include "vqgrasp/support/config.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::kinematics {

@@ -104,8 +104,9 @@ TEST(Cascade, Phase2FreezesTheRepresentationAndReinitialisesTheDecoder) {
   EXPECT_EQ(model->vqvae().encoder().parameters()[0].to_vector(), encoder_weight);
 
   model->train();
-  const GraspMaps maps = model->forward(Tensor::uniform({1, 3, 16, 16}, 0, 1, gen));
-  sum(maps.pos + maps.cos + maps.sin + maps.width).backward();
+  const grasp::NetworkMaps<Tensor> maps =
+      model->forward(Tensor::uniform({1, 3, 16, 16}, 0, 1, gen));
+  sum(maps.quality + maps.cos2 + maps.sin2 + maps.width).backward();
   for (const auto& [name, p] : model->named_parameters()) {
     const bool representation =
         name.rfind("vqvae.decoder.", 0) != 0 && name.rfind("grasp.", 0) != 0;

@@ -1,5 +1,8 @@
 # Installs the built tree into a fresh prefix, then configures, builds and runs the consumer
-# project in tests/package/consumer against it with find_package(vqgrasp CONFIG REQUIRED).
+# project in tests/package/consumer against it with find_package(vqgrasp CONFIG REQUIRED). The
+# consumer is compiled with another -march than the library (VQG_CONSUMER_MARCH: x86-64 when the
+# library is built for the native processor, native otherwise), and the package must add no
+# -march of its own.
 file(REMOVE_RECURSE "${VQG_WORK_DIR}")
 set(prefix "${VQG_WORK_DIR}/prefix")
 
@@ -12,9 +15,22 @@ function(run_step)
 endfunction()
 
 run_step(${CMAKE_COMMAND} --install "${VQG_BINARY_DIR}" --prefix "${prefix}")
+file(GLOB_RECURSE exported "${prefix}/*vqgraspTargets*.cmake" "${prefix}/*vqgrasp.pc")
+foreach(file IN LISTS exported)
+  file(READ "${file}" text)
+  if(text MATCHES "-march")
+    message(FATAL_ERROR "${file} exports a -march flag to the package's users")
+  endif()
+endforeach()
 run_step(${CMAKE_COMMAND} -S "${VQG_SOURCE_DIR}/tests/package/consumer" -B "${VQG_WORK_DIR}/build"
-         -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
+         -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
+         "-DCMAKE_CXX_FLAGS=-march=${VQG_CONSUMER_MARCH}" -DCMAKE_EXPORT_COMPILE_COMMANDS=ON)
 run_step(${CMAKE_COMMAND} --build "${VQG_WORK_DIR}/build" -j 2)
+file(READ "${VQG_WORK_DIR}/build/compile_commands.json" commands)
+if(NOT commands MATCHES "-march=${VQG_CONSUMER_MARCH}")
+  message(FATAL_ERROR "the consumer was not compiled with -march=${VQG_CONSUMER_MARCH}: ${commands}")
+endif()
+message(STATUS "consumer compiled with -march=${VQG_CONSUMER_MARCH}")
 run_step("${VQG_WORK_DIR}/build/consumer")
 message(STATUS "consumer printed:\n${step_output}")
 if(NOT step_output MATCHES "consumer ok")

@@ -1,4 +1,5 @@
-vqg_add_test(test_train SOURCES test_losses.cpp test_two_phase.cpp LIBS vqgrasp::vqgrasp)
+vqg_add_test(test_train SOURCES test_losses.cpp test_two_phase.cpp test_report.cpp
+             LIBS vqgrasp::vqgrasp opencv_imgcodecs nlohmann_json::nlohmann_json)
 
 # train_rggcnn2 as a user runs it: a tiny synthetic set, one epoch per phase, then the files.
 add_test(NAME tools.train_rggcnn2_end_to_end

@@ -9,13 +9,14 @@ namespace vqgrasp::train {
 
 TEST(GraspLoss, SumOfFourMeanSquaredErrors) {
   const Shape s{2, 1, 3, 3};
-  models::GraspMaps prediction{Tensor::full(s, 1.0f), Tensor::full(s, 2.0f), Tensor::zeros(s),
-                               Tensor::full(s, 0.5f)};
-  models::GraspMaps target{Tensor::zeros(s), Tensor::zeros(s), Tensor::zeros(s), Tensor::zeros(s)};
+  grasp::NetworkMaps<Tensor> prediction{Tensor::full(s, 1.0f), Tensor::full(s, 2.0f),
+                                        Tensor::zeros(s), Tensor::full(s, 0.5f)};
+  grasp::NetworkMaps<Tensor> target{Tensor::zeros(s), Tensor::zeros(s), Tensor::zeros(s),
+                                    Tensor::zeros(s)};
   const GraspLoss loss = grasp_loss(prediction, target);
-  EXPECT_FLOAT_EQ(loss.pos, 1.0f);
-  EXPECT_FLOAT_EQ(loss.cos, 4.0f);
-  EXPECT_FLOAT_EQ(loss.sin, 0.0f);
+  EXPECT_FLOAT_EQ(loss.quality, 1.0f);
+  EXPECT_FLOAT_EQ(loss.cos2, 4.0f);
+  EXPECT_FLOAT_EQ(loss.sin2, 0.0f);
   EXPECT_FLOAT_EQ(loss.width, 0.25f);
   EXPECT_FLOAT_EQ(loss.total.item(), 5.25f);
 }
@@ -25,8 +26,9 @@ TEST(GraspLoss, GradientsReachEveryMap) {
   const Shape s{1, 1, 4, 4};
   std::vector<Tensor> inputs;
   for (int i = 0; i < 4; ++i) inputs.push_back(Tensor::uniform(s, -1, 1, gen, true));
-  const models::GraspMaps target{Tensor::uniform(s, -1, 1, gen), Tensor::uniform(s, -1, 1, gen),
-                                 Tensor::uniform(s, -1, 1, gen), Tensor::uniform(s, -1, 1, gen)};
+  const grasp::NetworkMaps<Tensor> target{
+      Tensor::uniform(s, -1, 1, gen), Tensor::uniform(s, -1, 1, gen),
+      Tensor::uniform(s, -1, 1, gen), Tensor::uniform(s, -1, 1, gen)};
   const GradcheckResult r = gradcheck(
       [&](const std::vector<Tensor>& in) {
         return grasp_loss({in[0], in[1], in[2], in[3]}, target).total;

@@ -9,7 +9,7 @@
 
 namespace vqgrasp::data {
 
-enum class InputKind { rgb, depth, rgbd };
+enum class InputKind { kRgb, kDepth, kRgbd };
 
 int input_channels(InputKind kind);
 bool needs_depth(InputKind kind);

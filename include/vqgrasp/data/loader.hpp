@@ -3,7 +3,8 @@
 // epoch, position) alone, so batches are the same whatever the number of workers.
 //
 //   input    [B, C, S, S]  C = input_channels(kind), S = the crop's output size
-//   quality, cos2, sin2, width  [B, 1, S, S]  (labelled loaders only; undefined otherwise)
+//   targets  quality, cos2, sin2, width: [B, 1, S, S] each (labelled loaders only; undefined
+//            otherwise)
 #pragma once
 
 #include <condition_variable>
@@ -18,6 +19,7 @@
 #include "vqgrasp/core/tensor.hpp"
 #include "vqgrasp/data/cornell.hpp"
 #include "vqgrasp/data/sample_prep.hpp"
+#include "vqgrasp/grasp/network_maps.hpp"
 
 namespace vqgrasp::data {
 
@@ -34,7 +36,7 @@ struct LoaderOptions {
 struct Batch {
   std::vector<std::size_t> indices;  ///< dataset indices of the samples, in batch order
   Tensor input;
-  Tensor quality, cos2, sin2, width;
+  grasp::NetworkMaps<Tensor> targets;                         ///< labelled loaders only
   std::vector<std::vector<grasp::GraspRectangle>> positives;  ///< per sample, output pixels
 };
 

@@ -15,7 +15,7 @@
 namespace vqgrasp::data {
 
 struct SampleOptions {
-  InputKind input = InputKind::rgb;
+  InputKind input = InputKind::kRgb;
   CropOptions crop;
   double width_scale = grasp::kDefaultWidthScale;
 };
@@ -24,7 +24,7 @@ struct PreparedSample {
   CropTransform transform;
   std::vector<float> input;  ///< input_channels x size x size, row-major
   bool labelled = false;
-  grasp::NetworkTargets targets;                 ///< labelled only; size x size each
+  grasp::NetworkMaps<cv::Mat> targets;           ///< labelled only; size x size each
   std::vector<grasp::GraspRectangle> positives;  ///< labelled only; in output pixels
 };
 

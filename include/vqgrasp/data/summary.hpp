@@ -1,6 +1,7 @@
 // What a Cornell dataset holds, per folder and in total: images, valid positive and negative
 // rectangles, rectangles dropped for NaN, incomplete samples, image sizes, and the spread of grasp
-// openings, jaw sizes and angles (cornell_info prints it).
+// openings, jaw sizes and angles; and its two reports, as text and as JSON (cornell_info prints
+// them).
 #pragma once
 
 #include <filesystem>
@@ -40,6 +41,16 @@ struct DatasetSummary {
 };
 
 DatasetSummary summarise(const CornellDataset& dataset);
+
+/// One compact JSON object: {"path", "total", "folders": {name: counts}, "image_sizes",
+/// "opening_px", "jaw_px", "angle_deg", "angle_histogram_30deg_from_-90",
+/// "incomplete_samples": [{"id", "folder", "missing"}]}, counts as {"images", "positive",
+/// "negative", "dropped_nan_positive", "dropped_nan_negative", "incomplete"} and spreads as
+/// {"n", "min", "max", "mean", "stddev"}.
+std::string summary_json(const CornellDataset& dataset, const DatasetSummary& summary);
+
+/// The same as a table per folder and lines of spreads, histogram and incomplete samples.
+std::string summary_text(const CornellDataset& dataset, const DatasetSummary& summary);
 
 /// Width and height from a PNG file's header (without decoding it); FileError if not a PNG.
 cv::Size png_size(const std::filesystem::path& path);

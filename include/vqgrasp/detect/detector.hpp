@@ -11,8 +11,8 @@
 
 #include "vqgrasp/data/crop.hpp"
 #include "vqgrasp/data/inputs.hpp"
-#include "vqgrasp/grasp/detect.hpp"
 #include "vqgrasp/detect/evaluation.hpp"
+#include "vqgrasp/grasp/detect.hpp"
 #include "vqgrasp/grasp/post_process.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/model.hpp"
@@ -29,8 +29,8 @@ struct DetectorOptions {
 /// One image's detection.
 struct Detection {
   std::vector<grasp::DetectedGrasp> grasps;  ///< in image coordinates, best first
-  grasp::GraspMaps maps;                     ///< post-processed, input_size x input_size
-  cv::Matx23d image_to_maps;          ///< image pixels -> map pixels (the crop transform)
+  grasp::DetectionMaps maps;                 ///< post-processed, input_size x input_size
+  cv::Matx23d image_to_maps;                 ///< image pixels -> map pixels (the crop transform)
 };
 
 class GraspDetector {
@@ -62,7 +62,7 @@ class GraspDetector {
   Detection run(const cv::Mat& bgr, const cv::Mat& depth, const data::CropTransform& crop) const;
 
   std::shared_ptr<models::GraspModel> model_;
-  data::InputKind input_ = data::InputKind::rgb;
+  data::InputKind input_ = data::InputKind::kRgb;
   DetectorOptions options_;
   models::CheckpointInfo info_;
 };

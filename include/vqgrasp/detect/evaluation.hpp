@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/detect/prediction_files.hpp"
 #include "vqgrasp/grasp/metric.hpp"
 #include "vqgrasp/grasp/post_process.hpp"
-#include "vqgrasp/detect/prediction_files.hpp"
 
 namespace vqgrasp::detect {
 
@@ -20,7 +20,7 @@ namespace vqgrasp::detect {
 /// and, for a network, the maps they were read from (empty otherwise).
 struct ImagePrediction {
   std::vector<grasp::GraspRectangle> grasps;
-  grasp::GraspMaps maps;
+  grasp::DetectionMaps maps;
 };
 
 struct ImageResult {

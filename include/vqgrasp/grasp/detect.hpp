@@ -33,7 +33,7 @@ struct DetectedGrasp {
 
 /// The grasps at the peaks of maps.quality, best first, in the coordinates of the image that
 /// `to_maps` (source pixels -> map pixels, a similarity) was applied to; identity by default.
-std::vector<DetectedGrasp> detect_grasps(const GraspMaps& maps, const PeakOptions& options = {},
+std::vector<DetectedGrasp> detect_grasps(const DetectionMaps& maps, const PeakOptions& options = {},
                                          const cv::Matx23d& to_maps = cv::Matx23d(1, 0, 0, 0, 1,
                                                                                   0));
 

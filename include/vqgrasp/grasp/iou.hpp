@@ -10,7 +10,7 @@
 
 namespace vqgrasp::grasp {
 
-enum class IouMethod { exact, rasterised };
+enum class IouMethod { kExact, kRasterised };
 
 /// Signed area of a polygon (shoelace; positive when the vertices run counter-clockwise in a
 /// y-up frame, i.e. clockwise on screen).

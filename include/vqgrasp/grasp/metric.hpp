@@ -8,14 +8,15 @@
 
 #include "vqgrasp/grasp/iou.hpp"
 #include "vqgrasp/grasp/rectangle.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::grasp {
 
 struct MetricOptions {
-  double max_angle_difference = 3.14159265358979323846 / 6;  ///< radians, inclusive (GGCNN)
-  double min_iou = 0.25;                                     ///< the IoU must exceed it
+  double max_angle_difference = kPi / 6;  ///< radians, inclusive (GGCNN)
+  double min_iou = 0.25;                  ///< the IoU must exceed it
   int top_n = 1;  ///< an image succeeds when any of its first top_n predictions is correct
-  IouMethod iou_method = IouMethod::exact;
+  IouMethod iou_method = IouMethod::kExact;
 };
 
 /// |a - b| modulo pi, in [0, pi/2].

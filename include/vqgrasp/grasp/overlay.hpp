@@ -22,6 +22,7 @@ cv::Mat heat_map(const cv::Mat& map, double low, double high, int colormap, cons
 /// draw_grasps, followed to the right (when maps.quality is not empty) by heat maps of Q in
 /// [0, 1], angle in [-pi/2, pi/2] and width in [0, 150] pixels, each scaled to the image height.
 cv::Mat overlay_panel(const cv::Mat& bgr, const std::vector<GraspRectangle>& truths,
-                      const std::vector<GraspRectangle>& predictions, const GraspMaps& maps = {});
+                      const std::vector<GraspRectangle>& predictions,
+                      const DetectionMaps& maps = {});
 
 }  // namespace vqgrasp::grasp

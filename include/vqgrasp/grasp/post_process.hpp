@@ -10,16 +10,8 @@
 
 namespace vqgrasp::grasp {
 
-/// A network's raw outputs for one image, each CV_32FC1 of one size.
-struct NetworkOutput {
-  cv::Mat quality;
-  cv::Mat cos2;
-  cv::Mat sin2;
-  cv::Mat width;  ///< opening / width_scale
-};
-
 /// The maps detection works on, each CV_32FC1.
-struct GraspMaps {
+struct DetectionMaps {
   cv::Mat quality;
   cv::Mat angle;  ///< radians in [-pi/2, pi/2] before filtering
   cv::Mat width;  ///< the gripper opening in pixels
@@ -36,7 +28,9 @@ struct PostProcessOptions {
 /// gaussian calls), computed in double precision; a CV_32FC1 result. sigma <= 0 copies.
 cv::Mat gaussian_filter(const cv::Mat& image, double sigma, double truncate = 4.0);
 
-/// Requires four CV_32FC1 maps of one size (ShapeError naming the sizes otherwise).
-GraspMaps post_process(const NetworkOutput& output, const PostProcessOptions& options = {});
+/// A network's raw outputs for one image: four CV_32FC1 maps of one size (ShapeError naming the
+/// sizes otherwise).
+DetectionMaps post_process(const NetworkMaps<cv::Mat>& output,
+                           const PostProcessOptions& options = {});
 
 }  // namespace vqgrasp::grasp

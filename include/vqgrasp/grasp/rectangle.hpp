@@ -28,7 +28,7 @@ class GraspRectangle {
   std::vector<cv::Point2d> polygon() const { return {corners_.begin(), corners_.end()}; }
 
   /// Mean of the four corners.
-  cv::Point2d center() const;
+  cv::Point2d centre() const;
   /// GGCNN's angle of the first edge, in [-pi/2, pi/2).
   double angle() const;
   /// Length of the first edge (corner 0 -> 1): the gripper opening.
@@ -61,7 +61,7 @@ class GraspRectangle {
 
 /// A grasp as centre (x, y), angle (radians, see fold_angle), opening and jaw size (pixels).
 struct Grasp {
-  cv::Point2d center;
+  cv::Point2d centre;
   double angle = 0.0;
   double opening = 0.0;
   double jaw = 0.0;
@@ -72,7 +72,7 @@ struct Grasp {
 };
 
 /// Mean of all corners of all rectangles (GGCNN's crop centre). Requires a non-empty list.
-cv::Point2d mean_center(const std::vector<GraspRectangle>& rectangles);
+cv::Point2d mean_centre(const std::vector<GraspRectangle>& rectangles);
 
 /// The pixels (integer column x, row y) of an image of `size` whose centres lie in `rectangle`.
 std::vector<cv::Point> pixels_inside(const GraspRectangle& rectangle, const cv::Size& size);

@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "vqgrasp/grasp/network_maps.hpp"
 #include "vqgrasp/grasp/rectangle.hpp"
 
 namespace vqgrasp::grasp {
@@ -17,19 +18,13 @@ struct TargetMaps {
   cv::Mat width;    ///< the gripper opening in pixels.
 };
 
-/// The four maps a network is trained on, each CV_32FC1.
-struct NetworkTargets {
-  cv::Mat quality;
-  cv::Mat cos2;   ///< cos(2 angle); 1 where no grasp is drawn (angle 0), as in GGCNN.
-  cv::Mat sin2;   ///< sin(2 angle).
-  cv::Mat width;  ///< opening / width_scale, clipped to [0, 1].
-};
-
 /// GGCNN's normalisation of the width map: 150 pixels map to 1.
 inline constexpr double kDefaultWidthScale = 150.0;
 
 TargetMaps draw_targets(const std::vector<GraspRectangle>& positives, const cv::Size& size);
 
-NetworkTargets network_targets(const TargetMaps& maps, double width_scale = kDefaultWidthScale);
+/// The four maps a network is trained on, each CV_32FC1; the width clipped to [0, 1].
+NetworkMaps<cv::Mat> network_targets(const TargetMaps& maps,
+                                     double width_scale = kDefaultWidthScale);
 
 }  // namespace vqgrasp::grasp

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "vqgrasp/kinematics/observations.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::kinematics {
 
@@ -20,7 +21,7 @@ struct SyntheticScene {
   double y_min = 0.05, y_max = 0.35;
   double max_object_height = 0.10;  ///< grasp centres lie 0 .. this above the table
   /// Camera grasp angles; kept clear of +-pi/2, where the folded (pi, 0, theta) quaternion jumps.
-  std::vector<double> angles{-M_PI / 3, -M_PI / 9, M_PI / 9, M_PI / 3};
+  std::vector<double> angles{-kPi / 3, -kPi / 9, kPi / 9, kPi / 3};
   double position_noise_m = 0.002;  ///< std. dev. per camera coordinate
   double angle_noise_rad = 0.01;    ///< std. dev. of the camera grasp angle
 

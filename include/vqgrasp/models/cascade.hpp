@@ -15,7 +15,7 @@ class Cascade : public GraspModel {
  public:
   /// Requires grasp->input_channels() == vqvae options' input_channels.
   Cascade(const VQVAEOptions& vqvae, std::shared_ptr<GraspModel> grasp, Generator& gen);
-  GraspMaps forward(const Tensor& x) override;
+  grasp::NetworkMaps<Tensor> forward(const Tensor& x) override;
 
   /// "rggcnn" or "rggcnn2": "r" + the grasp network's name.
   std::string name() const override { return "r" + grasp_->name(); }

@@ -20,7 +20,7 @@ class GGCNN : public GraspModel {
  public:
   GGCNN(const GGCNNOptions& options, Generator& gen);
   /// x [N, C, H, W] -> maps [N, 1, H', W'] (H' = H for H = 300).
-  GraspMaps forward(const Tensor& x) override;
+  grasp::NetworkMaps<Tensor> forward(const Tensor& x) override;
 
   std::string name() const override { return "ggcnn"; }
   std::string options_json() const override;

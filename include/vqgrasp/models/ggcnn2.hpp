@@ -30,7 +30,7 @@ class GGCNN2 : public GraspModel {
  public:
   GGCNN2(const GGCNN2Options& options, Generator& gen);
   /// x [N, C, H, W] with H, W divisible by 4 -> maps [N, 1, H, W].
-  GraspMaps forward(const Tensor& x) override;
+  grasp::NetworkMaps<Tensor> forward(const Tensor& x) override;
 
   std::string name() const override { return "ggcnn2"; }
   std::string options_json() const override;

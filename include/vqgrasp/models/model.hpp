@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "vqgrasp/grasp/network_maps.hpp"
 #include "vqgrasp/nn/conv2d.hpp"
 #include "vqgrasp/nn/module.hpp"
 
@@ -23,19 +24,12 @@ class Model : public nn::Module {
   virtual nn::NamedTensors forward_outputs(const Tensor& x) = 0;
 };
 
-/// Quality, cos 2θ, sin 2θ and opening width: each [N, 1, H, W].
-struct GraspMaps {
-  Tensor pos;
-  Tensor cos;
-  Tensor sin;
-  Tensor width;
-};
-
 class GraspModel : public Model {
  public:
   using Model::Model;
-  virtual GraspMaps forward(const Tensor& x) = 0;
-  /// {"pos", "cos", "sin", "width"}.
+  /// Quality, cos 2θ, sin 2θ and opening width: each [N, 1, H, W].
+  virtual grasp::NetworkMaps<Tensor> forward(const Tensor& x) = 0;
+  /// {"pos", "cos", "sin", "width"} (dougsm/ggcnn's names, as the heads' checkpoint keys).
   nn::NamedTensors forward_outputs(const Tensor& x) override;
 
  protected:
@@ -43,7 +37,7 @@ class GraspModel : public Model {
   /// (dougsm/ggcnn's names): convs channels -> 1 with `kernel` and no padding.
   void register_heads(std::int64_t channels, std::int64_t kernel, nn::WeightInit init,
                       Generator& gen);
-  GraspMaps apply_heads(const Tensor& features);
+  grasp::NetworkMaps<Tensor> apply_heads(const Tensor& features);
 
  private:
   std::shared_ptr<nn::Conv2d> pos_, cos_, sin_, width_;

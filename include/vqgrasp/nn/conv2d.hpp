@@ -5,38 +5,8 @@
 
 namespace vqgrasp::nn {
 
-struct Conv2dOptions {
-  Conv2dOptions(std::int64_t in, std::int64_t out, std::int64_t kernel)
-      : in_channels(in), out_channels(out), kernel_size(kernel) {}
-  Conv2dOptions& with_stride(std::int64_t v) {
-    stride = v;
-    return *this;
-  }
-  Conv2dOptions& with_padding(std::int64_t v) {
-    padding = v;
-    return *this;
-  }
-  Conv2dOptions& with_dilation(std::int64_t v) {
-    dilation = v;
-    return *this;
-  }
-  Conv2dOptions& with_bias(bool v) {
-    bias = v;
-    return *this;
-  }
-  Conv2dOptions& with_init(WeightInit v) {
-    init = v;
-    return *this;
-  }
-
-  std::int64_t in_channels;
-  std::int64_t out_channels;
-  std::int64_t kernel_size;
-  std::int64_t stride = 1;
-  std::int64_t padding = 0;
-  std::int64_t dilation = 1;
-  bool bias = true;
-  WeightInit init = WeightInit::kKaimingUniform;
+struct Conv2dOptions : ConvOptions<Conv2dOptions> {
+  using ConvOptions::ConvOptions;
 };
 
 class Conv2d : public ConvLayer {

@@ -6,43 +6,11 @@
 
 namespace vqgrasp::nn {
 
-struct ConvTranspose2dOptions {
-  ConvTranspose2dOptions(std::int64_t in, std::int64_t out, std::int64_t kernel)
-      : in_channels(in), out_channels(out), kernel_size(kernel) {}
-  ConvTranspose2dOptions& with_stride(std::int64_t v) {
-    stride = v;
-    return *this;
-  }
-  ConvTranspose2dOptions& with_padding(std::int64_t v) {
-    padding = v;
-    return *this;
-  }
-  ConvTranspose2dOptions& with_output_padding(std::int64_t v) {
-    output_padding = v;
-    return *this;
-  }
-  ConvTranspose2dOptions& with_dilation(std::int64_t v) {
-    dilation = v;
-    return *this;
-  }
-  ConvTranspose2dOptions& with_bias(bool v) {
-    bias = v;
-    return *this;
-  }
-  ConvTranspose2dOptions& with_init(WeightInit v) {
-    init = v;
-    return *this;
-  }
+struct ConvTranspose2dOptions : ConvOptions<ConvTranspose2dOptions> {
+  using ConvOptions::ConvOptions;
+  ConvTranspose2dOptions& with_output_padding(std::int64_t v) { return set(output_padding, v); }
 
-  std::int64_t in_channels;
-  std::int64_t out_channels;
-  std::int64_t kernel_size;
-  std::int64_t stride = 1;
-  std::int64_t padding = 0;
-  std::int64_t output_padding = 0;
-  std::int64_t dilation = 1;
-  bool bias = true;
-  WeightInit init = WeightInit::kKaimingUniform;
+  std::int64_t output_padding = 0;  ///< must be smaller than stride or dilation, as in PyTorch
 };
 
 class ConvTranspose2d : public ConvLayer {

@@ -10,11 +10,12 @@ namespace vqgrasp::train {
 
 struct GraspLoss {
   Tensor total;  ///< 0-d, differentiable
-  float pos = 0, cos = 0, sin = 0, width = 0;
+  float quality = 0, cos2 = 0, sin2 = 0, width = 0;
 };
 
-/// mse(pos) + mse(cos) + mse(sin) + mse(width); each target [N, 1, H, W] like its prediction.
-GraspLoss grasp_loss(const models::GraspMaps& prediction, const models::GraspMaps& target);
+/// mse(quality) + mse(cos2) + mse(sin2) + mse(width); each target [N, 1, H, W] like its prediction.
+GraspLoss grasp_loss(const grasp::NetworkMaps<Tensor>& prediction,
+                     const grasp::NetworkMaps<Tensor>& target);
 
 struct VQVAELoss {
   Tensor total;  ///< 0-d, differentiable

@@ -56,7 +56,4 @@ TrainingRun train_two_phase(const data::CornellDataset& dataset,
                             const std::vector<std::size_t>& train, const TrainOptions& options,
                             const EpochCallback& on_epoch = {});
 
-/// True for the cascades (rggcnn, rggcnn2), which have a phase 1.
-bool has_pretraining(const std::string& model);
-
 }  // namespace vqgrasp::train

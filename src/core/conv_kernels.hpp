@@ -3,8 +3,9 @@
 //
 // One geometry serves both ops. A conv2d maps an "image" [N, C, H, W] to "columns"
 // [N, O, Ho, Wo] with weights [O, C, KH, KW]:
-//   columns[n, o, y, x] = sum_{c, i, j} weight[o, c, i, j] * image[n, c, y*s - p + i*d, x*s - p +
-//   j*d]
+// clang-format off
+//   columns[n, o, y, x] = sum_{c,i,j} weight[o, c, i, j] * image[n, c, y*s - p + i*d, x*s - p + j*d]
+// clang-format on
 // (positions outside the image read 0). conv_transpose2d is the adjoint: its input is the
 // columns side and its output the image side, so its forward pass is backward_image, and its
 // input gradient is forward.

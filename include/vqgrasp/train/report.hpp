@@ -1,0 +1,27 @@
+// What a training run reports: its loss history as JSON, the loss curves as a PNG chart and the
+// one-object summary train_rggcnn2 prints with --json.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "vqgrasp/train/two_phase.hpp"
+
+namespace vqgrasp::train {
+
+/// [{"phase", "epoch", "mean_loss", "images", "seconds"}, ...]; compact when indent < 0.
+std::string history_json(const std::vector<EpochRecord>& history, int indent = -1);
+
+/// The mean loss per epoch of each phase (log scale), titled with the model and labelled ratio.
+/// FileError naming the path when it cannot be written.
+void save_loss_chart(const std::filesystem::path& path, const std::vector<EpochRecord>& history,
+                     const std::string& model, double labelled_ratio);
+
+/// {"checkpoint", "model", "labelled_ratio", "labelled_images", "unlabelled_images",
+///  "held_out_images", "history"}, compact.
+std::string run_summary_json(const TrainingRun& run, const TrainOptions& options,
+                             const std::filesystem::path& checkpoint, std::size_t held_out_images);
+
+}  // namespace vqgrasp::train

@@ -1,0 +1,57 @@
+// The loss history, loss chart and run summary of a training run.
+#include "vqgrasp/train/report.hpp"
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "vqgrasp/io/line_chart.hpp"
+
+namespace vqgrasp::train {
+namespace {
+nlohmann::json history_array(const std::vector<EpochRecord>& history) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const EpochRecord& r : history)
+    out.push_back({{"phase", r.phase},
+                   {"epoch", r.epoch},
+                   {"mean_loss", r.mean_loss},
+                   {"images", r.images},
+                   {"seconds", r.seconds}});
+  return out;
+}
+}  // namespace
+
+std::string history_json(const std::vector<EpochRecord>& history, int indent) {
+  return history_array(history).dump(indent);
+}
+
+void save_loss_chart(const std::filesystem::path& path, const std::vector<EpochRecord>& history,
+                     const std::string& model, double labelled_ratio) {
+  std::vector<io::Series> series;
+  for (const std::string phase : {"pretrain", "grasp"}) {
+    io::Series s{phase == "pretrain" ? "phase 1: VQ-VAE" : "phase 2: grasp", {}, {}};
+    for (const EpochRecord& r : history)
+      if (r.phase == phase && r.mean_loss > 0) {
+        s.x.push_back(r.epoch);
+        s.y.push_back(r.mean_loss);
+      }
+    if (!s.x.empty()) series.push_back(s);
+  }
+  char title[128];
+  std::snprintf(title, sizeof title, "%s training loss (labelled ratio %.2f)", model.c_str(),
+                labelled_ratio);
+  io::save_line_chart(path, series, {title, "epoch", "mean loss (log)", 800, 500, true});
+}
+
+std::string run_summary_json(const TrainingRun& run, const TrainOptions& options,
+                             const std::filesystem::path& checkpoint, std::size_t held_out_images) {
+  return nlohmann::json{{"checkpoint", checkpoint.string()},
+                        {"model", options.model},
+                        {"labelled_ratio", options.labelled_ratio},
+                        {"labelled_images", run.partition.labelled.size()},
+                        {"unlabelled_images", run.partition.unlabelled.size()},
+                        {"held_out_images", held_out_images},
+                        {"history", history_array(run.history)}}
+      .dump();
+}
+
+}  // namespace vqgrasp::train
