@@ -50,8 +50,7 @@ Split make_split(const CornellDataset& dataset, const std::string& spec) {
   bad(spec, "unknown split");
 }
 
-std::vector<std::size_t> select_images(const CornellDataset& dataset,
-                                       const std::string& split) {
+std::vector<std::size_t> select_images(const CornellDataset& dataset, const std::string& split) {
   return make_split(dataset, split).test;
 }
 

@@ -24,8 +24,8 @@ std::filesystem::path PredictionFolder::find(const std::string& id,
   return {};
 }
 
-std::optional<std::vector<grasp::GraspRectangle>> PredictionFolder::read(const std::string& id,
-                                                                  const std::string& folder) const {
+std::optional<std::vector<grasp::GraspRectangle>> PredictionFolder::read(
+    const std::string& id, const std::string& folder) const {
   const std::filesystem::path file = find(id, folder);
   if (file.empty()) return std::nullopt;
   return data::read_rectangle_file(file).rectangles;

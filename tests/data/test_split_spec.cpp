@@ -3,8 +3,8 @@
 
 #include <filesystem>
 
-#include "vqgrasp/data/splits.hpp"
 #include "vqgrasp/data/split_spec.hpp"
+#include "vqgrasp/data/splits.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::data {

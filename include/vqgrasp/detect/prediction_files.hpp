@@ -27,7 +27,7 @@ class PredictionFolder {
   /// The predictions of that file, best first; nullopt when there is no file. FileError (naming
   /// the file and line) when it is malformed.
   std::optional<std::vector<grasp::GraspRectangle>> read(const std::string& id,
-                                                  const std::string& folder) const;
+                                                         const std::string& folder) const;
 
  private:
   std::filesystem::path root_;
