@@ -8,6 +8,7 @@
 
 #include "vqgrasp/kinematics/ik.hpp"
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::kinematics {
 namespace {
@@ -34,18 +35,18 @@ void round_trips(Arm arm, const std::string& frame_suffix, int count, std::uint6
     worst_position = std::max(worst_position, position);
     worst_angle = std::max(worst_angle, angle);
     EXPECT_TRUE(model.within_limits(r.joints)) << "trial " << trial;
-    if (!r.success || position > 1e-3 || angle > 0.1 * M_PI / 180.0) {
+    if (!r.success || position > 1e-3 || angle > deg_to_rad(0.1)) {
       ++failures;
       ADD_FAILURE() << "trial " << trial << ": success " << r.success << ", " << position << " m, "
-                    << angle * 180 / M_PI << " deg after " << r.attempts << " seeds";
+                    << rad_to_deg(angle) << " deg after " << r.attempts << " seeds";
     }
     EXPECT_NEAR(r.position_error_m, position, 1e-9);
   }
   EXPECT_EQ(failures, 0);
   ::testing::Test::RecordProperty("worst_position_m", std::to_string(worst_position));
   std::cout << arm_name(arm) << frame_suffix << ": worst " << worst_position << " m, "
-            << worst_angle * 180 / M_PI << " deg\n";
-  ::testing::Test::RecordProperty("worst_angle_deg", std::to_string(worst_angle * 180 / M_PI));
+            << rad_to_deg(worst_angle) << " deg\n";
+  ::testing::Test::RecordProperty("worst_angle_deg", std::to_string(rad_to_deg(worst_angle)));
 }
 
 TEST(Ik, ThousandRandomLeftGripperPosesRoundTrip) {

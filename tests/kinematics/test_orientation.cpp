@@ -7,6 +7,7 @@
 
 #include "vqgrasp/kinematics/pose.hpp"
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::kinematics {
 namespace {
@@ -64,25 +65,25 @@ TEST(Orientation, CanonicalSignAndNormalisation) {
 }
 
 TEST(Orientation, GimbalLockFollowsTf) {
-  const Rpy rpy = rotation_to_rpy(rpy_to_rotation(Rpy{0.4, M_PI / 2, 0.0}));
-  EXPECT_NEAR(rpy.pitch, M_PI / 2, 1e-9);
+  const Rpy rpy = rotation_to_rpy(rpy_to_rotation(Rpy{0.4, kPi / 2, 0.0}));
+  EXPECT_NEAR(rpy.pitch, kPi / 2, 1e-9);
   EXPECT_NEAR(rpy.yaw, 0.0, 1e-12);
-  EXPECT_LT((rpy_to_rotation(rpy) - rpy_to_rotation(Rpy{0.4, M_PI / 2, 0.0})).norm(), 1e-9);
+  EXPECT_LT((rpy_to_rotation(rpy) - rpy_to_rotation(Rpy{0.4, kPi / 2, 0.0})).norm(), 1e-9);
 }
 
 TEST(Orientation, FoldsGraspAnglesByHalfTurns) {
-  EXPECT_NEAR(fold_grasp_angle(M_PI / 2), M_PI / 2, 1e-12);
-  EXPECT_NEAR(fold_grasp_angle(-M_PI / 2), M_PI / 2, 1e-12);
-  EXPECT_NEAR(fold_grasp_angle(3.0), 3.0 - M_PI, 1e-12);
-  EXPECT_NEAR(fold_grasp_angle(-2.0 + 4 * M_PI), -2.0 + M_PI, 1e-12);
-  EXPECT_LT((grasp_rotation(0.3) - grasp_rotation(0.3 + M_PI)).norm(), 1e-12);
+  EXPECT_NEAR(fold_grasp_angle(kPi / 2), kPi / 2, 1e-12);
+  EXPECT_NEAR(fold_grasp_angle(-kPi / 2), kPi / 2, 1e-12);
+  EXPECT_NEAR(fold_grasp_angle(3.0), 3.0 - kPi, 1e-12);
+  EXPECT_NEAR(fold_grasp_angle(-2.0 + 4 * kPi), -2.0 + kPi, 1e-12);
+  EXPECT_LT((grasp_rotation(0.3) - grasp_rotation(0.3 + kPi)).norm(), 1e-12);
 }
 
 TEST(Orientation, GraspErrorIgnoresTheHalfTurn) {
-  const Eigen::Matrix3d a = rpy_to_rotation(Rpy{M_PI, 0.0, 0.2});
-  const Eigen::Matrix3d b = rpy_to_rotation(Rpy{M_PI, 0.0, 0.2 + M_PI + 0.01});
+  const Eigen::Matrix3d a = rpy_to_rotation(Rpy{kPi, 0.0, 0.2});
+  const Eigen::Matrix3d b = rpy_to_rotation(Rpy{kPi, 0.0, 0.2 + kPi + 0.01});
   EXPECT_NEAR(grasp_orientation_error(a, b), 0.01, 1e-9);
-  EXPECT_NEAR(rotation_angle_between(a, b), M_PI - 0.01, 1e-9);
+  EXPECT_NEAR(rotation_angle_between(a, b), kPi - 0.01, 1e-9);
 }
 
 }  // namespace
