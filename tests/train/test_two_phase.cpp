@@ -1,6 +1,7 @@
 // Two-phase training on a small synthetic Cornell-format set: phase 1 trains the whole VQ-VAE,
 // phase 2 leaves the encoder and codebook exactly as phase 1 left them, starts from a fresh
-// decoder, uses only the labelled share, and lowers the grasp loss.
+// decoder, uses only the labelled share, and lowers the grasp loss; phase 1 keeps its codebook in
+// use (the collapse to a few codes that left RGGCNN2 detecting nothing on real images).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -83,6 +84,33 @@ TEST(TwoPhase, BaselinesSkipPretrainingAndUnknownModelsAreRefused) {
   EXPECT_EQ(run.history[0].phase, "grasp");
   o.model = "vqvae";
   EXPECT_THROW(train_two_phase(small_dataset(), {0, 1}, o), Error);
+}
+
+// Phase 1 on 8 synthetic images, 4 epochs of 2 batches, a VQ-VAE with K = 64 codes: with the
+// defaults (idle codes restarted, reconstruction weighed by the inverse variance) the last epoch
+// uses many codes; with neither, as before, the codebook collapses to a handful.
+double last_perplexity(bool remedies) {
+  TrainOptions o = small_options();
+  o.pretrain_epochs = 4;
+  o.grasp_epochs = 1;
+  o.normalise_reconstruction = remedies;
+  o.model_options = std::string(R"({"vqvae": {"hidden_channels": 32, "num_codes": 64, )") +
+                    R"("code_dim": 16, "restart_after": )" + (remedies ? "2" : "0") + "}}";
+  std::vector<std::size_t> train(8);
+  for (std::size_t i = 0; i < train.size(); ++i) train[i] = i;
+  const TrainingRun run = train_two_phase(small_dataset(), train, o);
+  const EpochRecord& last = run.history[3];
+  EXPECT_EQ(last.phase, "pretrain");
+  for (const auto& [name, value] : last.metrics)
+    if (name == "perplexity") return value;
+  ADD_FAILURE() << "no perplexity in the phase-1 record";
+  return 0;
+}
+
+TEST(TwoPhase, PhaseOneKeepsTheCodebookInUse) {
+  const double with = last_perplexity(true), without = last_perplexity(false);
+  EXPECT_GT(with, 5.0) << "without the remedies: " << without;  // collapsed: about 1
+  EXPECT_LT(without, with / 2) << "with the remedies: " << with;
 }
 
 }  // namespace vqgrasp::train

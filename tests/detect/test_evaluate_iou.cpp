@@ -16,14 +16,14 @@
 #include "tool_runner.hpp"
 #include "vqgrasp/data/cornell.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
-#include "vqgrasp/grasp/evaluation.hpp"
+#include "vqgrasp/detect/evaluation.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp {
 namespace {
 namespace fs = std::filesystem;
 using grasp::GraspRectangle;
 using Json = nlohmann::json;
-constexpr double kPi = 3.14159265358979323846;
 
 const fs::path kCornell = testing::cornell_dir();
 
@@ -90,7 +90,7 @@ TEST_F(EvaluateIou, EveryPredictionTurnedBy45DegreesScoresNothing) {
   const data::CornellDataset dataset(kCornell);
   for (const double sense : {1.0, -1.0}) {
     write_predictions(
-        dataset, [&](const GraspRectangle& r) { return r.rotated(sense * kPi / 4, r.center()); });
+        dataset, [&](const GraspRectangle& r) { return r.rotated(sense * kPi / 4, r.centre()); });
     const testing::ToolRun run = evaluate();
     ASSERT_EQ(run.status, 0) << run.err;
     const Json j = Json::parse(run.out);
@@ -116,7 +116,7 @@ TEST_F(EvaluateIou, ShiftAlongTheGraspAxisMatchesAnIndependentComputation) {
     const GraspRectangle top =
         data::read_rectangle_file(dir_ / "predictions" / ("pcd" + s.id + "grasps.txt"))
             .rectangles.front();
-    EXPECT_NEAR(cv::norm(top.center() - shift(s.positives.front()).center()), 0.0, 1e-3);
+    EXPECT_NEAR(cv::norm(top.centre() - shift(s.positives.front()).centre()), 0.0, 1e-3);
     double best = 0, gap = 1e9;
     for (const GraspRectangle& t : s.positives) {
       const double g = angle_gap_degrees(top, t);
@@ -188,14 +188,14 @@ TEST_F(EvaluateIou, CountsUndetectedImagesAndSpreadsTheQPeaks) {
   std::map<std::string, double> peak;
   const std::vector<std::size_t> first_four{0, 1, 2, 3};
   for (std::size_t i : first_four) peak[dataset[i].id] = 0.1 + 0.2 * static_cast<double>(i);
-  const grasp::Predictor predict = [&](const data::Sample& s) {
-    grasp::ImagePrediction p;
+  const detect::Predictor predict = [&](const data::Sample& s) {
+    detect::ImagePrediction p;
     p.maps.quality = cv::Mat(8, 8, CV_32FC1, cv::Scalar(0.0));
     p.maps.quality.at<float>(3, 4) = static_cast<float>(peak.at(s.id));
     if (peak.at(s.id) > 0.4) p.grasps.push_back(s.positives.front());
-    return std::optional<grasp::ImagePrediction>(p);
+    return std::optional<detect::ImagePrediction>(p);
   };
-  const grasp::Evaluation e = grasp::evaluate(dataset, first_four, predict);
+  const detect::Evaluation e = detect::evaluate(dataset, first_four, predict);
   EXPECT_EQ(e.undetected, 2u);
   EXPECT_EQ(e.summary.successes, 2);
   EXPECT_EQ(e.quality_peaks.images, 4u);
@@ -204,11 +204,11 @@ TEST_F(EvaluateIou, CountsUndetectedImagesAndSpreadsTheQPeaks) {
   EXPECT_NEAR(e.quality_peaks.max, 0.7, 1e-6);
   EXPECT_FALSE(e.images[0].detected);
   EXPECT_TRUE(e.images[3].detected);
-  EXPECT_NE(grasp::describe(e).find("no grasp detected on 2 of 4 images; Q peak min 0.100, "
-                                    "median 0.400, max 0.700"),
+  EXPECT_NE(detect::describe(e).find("no grasp detected on 2 of 4 images; Q peak min 0.100, "
+                                     "median 0.400, max 0.700"),
             std::string::npos)
-      << grasp::describe(e);
-  const Json j = Json::parse(grasp::to_json(e));
+      << detect::describe(e);
+  const Json j = Json::parse(detect::to_json(e));
   EXPECT_EQ(j["undetected"], 2);
   EXPECT_NEAR(j["quality_peak"]["median"].get<double>(), 0.4, 1e-6);
   EXPECT_NEAR(j["per_image"][1]["quality_peak"].get<double>(), 0.3, 1e-6);

@@ -11,13 +11,13 @@
 
 #include "vqgrasp/data/crop.hpp"
 #include "vqgrasp/data/inputs.hpp"
+#include "vqgrasp/detect/evaluation.hpp"
 #include "vqgrasp/grasp/detect.hpp"
-#include "vqgrasp/grasp/evaluation.hpp"
 #include "vqgrasp/grasp/post_process.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/model.hpp"
 
-namespace vqgrasp::grasp {
+namespace vqgrasp::detect {
 
 struct DetectorOptions {
   /// Side of the square window taken from the image; 0: the checkpoint's (its metadata
@@ -26,15 +26,15 @@ struct DetectorOptions {
   /// Side of the network input the window is resized to; 0: the checkpoint's ("input_size"),
   /// else the crop side.
   int input_size = 0;
-  PostProcessOptions post_process;
-  PeakOptions peaks;  ///< peaks.max_peaks is the number of grasps returned
+  grasp::PostProcessOptions post_process;
+  grasp::PeakOptions peaks;  ///< peaks.max_peaks is the number of grasps returned
 };
 
 /// One image's detection.
 struct Detection {
-  std::vector<DetectedGrasp> grasps;  ///< in image coordinates, best first
-  GraspMaps maps;                     ///< post-processed, input_size x input_size
-  cv::Matx23d image_to_maps;          ///< image pixels -> map pixels (the crop transform)
+  std::vector<grasp::DetectedGrasp> grasps;  ///< in image coordinates, best first
+  grasp::DetectionMaps maps;                 ///< post-processed, input_size x input_size
+  cv::Matx23d image_to_maps;                 ///< image pixels -> map pixels (the crop transform)
 };
 
 class GraspDetector {
@@ -69,7 +69,7 @@ class GraspDetector {
   Detection run(const cv::Mat& bgr, const cv::Mat& depth, const data::CropTransform& crop) const;
 
   std::shared_ptr<models::GraspModel> model_;
-  data::InputKind input_ = data::InputKind::rgb;
+  data::InputKind input_ = data::InputKind::kRgb;
   DetectorOptions options_;
   models::CheckpointInfo info_;
 };
@@ -78,4 +78,4 @@ class GraspDetector {
 /// mean centre of the sample's positive rectangles (the image centre when it has none).
 ImagePrediction detect_sample(const GraspDetector& detector, const data::Sample& sample);
 
-}  // namespace vqgrasp::grasp
+}  // namespace vqgrasp::detect

@@ -1,5 +1,5 @@
 // The scoring loop over a dataset and its JSON and CSV reports.
-#include "vqgrasp/grasp/evaluation.hpp"
+#include "vqgrasp/detect/evaluation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,10 +9,10 @@
 #include <sstream>
 
 #include "vqgrasp/support/progress.hpp"
+#include "vqgrasp/support/units.hpp"
 
-namespace vqgrasp::grasp {
+namespace vqgrasp::detect {
 namespace {
-constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
 
 std::string percent(double fraction) {
   char buffer[32];
@@ -46,7 +46,7 @@ std::string fixed(double value) {
 
 Predictor file_predictor(const PredictionFolder& folder) {
   return [folder](const data::Sample& s) -> std::optional<ImagePrediction> {
-    std::optional<std::vector<GraspRectangle>> rectangles = folder.read(s.id, s.folder);
+    std::optional<std::vector<grasp::GraspRectangle>> rectangles = folder.read(s.id, s.folder);
     if (!rectangles) return std::nullopt;
     ImagePrediction p;
     p.grasps = std::move(*rectangles);
@@ -55,12 +55,12 @@ Predictor file_predictor(const PredictionFolder& folder) {
 }
 
 Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::size_t>& indices,
-                    const Predictor& predict, const MetricOptions& options,
+                    const Predictor& predict, const grasp::MetricOptions& options,
                     const ImageCallback& on_image) {
   Evaluation out;
   out.options = options;
   ProgressLine progress("evaluate", static_cast<std::int64_t>(indices.size()));
-  std::vector<ImageScore> scores;
+  std::vector<grasp::ImageScore> scores;
   std::vector<double> peaks;
   for (std::size_t k = 0; k < indices.size(); ++k) {
     const data::Sample& sample = dataset[indices[k]];
@@ -69,8 +69,9 @@ Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::
     result.id = "pcd" + sample.id;
     result.folder = sample.folder;
     result.missing = !prediction.has_value();
-    result.score = score_image(prediction ? prediction->grasps : std::vector<GraspRectangle>{},
-                               sample.positives, options);
+    result.score =
+        grasp::score_image(prediction ? prediction->grasps : std::vector<grasp::GraspRectangle>{},
+                           sample.positives, options);
     if (prediction) {
       result.detected = !prediction->grasps.empty();
       if (!result.detected) ++out.undetected;
@@ -88,7 +89,7 @@ Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::
     progress.update(static_cast<std::int64_t>(k + 1));
   }
   progress.finish();
-  out.summary = summarise(scores);
+  out.summary = grasp::summarise(scores);
   out.quality_peaks = spread(peaks);
   return out;
 }
@@ -106,14 +107,14 @@ std::string to_json(const Evaluation& e, int indent) {
                        {"median", number_or_null(e.quality_peaks.median)},
                        {"max", number_or_null(e.quality_peaks.max)}};
   j["top_n"] = e.options.top_n;
-  j["iou"] = e.options.iou_method == IouMethod::exact ? "exact" : "rasterised";
+  j["iou"] = e.options.iou_method == grasp::IouMethod::kExact ? "exact" : "rasterised";
   j["per_image"] = nlohmann::ordered_json::array();
   for (const ImageResult& r : e.images) {
     nlohmann::ordered_json row;
     row["id"] = r.id;
     row["success"] = r.score.success;
     row["best_iou"] = r.score.best_iou;
-    row["angle_error_deg"] = number_or_null(r.score.angle_error * kDegreesPerRadian);
+    row["angle_error_deg"] = number_or_null(rad_to_deg(r.score.angle_error));
     row["missing"] = r.missing;
     row["detected"] = r.detected;
     row["quality_peak"] = number_or_null(r.quality_peak);
@@ -129,7 +130,7 @@ std::string to_csv(const Evaluation& e) {
   for (const ImageResult& r : e.images) {
     out << r.id << ',' << r.folder << ',' << (r.score.success ? 1 : 0) << ',' << r.score.best_iou
         << ',';
-    if (!std::isnan(r.score.angle_error)) out << r.score.angle_error * kDegreesPerRadian;
+    if (!std::isnan(r.score.angle_error)) out << rad_to_deg(r.score.angle_error);
     out << ',' << (r.missing ? 1 : 0) << ',' << (r.detected ? 1 : 0) << ',';
     if (!std::isnan(r.quality_peak)) out << r.quality_peak;
     out << '\n';
@@ -154,4 +155,4 @@ std::string describe(const Evaluation& e) {
   return text;
 }
 
-}  // namespace vqgrasp::grasp
+}  // namespace vqgrasp::detect

@@ -11,17 +11,17 @@
 #include <vector>
 
 #include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/detect/prediction_files.hpp"
 #include "vqgrasp/grasp/metric.hpp"
 #include "vqgrasp/grasp/post_process.hpp"
-#include "vqgrasp/grasp/prediction_files.hpp"
 
-namespace vqgrasp::grasp {
+namespace vqgrasp::detect {
 
 /// What a detector says about one image: rectangles in the image's coordinates, best first,
 /// and, for a network, the maps they were read from (empty otherwise).
 struct ImagePrediction {
-  std::vector<GraspRectangle> grasps;
-  GraspMaps maps;
+  std::vector<grasp::GraspRectangle> grasps;
+  grasp::DetectionMaps maps;
 };
 
 struct ImageResult {
@@ -32,7 +32,7 @@ struct ImageResult {
   /// The peak of the post-processed Q map (NaN without maps, as for prediction files): an image
   /// on which no grasp was detected had no Q peak at the detection threshold.
   double quality_peak = std::nan("");
-  ImageScore score;
+  grasp::ImageScore score;
 };
 
 /// How the images' Q peaks spread (images with maps only; all NaN when there are none).
@@ -43,11 +43,11 @@ struct QualityPeaks {
 
 struct Evaluation {
   std::vector<ImageResult> images;
-  AccuracySummary summary;
+  grasp::AccuracySummary summary;
   std::vector<std::string> missing;  ///< ids of the images without a prediction
   std::size_t undetected = 0;        ///< images with a prediction that holds no grasp
   QualityPeaks quality_peaks;
-  MetricOptions options;
+  grasp::MetricOptions options;
 };
 
 /// The detector: the prediction for a sample, or nullopt when it has none.
@@ -62,7 +62,7 @@ using ImageCallback = std::function<void(const data::Sample&, const ImagePredict
 /// Scores the samples at `indices` (positions in dataset.samples()) against their positive
 /// rectangles, in order, with a progress line on stderr.
 Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::size_t>& indices,
-                    const Predictor& predict, const MetricOptions& options = {},
+                    const Predictor& predict, const grasp::MetricOptions& options = {},
                     const ImageCallback& on_image = {});
 
 /// {"accuracy", "ci95": [low, high], "images", "successes", "missing": [ids], "undetected",
@@ -80,4 +80,4 @@ std::string to_csv(const Evaluation& evaluation);
 /// 0.41, max 0.77"), and, when some are missing, their ids.
 std::string describe(const Evaluation& evaluation);
 
-}  // namespace vqgrasp::grasp
+}  // namespace vqgrasp::detect
