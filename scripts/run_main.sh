@@ -13,7 +13,7 @@ build/bin/train_rggcnn2 --model rggcnn2 --labelled-ratio "${VQG_LABELLED_RATIO:-
   --pretrain-epochs "${VQG_PRETRAIN_EPOCHS:-3}" --epochs "${VQG_EPOCHS:-8}" --augment \
   --out "$out/rggcnn2"
 if [ -x build/bin/evaluate_iou ]; then
-  build/bin/evaluate_iou --checkpoint "$out/rggcnn2/rggcnn2.safetensors" --out "$out/evaluation" |
+  build/bin/evaluate_iou --checkpoint "$out/rggcnn2/best.safetensors" --out "$out/evaluation" |
     tee "$out/evaluation.txt"
 fi
 echo "main job: results in $out (loss curve: $out/rggcnn2/loss.png)"

@@ -43,7 +43,9 @@ int main(int argc, char** argv) {
                  "Cornell folder (pcdNNNNr.png, pcdNNNNcpos.txt, ...); default: the built-in "
                  "synthetic dataset");
   auto* source = app.add_option_group("source", "what to score (one of them)");
-  source->add_option("--checkpoint", checkpoint, "a grasp model checkpoint (.safetensors)");
+  source->add_option("--checkpoint", checkpoint,
+                     "a grasp model checkpoint (.safetensors), or a train_rggcnn2 run folder "
+                     "(its best.safetensors)");
   source->add_option("--predictions", predictions_dir,
                      "folder of pcdNNNNgrasps.txt files (best grasp first), flat or mirroring "
                      "--data");
@@ -79,7 +81,9 @@ int main(int argc, char** argv) {
     std::optional<detect::GraspDetector> detector;
     if (!checkpoint.empty()) {
       detector_options.peaks.max_peaks = top_n;
-      detector.emplace(checkpoint, detector_options);
+      const fs::path file = fs::is_directory(checkpoint) ? fs::path(checkpoint) / "best.safetensors"
+                                                         : fs::path(checkpoint);
+      detector.emplace(file, detector_options);
       const std::vector<std::string>& held_out = detector->info().held_out;
       if (split.empty() && held_out.empty())
         std::cerr << "evaluate_iou: the checkpoint lists no held-out images; scoring all\n";

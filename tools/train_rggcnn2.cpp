@@ -2,7 +2,8 @@
 // built-in synthetic set by default: phase 1 pretrains the VQ-VAE on every training image, phase 2
 // trains decoder + grasp network on the labelled share of them (--labelled-ratio). Writes the
 // checkpoint (with the split and held-out ids, for evaluate_iou), the loss history as JSON and a
-// loss-curve PNG into --out. `--describe NAME` prints a model's summary instead.
+// loss-curve PNG into --out: last.safetensors (every epoch) and best.safetensors (the phase-2
+// epoch with the best validation accuracy). `--describe NAME` prints a model's summary instead.
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -74,6 +75,10 @@ int main(int argc, char** argv) {
   app.add_flag("--augment", augment, "random 90-degree rotations and zoom in [0.5, 1]");
   app.add_option("--workers", options.workers, "loader threads")->check(CLI::PositiveNumber);
   app.add_option("--seed", options.seed, "seed of the partition, initialisation and order");
+  app.add_option("--val-share", options.validation_share,
+                 "share of the training images held back and scored after every phase-2 epoch "
+                 "(best.safetensors keeps the best); 0: none")
+      ->check(CLI::Range(0.0, 0.9));
   app.add_option("--out", out_dir, "folder for the checkpoint, history and pictures");
   app.add_flag("--json", json, "print one JSON object (or the summary with --describe)");
   return tools::run_tool(app, argc, argv, [&] {
@@ -103,16 +108,33 @@ int main(int argc, char** argv) {
     info.extra["input_size"] =
         std::to_string(crop.output_size > 0 ? crop.output_size : crop.crop_size);
     for (std::size_t i : parts.test) info.held_out.push_back("pcd" + dataset[i].id);
-    const fs::path checkpoint = fs::path(out_dir) / (options.model + ".safetensors");
+    // last.safetensors after every epoch; best.safetensors after each phase-2 epoch whose
+    // validation accuracy is the highest so far (ties to the later epoch), or every phase-2
+    // epoch without validation.
+    const fs::path checkpoint = fs::path(out_dir) / "last.safetensors";
+    const fs::path best = fs::path(out_dir) / "best.safetensors";
+    double best_accuracy = -1.0;
     const train::TrainingRun run = train::train_two_phase(
         dataset, parts.train, options, [&](const train::EpochRecord& record, models::Model& m) {
           info.phase = record.phase;
           info.epoch = record.epoch;
           models::save_checkpoint(checkpoint, m, info);
+          if (record.phase != "grasp") return;
+          double accuracy = 0.0;
+          for (const auto& [name, value] : record.metrics)
+            if (name == "val_accuracy") accuracy = value;
+          if (accuracy < best_accuracy) return;
+          best_accuracy = accuracy;
+          info.extra["val_accuracy"] = std::to_string(accuracy);
+          models::save_checkpoint(best, m, info);
+          info.extra.erase("val_accuracy");
         });
     info.extra["labelled_images"] = std::to_string(run.partition.labelled.size());
     info.extra["unlabelled_images"] = std::to_string(run.partition.unlabelled.size());
     models::save_checkpoint(checkpoint, *run.model, info);
+    if (!run.validation.empty())
+      std::cerr << "train_rggcnn2: best validation accuracy " << 100 * best_accuracy << "% over "
+                << run.validation.size() << " images, kept in " << best.string() << "\n";
 
     tools::write_text_file(fs::path(out_dir) / "history.json",
                            train::history_json(run.history, 2) + "\n");

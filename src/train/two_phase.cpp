@@ -3,9 +3,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "vqgrasp/data/loader.hpp"
+#include "vqgrasp/detect/detector.hpp"
+#include "vqgrasp/detect/evaluation.hpp"
 #include "vqgrasp/models/cascade.hpp"
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/optim/adam.hpp"
@@ -45,10 +48,14 @@ struct StepResult {
   Metrics metrics;
 };
 
-// Runs `epochs` epochs of `step` over `loader`; each epoch's record holds the means.
+// Metrics added to an epoch's record after its last batch (validation), or none.
+using EpochMetrics = std::function<Metrics()>;
+
+// Runs `epochs` epochs of `step` over `loader`; each epoch's record holds the means, then what
+// `after_epoch` adds.
 void run_phase(const std::string& phase, int epochs, data::BatchLoader& loader,
                models::Model& model, const std::function<StepResult(const data::Batch&)>& step,
-               TrainingRun& run, const EpochCallback& on_epoch) {
+               const EpochMetrics& after_epoch, TrainingRun& run, const EpochCallback& on_epoch) {
   for (int epoch = 1; epoch <= epochs; ++epoch) {
     const auto start = Clock::now();
     loader.start_epoch(epoch);
@@ -72,10 +79,10 @@ void run_phase(const std::string& phase, int epochs, data::BatchLoader& loader,
     }
     const double count = static_cast<double>(std::max<std::size_t>(batches, 1));
     std::string summary = "loss " + format_metric(total / count);
-    for (auto& entry : sums) {
-      entry.second /= count;
-      summary += " " + entry.first + " " + format_metric(entry.second);
-    }
+    for (auto& entry : sums) entry.second /= count;
+    if (after_epoch)
+      for (auto& entry : after_epoch()) sums.push_back(std::move(entry));
+    for (const auto& entry : sums) summary += " " + entry.first + " " + format_metric(entry.second);
     progress.finish(summary);
     EpochRecord record{phase,
                        epoch,
@@ -87,6 +94,22 @@ void run_phase(const std::string& phase, int epochs, data::BatchLoader& loader,
     if (on_epoch) on_epoch(record, model);
   }
 }
+// Scores `images` with the detector evaluate_iou uses (the training crop and size, top-1,
+// exact IoU), then puts the model back in training mode.
+detect::Evaluation validate(const data::CornellDataset& dataset,
+                            const std::vector<std::size_t>& images,
+                            const std::shared_ptr<models::Model>& model,
+                            const TrainOptions& options) {
+  detect::DetectorOptions d;
+  d.crop_size = options.sample.crop.crop_size;
+  d.input_size = options.sample.crop.output_size;
+  const detect::GraspDetector detector(std::dynamic_pointer_cast<models::GraspModel>(model), d);
+  const detect::Evaluation e = detect::evaluate(dataset, images, [&](const data::Sample& s) {
+    return std::optional<detect::ImagePrediction>(detect::detect_sample(detector, s));
+  });
+  model->train();
+  return e;
+}
 }  // namespace
 
 TrainingRun train_two_phase(const data::CornellDataset& dataset,
@@ -96,8 +119,21 @@ TrainingRun train_two_phase(const data::CornellDataset& dataset,
   if (!entry || !entry->is_grasp_model)
     throw ValueError("train: model '" + options.model + "' is not a grasp model (" +
                      models::join_names(models::model_names(true)) + ")");
+  if (options.validation_share < 0 || options.validation_share >= 1)
+    throw ValueError("train: the validation share must be in [0, 1), not " +
+                     std::to_string(options.validation_share));
   TrainingRun run;
-  run.partition = data::partition_labelled(train, options.labelled_ratio, options.seed);
+  std::vector<std::size_t> rest = train;
+  Generator pick(options.seed + 4);
+  pick.shuffle(rest);
+  const auto held = static_cast<std::size_t>(
+      std::lround(options.validation_share * static_cast<double>(rest.size())));
+  run.validation.assign(rest.begin(), rest.begin() + static_cast<std::ptrdiff_t>(held));
+  rest.erase(rest.begin(), rest.begin() + static_cast<std::ptrdiff_t>(held));
+  std::sort(run.validation.begin(), run.validation.end());
+  std::sort(rest.begin(), rest.end());
+  if (rest.empty()) throw ValueError("train: no training images left after validation");
+  run.partition = data::partition_labelled(rest, options.labelled_ratio, options.seed);
   run.model = models::make_model(options.model, options.model_options, options.seed);
   run.model->train();
   Generator gen(options.seed + 1);
@@ -105,7 +141,7 @@ TrainingRun train_two_phase(const data::CornellDataset& dataset,
   if (entry->has_pretraining) {
     auto& cascade = dynamic_cast<models::Cascade&>(*run.model);
     // Phase 1: every training image, its labels unused.
-    data::BatchLoader images(dataset, train, false, loader_options(options, options.seed + 2));
+    data::BatchLoader images(dataset, rest, false, loader_options(options, options.seed + 2));
     optim::Adam adam(trainable(cascade.vqvae()), {options.pretrain_learning_rate});
     run_phase(
         "pretrain", options.pretrain_epochs, images, *run.model,
@@ -124,7 +160,7 @@ TrainingRun train_two_phase(const data::CornellDataset& dataset,
                              {"codes_used", output.vq.codes_used},
                              {"restarted", static_cast<double>(output.vq.restarted)}}};
         },
-        run, on_epoch);
+        {}, run, on_epoch);
     cascade.freeze_representation();
     cascade.reinitialise_decoder(gen);
   }
@@ -147,6 +183,13 @@ TrainingRun train_two_phase(const data::CornellDataset& dataset,
                            {"cos2", loss.cos2},
                            {"sin2", loss.sin2},
                            {"width", loss.width}}};
+      },
+      [&]() -> Metrics {
+        if (run.validation.empty()) return {};
+        const detect::Evaluation e = validate(dataset, run.validation, run.model, options);
+        return {{"val_accuracy", e.summary.accuracy},
+                {"val_ci_low", e.summary.ci95.low},
+                {"val_ci_high", e.summary.ci95.high}};
       },
       run, on_epoch);
   return run;

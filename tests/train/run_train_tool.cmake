@@ -1,5 +1,5 @@
 # Trains RGGCNN2 for one epoch per phase on 6 synthetic images at 64x64 and checks the tool's
-# JSON report, the checkpoint, history.json and loss.png; then checks a usage error exits 2.
+# JSON report, the last and best checkpoints, history.json and loss.png; then checks a usage error exits 2.
 file(REMOVE_RECURSE "${WORK_DIR}")
 execute_process(COMMAND ${MAKE_DATA} --out ${WORK_DIR}/data --count 6 --seed 2
                 RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE err)
@@ -21,7 +21,7 @@ if(NOT labelled EQUAL 3 OR NOT unlabelled EQUAL 3 OR NOT phase0 STREQUAL "pretra
    OR NOT phase1 STREQUAL "grasp")
   message(FATAL_ERROR "unexpected report: ${out}")
 endif()
-foreach(file rggcnn2.safetensors history.json loss.png)
+foreach(file last.safetensors best.safetensors history.json loss.png)
   if(NOT EXISTS ${WORK_DIR}/run/${file})
     message(FATAL_ERROR "train_rggcnn2 did not write ${file}")
   endif()

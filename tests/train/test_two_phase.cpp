@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <map>
 
 #include "vqgrasp/data/synthetic_dataset.hpp"
 #include "vqgrasp/models/cascade.hpp"
@@ -38,6 +40,7 @@ TrainOptions small_options() {
   o.grasp_learning_rate = 3e-3;
   o.labelled_ratio = 0.5;
   o.seed = 3;
+  o.validation_share = 0;
   return o;
 }
 
@@ -84,6 +87,40 @@ TEST(TwoPhase, BaselinesSkipPretrainingAndUnknownModelsAreRefused) {
   EXPECT_EQ(run.history[0].phase, "grasp");
   o.model = "vqvae";
   EXPECT_THROW(train_two_phase(small_dataset(), {0, 1}, o), Error);
+}
+
+// A validation share of 0.25 of 8 images holds back 2, trained on in neither phase, and every
+// phase-2 epoch records their accuracy with its Wilson interval; the model ends in training mode.
+TEST(TwoPhase, ValidationImagesAreHeldBackAndScoredAfterEveryGraspEpoch) {
+  TrainOptions o = small_options();
+  o.validation_share = 0.25;
+  o.grasp_epochs = 2;
+  std::vector<std::size_t> train(8);
+  for (std::size_t i = 0; i < train.size(); ++i) train[i] = i;
+  const TrainingRun run = train_two_phase(small_dataset(), train, o);
+  ASSERT_EQ(run.validation.size(), 2u);
+  for (std::size_t v : run.validation) {
+    EXPECT_EQ(std::count(run.partition.labelled.begin(), run.partition.labelled.end(), v), 0);
+    EXPECT_EQ(std::count(run.partition.unlabelled.begin(), run.partition.unlabelled.end(), v), 0);
+  }
+  EXPECT_EQ(run.history.front().images, 6u);  // phase 1: the 6 others
+  ASSERT_EQ(run.history.size(), 3u);
+  for (const EpochRecord& r : run.history) {
+    std::map<std::string, double> m(r.metrics.begin(), r.metrics.end());
+    if (r.phase == "pretrain") {
+      EXPECT_EQ(m.count("val_accuracy"), 0u);
+      continue;
+    }
+    ASSERT_EQ(m.count("val_accuracy"), 1u);
+    const double accuracy = m["val_accuracy"];
+    EXPECT_TRUE(accuracy == 0.0 || accuracy == 0.5 || accuracy == 1.0) << accuracy;
+    EXPECT_LE(m["val_ci_low"], accuracy);
+    EXPECT_GE(m["val_ci_high"], accuracy);
+    EXPECT_GT(m["val_ci_high"], m["val_ci_low"]);
+  }
+  EXPECT_TRUE(run.model->is_training());
+  o.validation_share = 1.0;
+  EXPECT_THROW(train_two_phase(small_dataset(), train, o), ValueError);
 }
 
 // Phase 1 on 8 synthetic images, 4 epochs of 2 batches, a VQ-VAE with K = 64 codes: with the

@@ -34,6 +34,11 @@ struct TrainOptions {
   std::size_t grasp_batches_per_epoch = 0;
   int workers = 2;  ///< loader threads
   data::SampleOptions sample;
+  /// Share of the training images held back for validation (never trained on, in either phase):
+  /// after every phase-2 epoch they are scored with evaluate_iou's detector and Cornell metric
+  /// (top-1, exact IoU), recorded as the metrics val_accuracy, val_ci_low and val_ci_high.
+  /// Rounded to a count; 0 images (or a share of 0) means no validation.
+  double validation_share = 0.1;
   std::uint64_t seed = 0;
 };
 
@@ -55,14 +60,16 @@ struct EpochRecord {
 
 struct TrainingRun {
   std::shared_ptr<models::Model> model;
-  data::Partition partition;  ///< which training images were labelled
+  std::vector<std::size_t> validation;  ///< the held-back validation images
+  data::Partition partition;            ///< which of the other training images were labelled
   std::vector<EpochRecord> history;
 };
 
 /// Called after each epoch (for checkpoints, logs or plots).
 using EpochCallback = std::function<void(const EpochRecord&, models::Model&)>;
 
-/// Trains on the samples `train` of `dataset`. A progress line per epoch goes to stderr.
+/// Trains on the samples `train` of `dataset` (less the validation share). A progress line per
+/// epoch goes to stderr, with the validation accuracy in phase 2.
 /// Throws ValueError for an unknown model name or a ratio outside (0, 1].
 TrainingRun train_two_phase(const data::CornellDataset& dataset,
                             const std::vector<std::size_t>& train, const TrainOptions& options,
