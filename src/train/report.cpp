@@ -4,7 +4,10 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "vqgrasp/io/line_chart.hpp"
+#include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::train {
 namespace {
@@ -43,7 +46,27 @@ void save_loss_chart(const std::filesystem::path& path, const std::vector<EpochR
   char title[128];
   std::snprintf(title, sizeof title, "%s training loss (labelled ratio %.2f)", model.c_str(),
                 labelled_ratio);
-  io::save_line_chart(path, series, {title, "epoch", "mean loss (log)", 800, 500, true});
+  cv::Mat chart = io::draw_line_chart(series, {title, "epoch", "mean loss (log)", 800, 500, true});
+  // Below it, when phase 2 was validated: the validation accuracy and its Wilson interval.
+  io::Series accuracy{"validation accuracy", {}, {}}, low{"95% CI low", {}, {}},
+      high{"95% CI high", {}, {}};
+  for (const EpochRecord& r : history)
+    for (const auto& [name, value] : r.metrics) {
+      io::Series* target = name == "val_accuracy"  ? &accuracy
+                           : name == "val_ci_low"  ? &low
+                           : name == "val_ci_high" ? &high
+                                                   : nullptr;
+      if (!target) continue;
+      target->x.push_back(r.epoch);
+      target->y.push_back(100 * value);
+    }
+  if (!accuracy.x.empty()) {
+    const cv::Mat below = io::draw_line_chart(
+        {accuracy, low, high},
+        {"phase 2: Cornell metric on the validation images", "epoch", "accuracy (%)", 800, 400});
+    cv::vconcat(chart, below, chart);
+  }
+  if (!cv::imwrite(path.string(), chart)) throw FileError(path.string(), "cannot write");
 }
 
 std::string run_summary_json(const TrainingRun& run, const TrainOptions& options,

@@ -1,5 +1,5 @@
 // train_rggcnn2's reports, built by the library: the loss history as JSON, the run summary and
-// the loss chart.
+// the loss chart (with the validation accuracy below when there is one).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -62,6 +62,18 @@ TEST(TrainingReport, LossChartIsAPng) {
   fs::remove(path);
   EXPECT_EQ(chart.cols, 800);
   EXPECT_EQ(chart.rows, 500);
+}
+
+TEST(TrainingReport, ValidatedRunsGetAnAccuracyPanelBelowTheLosses) {
+  std::vector<EpochRecord> history = two_phases();
+  history[1].metrics = {{"val_accuracy", 0.5}, {"val_ci_low", 0.2}, {"val_ci_high", 0.8}};
+  history[2].metrics = {{"val_accuracy", 0.75}, {"val_ci_low", 0.4}, {"val_ci_high", 0.9}};
+  const fs::path path = fs::temp_directory_path() / "vqgrasp-test-validated-chart.png";
+  save_loss_chart(path, history, "ggcnn2", 1.0);
+  const cv::Mat chart = cv::imread(path.string(), cv::IMREAD_COLOR);
+  fs::remove(path);
+  EXPECT_EQ(chart.cols, 800);
+  EXPECT_EQ(chart.rows, 900);
 }
 
 }  // namespace

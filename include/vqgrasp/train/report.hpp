@@ -15,7 +15,8 @@ namespace vqgrasp::train {
 /// compact when indent < 0.
 std::string history_json(const std::vector<EpochRecord>& history, int indent = -1);
 
-/// The mean loss per epoch of each phase (log scale), titled with the model and labelled ratio.
+/// The mean loss per epoch of each phase (log scale), titled with the model and labelled ratio,
+/// and below it, when phase 2 was validated, the validation accuracy with its 95% interval.
 /// FileError naming the path when it cannot be written.
 void save_loss_chart(const std::filesystem::path& path, const std::vector<EpochRecord>& history,
                      const std::string& model, double labelled_ratio);
