@@ -6,11 +6,15 @@
 #include <cmath>
 #include <cstdio>
 
+#include <nlohmann/json.hpp>
+
+#include "vqgrasp/data/inputs.hpp"
 #include "vqgrasp/data/loader.hpp"
 #include "vqgrasp/detect/detector.hpp"
 #include "vqgrasp/detect/evaluation.hpp"
 #include "vqgrasp/models/cascade.hpp"
 #include "vqgrasp/models/factory.hpp"
+#include "vqgrasp/models/registry.hpp"
 #include "vqgrasp/optim/adam.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/support/progress.hpp"
@@ -66,6 +70,10 @@ void run_phase(const std::string& phase, int epochs, data::BatchLoader& loader,
     std::size_t images = 0, batches = 0;
     while (auto batch = loader.next()) {
       const StepResult result = step(*batch);
+      if (!std::isfinite(result.loss))
+        throw Error(phase + " epoch " + std::to_string(epoch) + " batch " +
+                    std::to_string(batches + 1) + ": the loss is " + std::to_string(result.loss) +
+                    "; training stopped (the checkpoints of the last finished epoch are kept)");
       total += result.loss;
       if (sums.empty()) sums.assign(result.metrics.size(), {"", 0.0});
       for (std::size_t i = 0; i < result.metrics.size(); ++i) {
@@ -94,6 +102,35 @@ void run_phase(const std::string& phase, int epochs, data::BatchLoader& loader,
     if (on_epoch) on_epoch(record, model);
   }
 }
+// The model options with every network's input channels set to those of `input` (rgb 3,
+// depth 1, rgbd 4); an explicit different count is the caller's error.
+std::string with_input_channels(const models::ModelEntry& entry, const std::string& options_json,
+                                data::InputKind input) {
+  nlohmann::json options =
+      nlohmann::json::parse(options_json.empty() ? "{}" : options_json, nullptr, false);
+  if (!options.is_object())  // the factory reports what is wrong with it
+    return options_json;
+  const int channels = data::input_channels(input);
+  const auto set = [&](nlohmann::json& o, const std::string& where) {
+    if (!o.is_object()) return;
+    const auto given = o.find("input_channels");
+    if (given != o.end() && !(given->is_number_integer() && *given == channels))
+      throw ValueError("train: " + where + "input_channels is " + given->dump() + " but --input " +
+                       data::to_string(input) + " gives " + std::to_string(channels) + " channels");
+    o["input_channels"] = channels;
+  };
+  if (entry.has_pretraining) {
+    const std::string grasp = entry.name.substr(1);  // rggcnn2 -> ggcnn2
+    for (const std::string& part : {std::string("vqvae"), grasp}) {
+      if (!options.contains(part)) options[part] = nlohmann::json::object();
+      set(options[part], part + ".");
+    }
+  } else {
+    set(options, "");
+  }
+  return options.dump();
+}
+
 // Scores `images` with the detector evaluate_iou uses (the training crop and size, top-1,
 // exact IoU), then puts the model back in training mode.
 detect::Evaluation validate(const data::CornellDataset& dataset,
@@ -134,7 +171,9 @@ TrainingRun train_two_phase(const data::CornellDataset& dataset,
   std::sort(rest.begin(), rest.end());
   if (rest.empty()) throw ValueError("train: no training images left after validation");
   run.partition = data::partition_labelled(rest, options.labelled_ratio, options.seed);
-  run.model = models::make_model(options.model, options.model_options, options.seed);
+  run.model = models::make_model(
+      options.model, with_input_channels(*entry, options.model_options, options.sample.input),
+      options.seed);
   run.model->train();
   Generator gen(options.seed + 1);
 

@@ -6,9 +6,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 
+#include "vqgrasp/data/inputs.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
 #include "vqgrasp/models/cascade.hpp"
 #include "vqgrasp/support/error.hpp"
@@ -87,6 +89,43 @@ TEST(TwoPhase, BaselinesSkipPretrainingAndUnknownModelsAreRefused) {
   EXPECT_EQ(run.history[0].phase, "grasp");
   o.model = "vqvae";
   EXPECT_THROW(train_two_phase(small_dataset(), {0, 1}, o), Error);
+}
+
+// --input depth and rgbd set every network's input channels (a cascade's VQ-VAE and grasp
+// network alike), so both train without extra options; a contradicting count is refused.
+TEST(TwoPhase, TheInputKindSetsTheInputChannels) {
+  for (const auto& [input, channels] :
+       {std::pair{data::InputKind::kDepth, 1}, std::pair{data::InputKind::kRgbd, 4}})
+    for (const char* model : {"ggcnn2", "rggcnn2"}) {
+      SCOPED_TRACE(std::string(model) + " " + data::to_string(input));
+      TrainOptions o = small_options();
+      o.model = model;
+      o.sample.input = input;
+      o.grasp_epochs = 1;
+      const TrainingRun run = train_two_phase(small_dataset(), {0, 1, 2, 3}, o);
+      EXPECT_EQ(run.model->input_channels(), channels);
+      EXPECT_TRUE(std::isfinite(run.history.back().mean_loss));
+    }
+  TrainOptions o = small_options();
+  o.sample.input = data::InputKind::kDepth;
+  o.model_options = R"({"vqvae": {"input_channels": 3}})";
+  EXPECT_THROW(train_two_phase(small_dataset(), {0, 1, 2, 3}, o), ValueError);
+}
+
+// A learning rate of 1e30 blows the weights up after the first step: the run stops at the first
+// non-finite loss with a message naming phase, epoch and batch.
+TEST(TwoPhase, ANonFiniteLossStopsTheRunNamingWhere) {
+  TrainOptions o = small_options();
+  o.model = "ggcnn2";
+  o.grasp_learning_rate = 1e30;
+  o.grasp_epochs = 3;
+  try {
+    train_two_phase(small_dataset(), {0, 1, 2, 3, 4, 5, 6, 7}, o);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("grasp epoch "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(" batch "), std::string::npos) << e.what();
+  }
 }
 
 // A validation share of 0.25 of 8 images holds back 2, trained on in neither phase, and every
