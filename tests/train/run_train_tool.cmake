@@ -17,8 +17,11 @@ string(JSON labelled GET "${out}" labelled_images)
 string(JSON unlabelled GET "${out}" unlabelled_images)
 string(JSON phase0 GET "${out}" history 0 phase)
 string(JSON phase1 GET "${out}" history 1 phase)
-if(NOT labelled EQUAL 3 OR NOT unlabelled EQUAL 3 OR NOT phase0 STREQUAL "pretrain"
-   OR NOT phase1 STREQUAL "grasp")
+string(JSON validated ERROR_VARIABLE no_validation GET "${out}" history 1 metrics val_accuracy)
+# The default validation share holds back 1 of the 6 images; half of the other 5 (rounded) are
+# labelled.
+if(NOT labelled EQUAL 3 OR NOT unlabelled EQUAL 2 OR NOT phase0 STREQUAL "pretrain"
+   OR NOT phase1 STREQUAL "grasp" OR no_validation)
   message(FATAL_ERROR "unexpected report: ${out}")
 endif()
 foreach(file last.safetensors best.safetensors history.json loss.png)
