@@ -57,7 +57,16 @@ GraspDetector::GraspDetector(const std::filesystem::path& checkpoint,
   const auto trained = [&](const char* key, int& value) {
     const auto it = info_.extra.find(key);
     if (it == info_.extra.end()) return;
-    const int stored = std::stoi(it->second);
+    int stored = 0;
+    std::size_t used = 0;
+    try {
+      stored = std::stoi(it->second, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != it->second.size() || stored <= 0)
+      throw FileError(checkpoint.string(), std::string("metadata ") + key + " '" + it->second +
+                                               "' is not a positive whole number");
     if (value != 0 && value != stored)
       throw ValueError(checkpoint.string() + ": the model was trained with " + key + " " +
                        it->second + ", not " + std::to_string(value));

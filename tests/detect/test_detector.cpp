@@ -1,5 +1,6 @@
 // GraspDetector on a GGCNN2 whose weights come from PyTorch (tests/fixtures/models): grasps come
-// back in the image's own coordinates, whichever way the window is chosen.
+// back in the image's own coordinates, whichever way the window is chosen; window and input
+// sizes come from the checkpoint.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 
 #include "vqgrasp/detect/detector.hpp"
 #include "vqgrasp/grasp/affine.hpp"
+#include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -115,6 +117,46 @@ TEST(DetectorErrors, RefusesModelsWithoutGraspMapsAndMissingDepth) {
   EXPECT_THROW(detector.detect(image), ValueError);
   const cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(0.7));
   EXPECT_NO_THROW(detector.detect(image, depth));
+}
+
+// A checkpoint that names the crop and input size it was trained with: the detector takes them
+// when none is given, refuses a different one, and names the file when the metadata is bad.
+TEST(DetectorSizes, ComeFromTheCheckpointUnlessGiven) {
+  const fs::path dir = fs::temp_directory_path() / "vqgrasp-detector-sizes";
+  fs::create_directories(dir);
+  const std::shared_ptr<models::Model> model = models::make_model("ggcnn2", "{}");
+  const auto save = [&](const std::string& name, const std::string& crop,
+                        const std::string& input) {
+    models::CheckpointInfo info;
+    info.extra["crop_size"] = crop;
+    info.extra["input_size"] = input;
+    models::save_checkpoint(dir / name, *model, info);
+    return dir / name;
+  };
+  const fs::path trained = save("trained.safetensors", "200", "224");
+  const GraspDetector detector(trained);
+  EXPECT_EQ(detector.options().crop_size, 200);
+  EXPECT_EQ(detector.options().input_size, 224);
+  const Detection d = detector.detect(cv::Mat(480, 640, CV_8UC3, cv::Scalar(90, 120, 150)));
+  EXPECT_EQ(d.maps.quality.size(), cv::Size(224, 224));
+  DetectorOptions same;
+  same.crop_size = 200;
+  EXPECT_NO_THROW(GraspDetector(trained, same));
+  DetectorOptions other;
+  other.input_size = 300;
+  try {
+    GraspDetector refused(trained, other);
+    ADD_FAILURE() << "a size other than the trained one was taken";
+  } catch (const ValueError& e) {
+    EXPECT_NE(std::string(e.what()).find("224"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("300"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(GraspDetector(save("bad.safetensors", "2x0", "224")), FileError);
+  const GraspDetector plain(  // a model given directly: 300, then the crop side
+      std::dynamic_pointer_cast<models::GraspModel>(model));
+  EXPECT_EQ(plain.options().crop_size, 300);
+  EXPECT_EQ(plain.options().input_size, 300);
+  fs::remove_all(dir);
 }
 
 }  // namespace vqgrasp::detect
