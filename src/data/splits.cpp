@@ -120,12 +120,21 @@ Partition partition_labelled(const std::vector<std::size_t>& train, double ratio
   if (!(ratio > 0.0 && ratio <= 1.0))
     throw ValueError("labelled ratio " + std::to_string(ratio) + " is outside (0, 1]");
   if (train.empty()) throw ValueError("partition_labelled: the training set is empty");
-  std::vector<std::size_t> shuffled = sorted(train);
-  Generator rng(seed);
-  rng.shuffle(shuffled);
   const auto n1 = std::max<std::size_t>(
       1, static_cast<std::size_t>(std::llround(ratio * static_cast<double>(train.size()))));
-  const auto cut = shuffled.begin() + static_cast<std::ptrdiff_t>(n1);
+  auto [labelled, unlabelled] = seeded_split(train, n1, seed);
+  return {std::move(labelled), std::move(unlabelled)};
+}
+
+std::pair<std::vector<std::size_t>, std::vector<std::size_t>> seeded_split(
+    const std::vector<std::size_t>& items, std::size_t count, std::uint64_t seed) {
+  if (count > items.size())
+    throw ValueError("seeded_split: " + std::to_string(count) + " of " +
+                     std::to_string(items.size()) + " items");
+  std::vector<std::size_t> shuffled = sorted(items);
+  Generator rng(seed);
+  rng.shuffle(shuffled);
+  const auto cut = shuffled.begin() + static_cast<std::ptrdiff_t>(count);
   return {sorted({shuffled.begin(), cut}), sorted({cut, shuffled.end()})};
 }
 

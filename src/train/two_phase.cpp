@@ -160,15 +160,10 @@ TrainingRun train_two_phase(const data::CornellDataset& dataset,
     throw ValueError("train: the validation share must be in [0, 1), not " +
                      std::to_string(options.validation_share));
   TrainingRun run;
-  std::vector<std::size_t> rest = train;
-  Generator pick(options.seed + 4);
-  pick.shuffle(rest);
   const auto held = static_cast<std::size_t>(
-      std::lround(options.validation_share * static_cast<double>(rest.size())));
-  run.validation.assign(rest.begin(), rest.begin() + static_cast<std::ptrdiff_t>(held));
-  rest.erase(rest.begin(), rest.begin() + static_cast<std::ptrdiff_t>(held));
-  std::sort(run.validation.begin(), run.validation.end());
-  std::sort(rest.begin(), rest.end());
+      std::lround(options.validation_share * static_cast<double>(train.size())));
+  auto [validation, rest] = data::seeded_split(train, held, options.seed + 4);
+  run.validation = std::move(validation);
   if (rest.empty()) throw ValueError("train: no training images left after validation");
   run.partition = data::partition_labelled(rest, options.labelled_ratio, options.seed);
   run.model = models::make_model(

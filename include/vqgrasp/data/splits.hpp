@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vqgrasp/data/cornell.hpp"
@@ -40,6 +41,11 @@ std::vector<std::string> object_ids(const CornellDataset& dataset,
 /// split i tests on fold i and trains on the rest. Requires 2 <= k <= n.
 std::vector<Split> k_fold(std::size_t n, int k,
                           std::optional<std::uint64_t> shuffle_seed = std::nullopt);
+
+/// The first `count` of `items` in one seeded order (the items sorted, then shuffled with
+/// `seed`), and the rest; both sorted. Requires count <= items.size().
+std::pair<std::vector<std::size_t>, std::vector<std::size_t>> seeded_split(
+    const std::vector<std::size_t>& items, std::size_t count, std::uint64_t seed);
 
 struct Partition {
   std::vector<std::size_t> labelled;
