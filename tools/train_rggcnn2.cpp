@@ -120,9 +120,7 @@ int main(int argc, char** argv) {
           info.epoch = record.epoch;
           models::save_checkpoint(checkpoint, m, info);
           if (record.phase != "grasp") return;
-          double accuracy = 0.0;
-          for (const auto& [name, value] : record.metrics)
-            if (name == "val_accuracy") accuracy = value;
+          const double accuracy = record.metric("val_accuracy").value_or(0.0);
           if (accuracy < best_accuracy) return;
           best_accuracy = accuracy;
           info.extra["val_accuracy"] = std::to_string(accuracy);

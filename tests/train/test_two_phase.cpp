@@ -177,10 +177,8 @@ double last_perplexity(bool remedies) {
   const TrainingRun run = train_two_phase(small_dataset(), train, o);
   const EpochRecord& last = run.history[3];
   EXPECT_EQ(last.phase, "pretrain");
-  for (const auto& [name, value] : last.metrics)
-    if (name == "perplexity") return value;
-  ADD_FAILURE() << "no perplexity in the phase-1 record";
-  return 0;
+  EXPECT_TRUE(last.metric("perplexity").has_value()) << "no perplexity in the phase-1 record";
+  return last.metric("perplexity").value_or(0.0);
 }
 
 TEST(TwoPhase, PhaseOneKeepsTheCodebookInUse) {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -56,6 +57,13 @@ struct EpochRecord {
   std::size_t images = 0;
   double seconds = 0.0;
   Metrics metrics;
+
+  /// The value of the metric `name`, or nothing when the epoch did not record it.
+  std::optional<double> metric(const std::string& name) const {
+    for (const auto& [key, value] : metrics)
+      if (key == name) return value;
+    return std::nullopt;
+  }
 };
 
 struct TrainingRun {
