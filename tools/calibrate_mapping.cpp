@@ -7,6 +7,7 @@
 #include "tool_app.hpp"
 #include "vqgrasp/kinematics/mapping_fit.hpp"
 #include "vqgrasp/kinematics/synthetic_observations.hpp"
+#include "vqgrasp/support/atomic_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace {
@@ -34,7 +35,7 @@ int run_fit(const FitArgs& args) {
   if (!args.output.empty()) kin::save_mapping(fit.affine, args.output);
   if (!args.rigid_output.empty()) kin::save_mapping(fit.rigid, args.rigid_output);
   if (!args.residuals.empty())
-    vqgrasp::tools::write_text_file(args.residuals, kin::residual_table(fit));
+    vqgrasp::write_text_atomically(args.residuals, kin::residual_table(fit));
   std::cout << (args.json ? kin::to_json(fit) + "\n" : kin::to_text(fit));
   return 0;
 }

@@ -16,6 +16,7 @@
 #include "vqgrasp/detect/evaluation.hpp"
 #include "vqgrasp/detect/prediction_files.hpp"
 #include "vqgrasp/grasp/overlay.hpp"
+#include "vqgrasp/support/atomic_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace fs = std::filesystem;
@@ -83,7 +84,16 @@ int main(int argc, char** argv) {
       detector_options.peaks.max_peaks = top_n;
       const fs::path file = fs::is_directory(checkpoint) ? fs::path(checkpoint) / "best.safetensors"
                                                          : fs::path(checkpoint);
-      detector.emplace(file, detector_options);
+      try {
+        detector.emplace(file, detector_options);
+      } catch (const detect::TrainingMismatch& e) {
+        throw UsageError(e.what());
+      }
+      const detect::DetectorOptions& used = detector->options();
+      std::cerr << "evaluate_iou: " << detector->info().model << " from " << file.string() << ": "
+                << data::to_string(detector->input()) << " input, " << used.crop_size
+                << "-pixel window resized to " << used.input_size << ", width scale "
+                << used.post_process.width_scale << "\n";
       const std::vector<std::string>& held_out = detector->info().held_out;
       if (split.empty() && held_out.empty())
         std::cerr << "evaluate_iou: the checkpoint lists no held-out images; scoring all\n";
@@ -116,9 +126,9 @@ int main(int argc, char** argv) {
     const detect::Evaluation evaluation =
         detect::evaluate(dataset, images, predict, options, on_image);
     if (!out_dir.empty()) {
-      tools::write_text_file(fs::path(out_dir) / "results.csv", detect::to_csv(evaluation));
-      tools::write_text_file(fs::path(out_dir) / "results.json",
-                             detect::to_json(evaluation, 2) + "\n");
+      write_text_atomically(fs::path(out_dir) / "results.csv", detect::to_csv(evaluation));
+      write_text_atomically(fs::path(out_dir) / "results.json",
+                            detect::to_json(evaluation, 2) + "\n");
     }
     if (json)
       std::cout << detect::to_json(evaluation) << "\n";

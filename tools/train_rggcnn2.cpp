@@ -1,9 +1,10 @@
 // train_rggcnn2: trains RGGCNN2 (or RGGCNN, GGCNN, GGCNN2) on a Cornell-format folder, the
 // built-in synthetic set by default: phase 1 pretrains the VQ-VAE on every training image, phase 2
-// trains decoder + grasp network on the labelled share of them (--labelled-ratio). Writes the
-// checkpoint (with the split and held-out ids, for evaluate_iou), the loss history as JSON and a
-// loss-curve PNG into --out: last.safetensors (every epoch) and best.safetensors (the phase-2
-// epoch with the best validation accuracy). `--describe NAME` prints a model's summary instead.
+// trains decoder + grasp network on the labelled share of them (--labelled-ratio). Writes the run
+// folder of train/run_folder.hpp into --out after every epoch (last and best checkpoints with the
+// split, held-out ids and preprocessing, for evaluate_iou; history.json; loss.png); --resume
+// continues an interrupted run, --phase pretrain / --pretrained split the phases between runs.
+// `--describe NAME` prints a model's summary instead.
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -18,6 +19,7 @@
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/support/version.hpp"
 #include "vqgrasp/train/report.hpp"
+#include "vqgrasp/train/run_folder.hpp"
 #include "vqgrasp/train/two_phase.hpp"
 
 namespace {
@@ -37,112 +39,157 @@ int describe(const std::string& name, const std::string& options, bool json) {
   return 0;
 }
 
+// The dataset and training images a run's checkpoint names (its split's "data" and "spec").
+struct RunData {
+  fs::path path;
+  std::string spec;
+};
+
+data::Split split_of(const data::CornellDataset& dataset, const std::string& spec) {
+  try {
+    return data::make_split(dataset, spec);
+  } catch (const ValueError& e) {
+    throw UsageError(e.what());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Train RGGCNN2 and its baselines on Cornell-format data", "train_rggcnn2"};
   std::string describe_name, model_options = "{}", data_dir, out_dir = "runs/rggcnn2",
-                             split = "image", input = "rgb";
+                             split = "image", input = "rgb", lr_schedule = "constant",
+                             phase = "both", resume_dir, pretrained;
   bool json = false, augment = false;
   train::TrainOptions options;
+  train::RunOutput output;
   app.add_option(
       "--describe", describe_name,
       "print the summary of a model (" + models::join_names(models::model_names()) + ") and exit");
-  app.add_option("--options", model_options, "model options as a JSON object");
-  app.add_option("--model", options.model, "the model to train")
+  // The options that define a run (a resumed run keeps its own).
+  std::vector<CLI::Option*> defining;
+  const auto define = [&](CLI::Option* o) {
+    defining.push_back(o);
+    return o;
+  };
+  define(app.add_option("--options", model_options, "model options as a JSON object"));
+  define(app.add_option("--model", options.model, "the model to train"))
       ->check(CLI::IsMember(models::model_names(true)));
-  app.add_option("--data", data_dir, "Cornell-format folder (default: the built-in synthetic set)");
-  app.add_option("--split", split, "all, image, object or kfold:K:I (training part is used)");
-  app.add_option("--labelled-ratio", options.labelled_ratio,
-                 "share of the training images whose labels phase 2 uses, in (0, 1]")
+  define(app.add_option("--data", data_dir,
+                        "Cornell-format folder (default: the built-in synthetic set)"));
+  define(
+      app.add_option("--split", split, "all, image, object or kfold:K:I (training part is used)"));
+  define(app.add_option("--labelled-ratio", options.labelled_ratio,
+                        "share of the training images whose labels phase 2 uses, in (0, 1]"))
       ->check(CLI::Range(1e-9, 1.0));
-  app.add_option("--pretrain-epochs", options.pretrain_epochs, "phase 1 epochs (cascades only)")
+  define(app.add_option("--pretrain-epochs", options.pretrain_epochs,
+                        "phase 1 epochs (cascades only)"))
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--epochs", options.grasp_epochs, "phase 2 epochs")->check(CLI::PositiveNumber);
-  app.add_option("--batch", options.batch_size, "batch size")->check(CLI::PositiveNumber);
-  app.add_option("--batches-per-epoch", options.grasp_batches_per_epoch,
-                 "phase 2 batches per epoch, each from fresh shuffles and augmentation "
-                 "(default: one pass over the labelled images)");
-  app.add_option("--lr", options.grasp_learning_rate, "phase 2 learning rate (Adam)");
-  app.add_option("--pretrain-lr", options.pretrain_learning_rate, "phase 1 learning rate (Adam)");
-  app.add_option("--crop", options.sample.crop.crop_size, "side of the crop about the grasps")
+  define(app.add_option("--epochs", options.grasp_epochs, "phase 2 epochs"))
+      ->check(CLI::PositiveNumber);
+  define(app.add_option("--phase", phase,
+                        "both, or pretrain: phase 1 alone (cascades; its VQ-VAE is written to "
+                        "vqvae.safetensors for --pretrained)"))
+      ->check(CLI::IsMember({"both", "pretrain"}));
+  define(app.add_option("--pretrained", pretrained,
+                        "start phase 2 from this phase-1 VQ-VAE (vqvae.safetensors of a "
+                        "--phase pretrain run, or a cascade's checkpoint) instead of phase 1"));
+  define(app.add_option("--batch", options.batch_size, "batch size"))->check(CLI::PositiveNumber);
+  define(app.add_option("--batches-per-epoch", options.grasp_batches_per_epoch,
+                        "phase 2 batches per epoch, each from fresh shuffles and augmentation "
+                        "(default: one pass over the labelled images)"));
+  define(app.add_option("--lr", options.grasp_learning_rate, "phase 2 learning rate (Adam)"));
+  define(app.add_option("--pretrain-lr", options.pretrain_learning_rate,
+                        "phase 1 learning rate (Adam)"));
+  define(app.add_option("--lr-schedule", lr_schedule,
+                        "constant, cosine or step:E:G (times G every E epochs), over each "
+                        "phase's epochs"));
+  define(
+      app.add_option("--crop", options.sample.crop.crop_size, "side of the crop about the grasps"))
       ->check(CLI::Range(32, 4096));
-  app.add_option("--size", options.sample.crop.output_size,
-                 "network input side (default: the crop side)")
+  define(app.add_option("--size", options.sample.crop.output_size,
+                        "network input side (default: the crop side)"))
       ->check(CLI::Range(0, 4096));
-  app.add_option("--input", input, "rgb (the paper's), depth or rgbd")
+  define(app.add_option("--input", input, "rgb (the paper's), depth or rgbd"))
       ->check(CLI::IsMember({"rgb", "depth", "rgbd"}));
-  app.add_flag("--augment", augment, "random 90-degree rotations and zoom in [0.5, 1]");
-  app.add_option("--workers", options.workers, "loader threads")->check(CLI::PositiveNumber);
-  app.add_option("--seed", options.seed, "seed of the partition, initialisation and order");
-  app.add_option("--val-share", options.validation_share,
-                 "share of the training images held back and scored after every phase-2 epoch "
-                 "(best.safetensors keeps the best); 0: none")
+  define(app.add_flag("--augment", augment, "random 90-degree rotations and zoom in [0.5, 1]"));
+  define(app.add_option("--workers", options.workers, "loader threads"))
+      ->check(CLI::PositiveNumber);
+  define(app.add_option("--seed", options.seed, "seed of the partition, initialisation and order"));
+  define(app.add_option("--val-share", options.validation_share,
+                        "share of the training images held back and scored after every phase-2 "
+                        "epoch (best.safetensors keeps the best); 0: none"))
       ->check(CLI::Range(0.0, 0.9));
-  app.add_option("--out", out_dir, "folder for the checkpoint, history and pictures");
+  define(app.add_option("--out", out_dir, "folder for the checkpoints, history and pictures"));
+  app.add_option("--resume", resume_dir,
+                 "continue the interrupted run in this folder from its last.safetensors, with "
+                 "the options it was started with");
+  app.add_option("--stop-after", output.stop_after_epochs,
+                 "stop after this many epochs in all (both phases), as if killed; --resume "
+                 "continues")
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("--json", json, "print one JSON object (or the summary with --describe)");
   return tools::run_tool(app, argc, argv, [&] {
     if (!describe_name.empty()) return describe(describe_name, model_options, json);
-    options.model_options = model_options;
-    options.sample.input = data::parse_input_kind(input);
-    options.sample.crop.random_rotate = options.sample.crop.random_zoom = augment;
-    const fs::path data_path = data_dir.empty() ? data::default_dataset() : fs::path(data_dir);
-    const data::CornellDataset dataset(data_path);
-    if (dataset.size() == 0) throw FileError(data_path.string(), "no Cornell samples found");
-    data::Split parts;
-    try {
-      parts = data::make_split(dataset, split);
-    } catch (const ValueError& e) {
-      throw UsageError(e.what());
+    train::TrainingRun run;
+    RunData source;
+    if (!resume_dir.empty()) {
+      for (const CLI::Option* o : defining)
+        if (o->count() > 0)
+          throw UsageError(o->get_name() +
+                           " cannot be given with --resume: a resumed run keeps "
+                           "the options it was started with");
+      const train::RunRecord record = train::read_run(resume_dir);
+      options = record.options;
+      const Json recorded = Json::parse(record.info.split, nullptr, false);
+      if (!recorded.is_object() || !recorded.contains("data") || !recorded.contains("spec"))
+        throw FileError((fs::path(resume_dir) / train::kLastCheckpoint).string(),
+                        "metadata 'split' names no data folder and split");
+      source = {recorded["data"].get<std::string>(), recorded["spec"].get<std::string>()};
+      out_dir = resume_dir;
+    } else {
+      options.model_options = model_options;
+      options.sample.input = data::parse_input_kind(input);
+      options.sample.crop.random_rotate = options.sample.crop.random_zoom = augment;
+      options.pretrain_only = phase == "pretrain";
+      options.pretrained = pretrained;
+      try {
+        options.lr_schedule = train::LrSchedule::parse(lr_schedule);
+      } catch (const ValueError& e) {
+        throw UsageError("--lr-schedule: " + std::string(e.what()));
+      }
+      source = {data_dir.empty() ? data::default_dataset() : fs::path(data_dir), split};
     }
-    fs::create_directories(out_dir);
+    const data::CornellDataset dataset(source.path);
+    if (dataset.size() == 0) throw FileError(source.path.string(), "no Cornell samples found");
+    const data::Split parts = split_of(dataset, source.spec);
     std::cerr << "train_rggcnn2: " << options.model << " on " << parts.train.size()
               << " training images (" << dataset.incomplete().size()
-              << " incomplete samples skipped), labelled ratio " << options.labelled_ratio << "\n";
-
-    models::CheckpointInfo info;
-    info.labelled_ratio = options.labelled_ratio;
-    info.split = Json{{"spec", split}, {"data", fs::absolute(data_path).string()}}.dump();
-    const data::CropOptions& crop = options.sample.crop;
-    info.extra["crop_size"] = std::to_string(crop.crop_size);
-    info.extra["input_size"] =
-        std::to_string(crop.output_size > 0 ? crop.output_size : crop.crop_size);
-    for (std::size_t i : parts.test) info.held_out.push_back("pcd" + dataset[i].id);
-    // last.safetensors after every epoch; best.safetensors after each phase-2 epoch whose
-    // validation accuracy is the highest so far (ties to the later epoch), or every phase-2
-    // epoch without validation.
-    const fs::path checkpoint = fs::path(out_dir) / "last.safetensors";
-    const fs::path best = fs::path(out_dir) / "best.safetensors";
-    double best_accuracy = -1.0;
-    const train::TrainingRun run = train::train_two_phase(
-        dataset, parts.train, options, [&](const train::EpochRecord& record, models::Model& m) {
-          info.phase = record.phase;
-          info.epoch = record.epoch;
-          models::save_checkpoint(checkpoint, m, info);
-          if (record.phase != "grasp") return;
-          const double accuracy = record.metric("val_accuracy").value_or(0.0);
-          if (accuracy < best_accuracy) return;
-          best_accuracy = accuracy;
-          info.extra["val_accuracy"] = std::to_string(accuracy);
-          models::save_checkpoint(best, m, info);
-          info.extra.erase("val_accuracy");
-        });
-    info.extra["labelled_images"] = std::to_string(run.partition.labelled.size());
-    info.extra["unlabelled_images"] = std::to_string(run.partition.unlabelled.size());
-    models::save_checkpoint(checkpoint, *run.model, info);
-    if (!run.validation.empty())
-      std::cerr << "train_rggcnn2: best validation accuracy " << 100 * best_accuracy << "% over "
-                << run.validation.size() << " images, kept in " << best.string() << "\n";
-
-    tools::write_text_file(fs::path(out_dir) / "history.json",
-                           train::history_json(run.history, 2) + "\n");
-    train::save_loss_chart(fs::path(out_dir) / "loss.png", run.history, options.model,
-                           options.labelled_ratio);
+              << " incomplete samples skipped), labelled ratio " << options.labelled_ratio
+              << (resume_dir.empty() ? "" : ", resumed from " + resume_dir) << "\n";
+    output.dir = out_dir;
+    output.info.split =
+        Json{{"spec", source.spec}, {"data", fs::absolute(source.path).string()}}.dump();
+    for (std::size_t i : parts.test) output.info.held_out.push_back("pcd" + dataset[i].id);
+    try {
+      run = resume_dir.empty() ? train::train_two_phase(dataset, parts.train, options, output)
+                               : train::resume_two_phase(dataset, parts.train, output);
+    } catch (const ValueError& e) {
+      throw UsageError(e.what());  // options that do not fit the model or the data
+    }
+    const fs::path checkpoint = fs::path(out_dir) / train::kLastCheckpoint;
+    if (!run.finished)
+      std::cerr << "train_rggcnn2: stopped after " << run.history.size()
+                << " epochs; continue with --resume " << out_dir << "\n";
+    else if (run.best_val_accuracy >= 0)
+      std::cerr << "train_rggcnn2: best validation accuracy " << 100 * run.best_val_accuracy
+                << "% over " << run.validation.size() << " images, kept in "
+                << (fs::path(out_dir) / train::kBestCheckpoint).string() << "\n";
     if (json)
       std::cout << train::run_summary_json(run, options, checkpoint, parts.test.size()) << "\n";
     else
       std::cout << "checkpoint: " << checkpoint.string()
-                << "\nloss curve: " << (fs::path(out_dir) / "loss.png").string() << "\n";
+                << "\nloss curve: " << (fs::path(out_dir) / train::kLossChart).string() << "\n";
     return 0;
   });
 }

@@ -23,6 +23,18 @@ Generator::Generator(std::uint64_t seed) {
   for (auto& word : state_) word = splitmix64(seed);
 }
 
+Generator::State Generator::state() const {
+  return {{state_[0], state_[1], state_[2], state_[3]}, has_spare_normal_, spare_normal_};
+}
+
+void Generator::set_state(const State& state) {
+  if (state.words == std::array<std::uint64_t, 4>{})
+    throw ValueError("Generator::set_state: an all-zero state never leaves zero");
+  for (int i = 0; i < 4; ++i) state_[i] = state.words[static_cast<std::size_t>(i)];
+  has_spare_normal_ = state.has_spare_normal;
+  spare_normal_ = state.spare_normal;
+}
+
 std::uint64_t Generator::next_u64() {
   const std::uint64_t result = rotl(state_[1] * 5, 7) * 9;
   const std::uint64_t t = state_[1] << 17;

@@ -3,9 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "vqgrasp/core/autograd.hpp"
 #include "vqgrasp/core/tensor.hpp"
+#include "vqgrasp/data/preprocessing.hpp"
 #include "vqgrasp/grasp/grasp_report.hpp"
 #include "vqgrasp/models/registry.hpp"
 #include "vqgrasp/support/error.hpp"
@@ -48,32 +50,39 @@ cv::Mat to_mat(const Tensor& t) {
       .clone();
 }
 
+std::string format_value(double value) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
 }  // namespace
 
 GraspDetector::GraspDetector(const std::filesystem::path& checkpoint,
                              const DetectorOptions& options)
     : options_(options) {
   adopt(grasp_model(checkpoint, info_));
-  const auto trained = [&](const char* key, int& value) {
-    const auto it = info_.extra.find(key);
-    if (it == info_.extra.end()) return;
-    int stored = 0;
-    std::size_t used = 0;
-    try {
-      stored = std::stoi(it->second, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != it->second.size() || stored <= 0)
-      throw FileError(checkpoint.string(), std::string("metadata ") + key + " '" + it->second +
-                                               "' is not a positive whole number");
-    if (value != 0 && value != stored)
-      throw ValueError(checkpoint.string() + ": the model was trained with " + key + " " +
-                       it->second + ", not " + std::to_string(value));
-    value = stored;
+  const data::StoredPreprocessing stored =
+      data::read_preprocessing(info_.extra, checkpoint.string());
+  const auto take = [&](const char* key, const auto& trained, auto& value) {
+    if (!trained) return;
+    if (value != 0 && value != *trained)
+      throw TrainingMismatch(checkpoint.string() + ": the model was trained with " + key + " " +
+                             info_.extra.at(key) + ", not " + format_value(value));
+    value = *trained;
   };
-  trained("crop_size", options_.crop_size);
-  trained("input_size", options_.input_size);
+  take("crop_size", stored.crop_size, options_.crop_size);
+  take("input_size", stored.input_size, options_.input_size);
+  take("width_scale", stored.width_scale, options_.post_process.width_scale);
+  if (stored.input && *stored.input != input_)
+    throw FileError(checkpoint.string(), "metadata input '" + data::to_string(*stored.input) +
+                                             "' does not fit the model's " +
+                                             std::to_string(model_->input_channels()) +
+                                             " input channels");
+  if (stored.normalisation && *stored.normalisation != data::kNormalisation)
+    throw FileError(checkpoint.string(), "the inputs were normalised as '" + *stored.normalisation +
+                                             "'; this vqgrasp knows only '" + data::kNormalisation +
+                                             "'");
   resolve_sizes();
 }
 
@@ -87,6 +96,8 @@ GraspDetector::GraspDetector(std::shared_ptr<models::GraspModel> model,
 void GraspDetector::resolve_sizes() {
   if (options_.crop_size <= 0) options_.crop_size = 300;
   if (options_.input_size <= 0) options_.input_size = options_.crop_size;
+  if (options_.post_process.width_scale <= 0)
+    options_.post_process.width_scale = grasp::kDefaultWidthScale;
 }
 
 void GraspDetector::adopt(std::shared_ptr<models::GraspModel> model) {

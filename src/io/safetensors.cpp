@@ -1,14 +1,13 @@
 // Reading and writing safetensors files.
 #include "vqgrasp/io/safetensors.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "vqgrasp/support/atomic_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::io {
@@ -111,30 +110,13 @@ void save_safetensors(const fs::path& path, const NamedTensors& tensors,
   std::string text = header.dump();
   text.append((8 - text.size() % 8) % 8, ' ');
 
-  const fs::path temp =
-      path.parent_path() / ("." + path.filename().string() + ".tmp-" + std::to_string(getpid()));
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw FileError(temp.string(), "cannot create the temporary file for " + path.string());
+  write_atomically(path, [&](std::ostream& out) {
     write_u64_le(out, text.size());
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
     for (const auto& [name, tensor] : tensors)
       out.write(reinterpret_cast<const char*>(tensor.data()),
                 static_cast<std::streamsize>(tensor.numel() * 4));
-    out.flush();
-    if (!out) {
-      out.close();
-      fs::remove(temp);
-      throw FileError(path.string(), "writing failed (disk full?); the old file is untouched");
-    }
-  }
-  std::error_code ec;
-  fs::rename(temp, path, ec);
-  if (ec) {
-    fs::remove(temp);
-    throw FileError(path.string(), "cannot move the finished file into place: " + ec.message());
-  }
+  });
 }
 
 SafetensorsContents load_safetensors(const fs::path& path) {

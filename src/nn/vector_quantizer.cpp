@@ -35,6 +35,19 @@ VectorQuantizer::VectorQuantizer(const VectorQuantizerOptions& options, Generato
   reset_own_parameters(gen);
 }
 
+VectorQuantizerRestartState VectorQuantizer::restart_state() const {
+  return {idle_batches_, restart_rng_.state()};
+}
+
+void VectorQuantizer::set_restart_state(const VectorQuantizerRestartState& state) {
+  if (state.idle_batches.size() != idle_batches_.size())
+    throw ValueError("VectorQuantizer: a restart state of " +
+                     std::to_string(state.idle_batches.size()) + " codes for a codebook of " +
+                     std::to_string(idle_batches_.size()));
+  idle_batches_ = state.idle_batches;
+  restart_rng_.set_state(state.generator);
+}
+
 void VectorQuantizer::reset_own_parameters(Generator& gen) {
   if (options_.ema) {
     init::normal(codebook_, 0.0f, 1.0f, gen);

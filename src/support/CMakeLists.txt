@@ -1,4 +1,4 @@
-target_sources(vqgrasp_support PRIVATE build_info.cpp data_paths.cpp error.cpp progress.cpp
+target_sources(vqgrasp_support PRIVATE atomic_file.cpp build_info.cpp data_paths.cpp error.cpp progress.cpp
                                        threads.cpp)
 target_compile_definitions(vqgrasp_support PRIVATE
   VQG_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

@@ -1,1 +1,2 @@
-target_sources(vqgrasp PRIVATE losses.cpp report.cpp two_phase.cpp)
+target_sources(vqgrasp PRIVATE losses.cpp lr_schedule.cpp options_json.cpp report.cpp run_folder.cpp
+                               two_phase.cpp)

@@ -21,14 +21,53 @@ nlohmann::json history_array(const std::vector<EpochRecord>& history) {
                    {"mean_loss", r.mean_loss},
                    {"images", r.images},
                    {"seconds", r.seconds},
+                   {"train_seconds", r.train_seconds},
                    {"metrics", metrics}});
   }
   return out;
 }
+
+double images_per_second(std::size_t images, double seconds) {
+  return seconds > 0 ? static_cast<double>(images) / seconds : 0.0;
+}
 }  // namespace
 
 std::string history_json(const std::vector<EpochRecord>& history, int indent) {
-  return history_array(history).dump(indent);
+  nlohmann::json phases = nlohmann::json::object();
+  for (const EpochRecord& r : history) {
+    nlohmann::json& p = phases[r.phase];
+    if (p.is_null()) p = {{"epochs", 0}, {"images", 0}, {"seconds", 0.0}, {"train_seconds", 0.0}};
+    p["epochs"] = p["epochs"].get<int>() + 1;
+    p["images"] = p["images"].get<std::size_t>() + r.images;
+    p["seconds"] = p["seconds"].get<double>() + r.seconds;
+    p["train_seconds"] = p["train_seconds"].get<double>() + r.train_seconds;
+  }
+  for (auto& [phase, p] : phases.items())
+    p["images_per_second"] =
+        images_per_second(p["images"].get<std::size_t>(), p["train_seconds"].get<double>());
+  return nlohmann::json{{"epochs", history_array(history)}, {"phases", phases}}.dump(indent);
+}
+
+std::vector<EpochRecord> history_from_json(const std::string& text, const std::string& source) {
+  try {
+    std::vector<EpochRecord> history;
+    const nlohmann::json parsed = nlohmann::json::parse(text);
+    for (const nlohmann::json& e : parsed.at("epochs")) {
+      EpochRecord r;
+      r.phase = e.at("phase").get<std::string>();
+      r.epoch = e.at("epoch").get<int>();
+      r.mean_loss = e.at("mean_loss").get<double>();
+      r.images = e.at("images").get<std::size_t>();
+      r.seconds = e.at("seconds").get<double>();
+      r.train_seconds = e.at("train_seconds").get<double>();
+      for (const auto& [name, value] : e.at("metrics").items())
+        r.metrics.emplace_back(name, value.get<double>());
+      history.push_back(std::move(r));
+    }
+    return history;
+  } catch (const nlohmann::json::exception& e) {
+    throw FileError(source, std::string("the training history is not readable: ") + e.what());
+  }
 }
 
 void save_loss_chart(const std::filesystem::path& path, const std::vector<EpochRecord>& history,

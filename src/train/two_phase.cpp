@@ -2,6 +2,7 @@
 #include "vqgrasp/train/two_phase.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,10 +16,13 @@
 #include "vqgrasp/models/cascade.hpp"
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/models/registry.hpp"
+#include "vqgrasp/nn/state_dict.hpp"
 #include "vqgrasp/optim/adam.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/support/progress.hpp"
 #include "vqgrasp/train/losses.hpp"
+#include "vqgrasp/train/report.hpp"
+#include "vqgrasp/train/run_folder.hpp"
 
 namespace vqgrasp::train {
 namespace {
@@ -55,13 +59,26 @@ struct StepResult {
 // Metrics added to an epoch's record after its last batch (validation), or none.
 using EpochMetrics = std::function<Metrics()>;
 
-// Runs `epochs` epochs of `step` over `loader`; each epoch's record holds the means, then what
-// `after_epoch` adds.
-void run_phase(const std::string& phase, int epochs, data::BatchLoader& loader,
-               models::Model& model, const std::function<StepResult(const data::Batch&)>& step,
-               const EpochMetrics& after_epoch, TrainingRun& run, const EpochCallback& on_epoch) {
-  for (int epoch = 1; epoch <= epochs; ++epoch) {
+// What a phase needs besides its step: its optimiser (whose learning rate follows the schedule),
+// the files to write after each epoch and when to stop.
+struct PhaseContext {
+  const TrainOptions& options;
+  RunFolder* folder;  // null: no files
+  int stop_after_epochs;
+  const EpochCallback& on_epoch;
+  // The JSON object resuming needs besides the model and optimiser state.
+  std::function<std::string()> resume_state;
+};
+
+// Runs epochs first_epoch..epochs of `step` over `loader`; each epoch's record holds the means,
+// then what `after_epoch` adds. Returns false when the run is to stop early.
+bool run_phase(const std::string& phase, int first_epoch, int epochs, double learning_rate,
+               data::BatchLoader& loader, models::Model& model, optim::Optimizer& optimizer,
+               const std::function<StepResult(const data::Batch&)>& step,
+               const EpochMetrics& after_epoch, TrainingRun& run, const PhaseContext& context) {
+  for (int epoch = first_epoch; epoch <= epochs; ++epoch) {
     const auto start = Clock::now();
+    optimizer.set_learning_rate(learning_rate * context.options.lr_schedule.factor(epoch, epochs));
     loader.start_epoch(epoch);
     ProgressLine progress(phase + " epoch " + std::to_string(epoch) + "/" + std::to_string(epochs),
                           static_cast<std::int64_t>(loader.batches_per_epoch()));
@@ -85,6 +102,7 @@ void run_phase(const std::string& phase, int epochs, data::BatchLoader& loader,
       std::snprintf(extra, sizeof extra, "loss %.4f", total / static_cast<double>(++batches));
       progress.update(static_cast<std::int64_t>(batches), extra);
     }
+    const double train_seconds = std::chrono::duration<double>(Clock::now() - start).count();
     const double count = static_cast<double>(std::max<std::size_t>(batches, 1));
     std::string summary = "loss " + format_metric(total / count);
     for (auto& entry : sums) entry.second /= count;
@@ -92,16 +110,19 @@ void run_phase(const std::string& phase, int epochs, data::BatchLoader& loader,
       for (auto& entry : after_epoch()) sums.push_back(std::move(entry));
     for (const auto& entry : sums) summary += " " + entry.first + " " + format_metric(entry.second);
     progress.finish(summary);
-    EpochRecord record{phase,
-                       epoch,
-                       total / count,
-                       images,
-                       std::chrono::duration<double>(Clock::now() - start).count(),
-                       std::move(sums)};
-    run.history.push_back(record);
-    if (on_epoch) on_epoch(record, model);
+    run.history.push_back({phase, epoch, total / count, images,
+                           std::chrono::duration<double>(Clock::now() - start).count(),
+                           std::move(sums), train_seconds});
+    if (context.folder)
+      context.folder->save_epoch(model, optimizer, run.history, context.resume_state());
+    if (context.on_epoch) context.on_epoch(run.history.back(), model);
+    if (context.stop_after_epochs > 0 &&
+        run.history.size() >= static_cast<std::size_t>(context.stop_after_epochs))
+      return false;
   }
+  return true;
 }
+
 // The model options with every network's input channels set to those of `input` (rgb 3,
 // depth 1, rgbd 4); an explicit different count is the caller's error.
 std::string with_input_channels(const models::ModelEntry& entry, const std::string& options_json,
@@ -140,6 +161,7 @@ detect::Evaluation validate(const data::CornellDataset& dataset,
   detect::DetectorOptions d;
   d.crop_size = options.sample.crop.crop_size;
   d.input_size = options.sample.crop.output_size;
+  d.post_process.width_scale = options.sample.width_scale;
   const detect::GraspDetector detector(std::dynamic_pointer_cast<models::GraspModel>(model), d);
   const detect::Evaluation e = detect::evaluate(dataset, images, [&](const data::Sample& s) {
     return std::optional<detect::ImagePrediction>(detect::detect_sample(detector, s));
@@ -149,9 +171,83 @@ detect::Evaluation validate(const data::CornellDataset& dataset,
 }
 }  // namespace
 
-TrainingRun train_two_phase(const data::CornellDataset& dataset,
-                            const std::vector<std::size_t>& train, const TrainOptions& options,
-                            const EpochCallback& on_epoch) {
+double best_val_accuracy(const std::vector<EpochRecord>& history) {
+  double best = -1.0;
+  for (const EpochRecord& r : history)
+    if (r.phase == "grasp")
+      if (const std::optional<double> accuracy = r.metric("val_accuracy"))
+        best = std::max(best, *accuracy);
+  return best;
+}
+
+namespace {
+using nlohmann::json;
+
+// Where a resumed run continues: after epoch `epoch` of `phase`, from the checkpoint `path`.
+struct ResumePoint {
+  std::filesystem::path path;
+  std::string phase;
+  int epoch = 0;
+  std::vector<EpochRecord> history;
+  json state;  // resume_state's object
+};
+
+std::string resume_state(models::Model& model) {
+  auto* cascade = dynamic_cast<models::Cascade*>(&model);
+  if (!cascade) return "{}";
+  const nn::VectorQuantizerRestartState q = cascade->vqvae().quantizer().restart_state();
+  return json{{"quantizer",
+               {{"idle_batches", q.idle_batches},
+                {"generator",
+                 {{"words", q.generator.words},
+                  {"has_spare_normal", q.generator.has_spare_normal},
+                  {"spare_normal", q.generator.spare_normal}}}}}}
+      .dump();
+}
+
+void restore_state(models::Model& model, const ResumePoint& resume) {
+  auto* cascade = dynamic_cast<models::Cascade*>(&model);
+  if (!cascade) return;
+  try {
+    const json& q = resume.state.at("quantizer");
+    nn::VectorQuantizerRestartState state;
+    state.idle_batches = q.at("idle_batches").get<std::vector<std::int64_t>>();
+    const json& g = q.at("generator");
+    state.generator.words = g.at("words").get<std::array<std::uint64_t, 4>>();
+    state.generator.has_spare_normal = g.at("has_spare_normal").get<bool>();
+    state.generator.spare_normal = g.at("spare_normal").get<double>();
+    cascade->vqvae().quantizer().set_restart_state(state);
+  } catch (const json::exception& e) {
+    throw FileError(resume.path.string(),
+                    std::string("metadata 'resume' is not readable: ") + e.what());
+  } catch (const ValueError& e) {
+    throw FileError(resume.path.string(), e.what());
+  }
+}
+
+// Phase 2 of `cascade` starts from the VQ-VAE in `path`: a "vqvae" checkpoint or a cascade's.
+void load_pretrained(models::Cascade& cascade, const std::filesystem::path& path) {
+  const models::CheckpointInfo info = models::read_checkpoint_info(path);
+  try {
+    if (info.model == "vqvae") {
+      models::load_checkpoint(path, cascade.vqvae());
+    } else if (const models::ModelEntry* entry = models::find_model(info.model);
+               entry && entry->has_pretraining) {
+      const std::shared_ptr<models::Model> loaded = models::load_model(path);
+      nn::load_state(cascade.vqvae(), dynamic_cast<models::Cascade&>(*loaded).vqvae().state(),
+                     path.string());
+    } else {
+      throw ValueError("holds a '" + info.model + "' model");
+    }
+  } catch (const ValueError& e) {
+    throw ValueError("train: " + path.string() + " is not a phase-1 VQ-VAE of the shape '" +
+                     cascade.name() + "' takes (a vqvae checkpoint, or a cascade's): " + e.what());
+  }
+}
+
+TrainingRun run_training(const data::CornellDataset& dataset, const std::vector<std::size_t>& train,
+                         const TrainOptions& options, const RunOutput& output,
+                         const EpochCallback& on_epoch, const ResumePoint* resume) {
   const models::ModelEntry* entry = models::find_model(options.model);
   if (!entry || !entry->is_grasp_model)
     throw ValueError("train: model '" + options.model + "' is not a grasp model (" +
@@ -159,6 +255,11 @@ TrainingRun train_two_phase(const data::CornellDataset& dataset,
   if (options.validation_share < 0 || options.validation_share >= 1)
     throw ValueError("train: the validation share must be in [0, 1), not " +
                      std::to_string(options.validation_share));
+  if (!entry->has_pretraining && (options.pretrain_only || !options.pretrained.empty()))
+    throw ValueError("train: '" + options.model +
+                     "' has no phase 1 to run alone or to start from a pretrained VQ-VAE");
+  if (options.pretrain_only && !options.pretrained.empty())
+    throw ValueError("train: phase 1 alone and a pretrained VQ-VAE exclude each other");
   TrainingRun run;
   const auto held = static_cast<std::size_t>(
       std::lround(options.validation_share * static_cast<double>(train.size())));
@@ -171,14 +272,32 @@ TrainingRun train_two_phase(const data::CornellDataset& dataset,
       options.seed);
   run.model->train();
   Generator gen(options.seed + 1);
+  std::optional<RunFolder> folder;
+  if (!output.dir.empty()) folder.emplace(output, options, training_images_stamp(dataset, train));
+  if (resume) run.history = resume->history;
+  PhaseContext context{options, folder ? &*folder : nullptr, output.stop_after_epochs, on_epoch,
+                       [&] { return resume_state(*run.model); }};
+  const bool resume_in_grasp = resume && resume->phase == "grasp";
+  const auto finish = [&](bool finished) {
+    run.finished = finished;
+    run.best_val_accuracy = best_val_accuracy(run.history);
+    return run;
+  };
 
-  if (entry->has_pretraining) {
+  if (entry->has_pretraining && options.pretrained.empty() && !resume_in_grasp) {
     auto& cascade = dynamic_cast<models::Cascade&>(*run.model);
     // Phase 1: every training image, its labels unused.
     data::BatchLoader images(dataset, rest, false, loader_options(options, options.seed + 2));
     optim::Adam adam(trainable(cascade.vqvae()), {options.pretrain_learning_rate});
-    run_phase(
-        "pretrain", options.pretrain_epochs, images, *run.model,
+    int first = 1;
+    if (resume) {
+      models::load_checkpoint(resume->path, *run.model, &adam);
+      restore_state(*run.model, *resume);
+      first = resume->epoch + 1;
+    }
+    const bool go_on = run_phase(
+        "pretrain", first, options.pretrain_epochs, options.pretrain_learning_rate, images,
+        *run.model, adam,
         [&](const data::Batch& batch) {
           adam.zero_grad();
           const models::VQVAEOutput output = cascade.vqvae().forward(batch.input);
@@ -194,9 +313,17 @@ TrainingRun train_two_phase(const data::CornellDataset& dataset,
                              {"codes_used", output.vq.codes_used},
                              {"restarted", static_cast<double>(output.vq.restarted)}}};
         },
-        {}, run, on_epoch);
+        {}, run, context);
+    if (!go_on) return finish(false);
+    if (folder && !run.history.empty()) folder->save_pretrained(cascade.vqvae(), run.history);
+  }
+  if (options.pretrain_only) return finish(true);
+  if (entry->has_pretraining) {
+    auto& cascade = dynamic_cast<models::Cascade&>(*run.model);
+    if (!options.pretrained.empty() && !resume_in_grasp)
+      load_pretrained(cascade, options.pretrained);
     cascade.freeze_representation();
-    cascade.reinitialise_decoder(gen);
+    if (!resume_in_grasp) cascade.reinitialise_decoder(gen);
   }
 
   // Phase 2: the labelled images only.
@@ -205,8 +332,13 @@ TrainingRun train_two_phase(const data::CornellDataset& dataset,
   grasp_loader.batches_per_epoch = options.grasp_batches_per_epoch;
   data::BatchLoader labelled(dataset, run.partition.labelled, true, grasp_loader);
   optim::Adam adam(trainable(model), {options.grasp_learning_rate});
-  run_phase(
-      "grasp", options.grasp_epochs, labelled, *run.model,
+  int first = 1;
+  if (resume_in_grasp) {
+    models::load_checkpoint(resume->path, *run.model, &adam);
+    first = resume->epoch + 1;
+  }
+  const bool go_on = run_phase(
+      "grasp", first, options.grasp_epochs, options.grasp_learning_rate, labelled, *run.model, adam,
       [&](const data::Batch& batch) {
         adam.zero_grad();
         const GraspLoss loss = grasp_loss(model.forward(batch.input), batch.targets);
@@ -225,8 +357,50 @@ TrainingRun train_two_phase(const data::CornellDataset& dataset,
                 {"val_ci_low", e.summary.ci95.low},
                 {"val_ci_high", e.summary.ci95.high}};
       },
-      run, on_epoch);
-  return run;
+      run, context);
+  return finish(go_on);
+}
+}  // namespace
+
+TrainingRun train_two_phase(const data::CornellDataset& dataset,
+                            const std::vector<std::size_t>& train, const TrainOptions& options,
+                            const RunOutput& output, const EpochCallback& on_epoch) {
+  return run_training(dataset, train, options, output, on_epoch, nullptr);
+}
+
+TrainingRun resume_two_phase(const data::CornellDataset& dataset,
+                             const std::vector<std::size_t>& train, const RunOutput& output,
+                             const EpochCallback& on_epoch) {
+  const RunRecord record = read_run(output.dir);
+  ResumePoint resume;
+  resume.path = output.dir / kLastCheckpoint;
+  resume.phase = record.info.phase;
+  resume.epoch = static_cast<int>(record.info.epoch);
+  const auto value = [&](const char* key) -> const std::string& {
+    const auto it = record.info.extra.find(key);
+    if (it == record.info.extra.end())
+      throw FileError(resume.path.string(), std::string("no metadata '") + key +
+                                                "': not a checkpoint of a resumable run");
+    return it->second;
+  };
+  resume.history = history_from_json(value("history"), resume.path.string());
+  try {
+    resume.state = json::parse(value("resume"));
+  } catch (const json::exception& e) {
+    throw FileError(resume.path.string(),
+                    std::string("metadata 'resume' is not JSON: ") + e.what());
+  }
+  if (resume.phase != "pretrain" && resume.phase != "grasp")
+    throw FileError(resume.path.string(),
+                    "metadata phase '" + resume.phase + "' is neither pretrain nor grasp");
+  const std::string stamp = training_images_stamp(dataset, train);
+  if (value("train_images") != stamp)
+    throw ValueError("train: " + output.dir.string() + " was trained on " + value("train_images") +
+                     ", not on these " + stamp);
+  RunOutput continued = output;
+  continued.info = record.info;
+  for (const char* key : {"history", "resume", "val_accuracy"}) continued.info.extra.erase(key);
+  return run_training(dataset, train, record.options, continued, on_epoch, &resume);
 }
 
 }  // namespace vqgrasp::train

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "vqgrasp/core/random.hpp"
+#include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp {
 
@@ -56,6 +57,23 @@ TEST(Generator, ShuffleIsAPermutationAndSeeded) {
   std::sort(sorted.begin(), sorted.end());
   for (int i = 0; i < 50; ++i) EXPECT_EQ(sorted[i], i);
   EXPECT_NE(a, sorted);
+}
+
+// A generator set to another's saved state continues exactly its stream, the cached second
+// normal of Box-Muller included; the all-zero state (xoshiro's fixed point) is refused.
+TEST(Generator, StateRoundTripContinuesTheStream) {
+  Generator gen(7);
+  gen.next_u64();
+  gen.normal();  // leaves a spare normal behind
+  const Generator::State saved = gen.state();
+  EXPECT_TRUE(saved.has_spare_normal);
+  Generator copy(999);
+  copy.set_state(saved);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(copy.normal(), gen.normal());
+    EXPECT_EQ(copy.next_u64(), gen.next_u64());
+  }
+  EXPECT_THROW(copy.set_state(Generator::State{}), ValueError);
 }
 
 }  // namespace vqgrasp

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
+#include "vqgrasp/data/preprocessing.hpp"
 #include "vqgrasp/detect/detector.hpp"
 #include "vqgrasp/grasp/affine.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
@@ -147,7 +148,7 @@ TEST(DetectorSizes, ComeFromTheCheckpointUnlessGiven) {
   try {
     GraspDetector refused(trained, other);
     ADD_FAILURE() << "a size other than the trained one was taken";
-  } catch (const ValueError& e) {
+  } catch (const TrainingMismatch& e) {
     EXPECT_NE(std::string(e.what()).find("224"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("300"), std::string::npos) << e.what();
   }
@@ -156,6 +157,58 @@ TEST(DetectorSizes, ComeFromTheCheckpointUnlessGiven) {
       std::dynamic_pointer_cast<models::GraspModel>(model));
   EXPECT_EQ(plain.options().crop_size, 300);
   EXPECT_EQ(plain.options().input_size, 300);
+  fs::remove_all(dir);
+}
+
+// The rest of the preprocessing travels too: the width scale is taken (and a different explicit
+// one refused), an input kind that does not fit the model's channels or an unknown
+// normalisation is a FileError naming the file, and the metadata training writes reads back.
+TEST(DetectorPreprocessing, WidthScaleInputKindAndNormalisationComeFromTheCheckpoint) {
+  const fs::path dir = fs::temp_directory_path() / "vqgrasp-detector-preprocessing";
+  fs::create_directories(dir);
+  const std::shared_ptr<models::Model> model = models::make_model("ggcnn2", "{}");
+  data::SampleOptions sample;
+  sample.crop.crop_size = 200;
+  sample.crop.output_size = 224;
+  sample.width_scale = 120;
+  const auto save = [&](const std::string& name, const std::string& key, const std::string& value) {
+    models::CheckpointInfo info;
+    info.extra = data::preprocessing_metadata(sample);
+    if (!key.empty()) info.extra[key] = value;
+    models::save_checkpoint(dir / name, *model, info);
+    return dir / name;
+  };
+  const fs::path trained = save("trained.safetensors", "", "");
+  const data::StoredPreprocessing stored =
+      data::read_preprocessing(models::read_checkpoint_info(trained).extra, trained.string());
+  ASSERT_TRUE(stored.input && stored.crop_size && stored.input_size && stored.width_scale);
+  EXPECT_EQ(*stored.input, data::InputKind::kRgb);
+  EXPECT_EQ(*stored.crop_size, 200);
+  EXPECT_EQ(*stored.input_size, 224);
+  EXPECT_EQ(*stored.width_scale, 120.0);
+  EXPECT_EQ(stored.normalisation, std::string(data::kNormalisation));
+
+  const GraspDetector detector(trained);
+  EXPECT_EQ(detector.options().post_process.width_scale, 120.0);
+  DetectorOptions other;
+  other.post_process.width_scale = 150;
+  EXPECT_THROW(GraspDetector(trained, other), TrainingMismatch);
+  const GraspDetector plain(std::dynamic_pointer_cast<models::GraspModel>(model));
+  EXPECT_EQ(plain.options().post_process.width_scale, grasp::kDefaultWidthScale);
+
+  const auto file_error = [&](const fs::path& path, const std::string& expected) {
+    try {
+      GraspDetector refused(path);
+      ADD_FAILURE() << path << " was accepted";
+    } catch (const FileError& e) {
+      EXPECT_EQ(e.path(), path.string());
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  file_error(save("depth.safetensors", "input", "depth"), "input 'depth'");
+  file_error(save("kind.safetensors", "input", "infrared"), "infrared");
+  file_error(save("norm.safetensors", "normalisation", "imagenet"), "imagenet");
+  file_error(save("scale.safetensors", "width_scale", "-3"), "width_scale");
   fs::remove_all(dir);
 }
 

@@ -201,6 +201,28 @@ TEST(VectorQuantizer, RestartsNothingInEvalWhenFrozenOrWhenOff) {
   EXPECT_THROW(VectorQuantizer(o, gen), ValueError);
 }
 
+// What restarting depends on beyond the module's state (idle counts, the generator) can be saved
+// and restored: a quantizer given another's restart state (and codebook) restarts the same code
+// at the same vector after the same number of batches.
+TEST(VectorQuantizer, RestartStateRestoresTheIdleCountsAndTheDraws) {
+  VectorQuantizerOptions o{3, 2};
+  o.restart_after = 2;
+  Generator gen(9), other_gen(31);
+  VectorQuantizer vq(o, gen), copy(o, other_gen);
+  set_codebook(vq.codebook());
+  EXPECT_EQ(vq.forward(two_vectors()).restarted, 0);  // code 2 idle for one batch
+  const VectorQuantizerRestartState saved = vq.restart_state();
+  EXPECT_EQ(saved.idle_batches, (std::vector<std::int64_t>{0, 0, 1}));
+  copy.set_restart_state(saved);
+  set_codebook(copy.codebook());
+  EXPECT_EQ(vq.forward(two_vectors()).restarted, 1);
+  EXPECT_EQ(copy.forward(two_vectors()).restarted, 1);  // idle for two batches, like vq
+  EXPECT_EQ(copy.codebook().to_vector(), vq.codebook().to_vector());
+  VectorQuantizerRestartState wrong = saved;
+  wrong.idle_batches.push_back(0);
+  EXPECT_THROW(copy.set_restart_state(wrong), ValueError);
+}
+
 TEST(VectorQuantizer, RejectsAWrongChannelCount) {
   Generator gen(6);
   VectorQuantizer vq(VectorQuantizerOptions{4, 3}, gen);

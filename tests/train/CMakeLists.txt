@@ -1,10 +1,12 @@
 vqg_add_test(test_train SOURCES test_losses.cpp test_two_phase.cpp test_report.cpp
+             test_lr_schedule.cpp test_resume.cpp
              LIBS vqgrasp::vqgrasp opencv_imgcodecs nlohmann_json::nlohmann_json)
 
 # train_rggcnn2 as a user runs it: a tiny synthetic set, one epoch per phase, then the files.
 add_test(NAME tools.train_rggcnn2_end_to_end
          COMMAND ${CMAKE_COMMAND} -DTRAIN=$<TARGET_FILE:train_rggcnn2>
                  -DMAKE_DATA=$<TARGET_FILE:make_synthetic_cornell>
+                 -DEVALUATE=$<TARGET_FILE:evaluate_iou>
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/train_tool
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_train_tool.cmake)
 set_tests_properties(tools.train_rggcnn2_end_to_end PROPERTIES TIMEOUT 600)

@@ -1,5 +1,9 @@
 # Trains RGGCNN2 for one epoch per phase on 6 synthetic images at 64x64 and checks the tool's
-# JSON report, the last and best checkpoints, history.json and loss.png; then checks a usage error exits 2.
+# JSON report, the last and best checkpoints, history.json and loss.png; then checks a usage error
+# exits 2. Then, as a user would: a run stopped after its first epoch and resumed with --resume
+# (other options refused with it); GGCNN2 trained with --crop 200 --size 224 and with --input
+# depth, each evaluated by evaluate_iou with no flags (the preprocessing comes from the checkpoint;
+# a contradicting --size is a usage error).
 file(REMOVE_RECURSE "${WORK_DIR}")
 execute_process(COMMAND ${MAKE_DATA} --out ${WORK_DIR}/data --count 6 --seed 2
                 RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE err)
@@ -33,4 +37,60 @@ execute_process(COMMAND ${TRAIN} --labelled-ratio 0 RESULT_VARIABLE status ERROR
                 OUTPUT_QUIET)
 if(NOT status EQUAL 2 OR NOT err MATCHES "labelled-ratio")
   message(FATAL_ERROR "a ratio of 0 should be a usage error (exit 2), got ${status}: ${err}")
+endif()
+
+# A tool run with one step: prints stderr and fails unless the exit status is `expected`.
+function(run_step expected)
+  execute_process(COMMAND ${ARGN} --threads 1 RESULT_VARIABLE status OUTPUT_VARIABLE out
+                  ERROR_VARIABLE err)
+  if(NOT status EQUAL ${expected})
+    message(FATAL_ERROR "expected exit ${expected}, got ${status}: ${ARGN}\n${err}")
+  endif()
+  set(step_out "${out}" PARENT_SCOPE)
+  set(step_err "${err}" PARENT_SCOPE)
+endfunction()
+
+# Stopped after epoch 1 (phase 1), resumed to the end.
+set(common --data ${WORK_DIR}/data --split all --labelled-ratio 0.5 --batch 3 --crop 240
+           --size 64 --workers 1)
+run_step(0 ${TRAIN} ${common} --pretrain-epochs 1 --epochs 2 --stop-after 1 --out ${WORK_DIR}/r)
+if(NOT step_err MATCHES "stopped after 1 epochs; continue with --resume")
+  message(FATAL_ERROR "no stop message: ${step_err}")
+endif()
+run_step(2 ${TRAIN} --resume ${WORK_DIR}/r --epochs 5)
+if(NOT step_err MATCHES "--epochs cannot be given with --resume")
+  message(FATAL_ERROR "--epochs with --resume: ${step_err}")
+endif()
+run_step(0 ${TRAIN} --resume ${WORK_DIR}/r --json)
+string(JSON epochs LENGTH "${step_out}" history)
+string(JSON last_phase GET "${step_out}" history 2 phase)
+if(NOT epochs EQUAL 3 OR NOT last_phase STREQUAL "grasp" OR NOT step_err MATCHES "resumed from")
+  message(FATAL_ERROR "the resumed run should end with 3 epochs: ${step_out}\n${step_err}")
+endif()
+file(READ ${WORK_DIR}/r/history.json history)
+string(JSON grasp_rate GET "${history}" phases grasp images_per_second)
+if(NOT grasp_rate GREATER 0)
+  message(FATAL_ERROR "history.json has no images per second for phase 2: ${history}")
+endif()
+
+# The preprocessing travels with the model.
+foreach(case "crop;--crop;200;--size;224" "depth;--input;depth;--crop;240;--size;64")
+  list(GET case 0 name)
+  list(SUBLIST case 1 -1 flags)
+  run_step(0 ${TRAIN} --data ${WORK_DIR}/data --split image --model ggcnn2 --epochs 1 --batch 3
+           --workers 1 ${flags} --out ${WORK_DIR}/${name})
+  run_step(0 ${EVALUATE} --data ${WORK_DIR}/data --checkpoint ${WORK_DIR}/${name} --json)
+  string(JSON images GET "${step_out}" images)
+  if(name STREQUAL "crop")
+    set(expected "ggcnn2 from .*: rgb input, 200-pixel window resized to 224, width scale 150")
+  else()
+    set(expected "ggcnn2 from .*: depth input, 240-pixel window resized to 64")
+  endif()
+  if(NOT step_err MATCHES "${expected}" OR NOT images GREATER 0)
+    message(FATAL_ERROR "evaluate_iou on the ${name} run: ${step_err}\n${step_out}")
+  endif()
+endforeach()
+run_step(2 ${EVALUATE} --data ${WORK_DIR}/data --checkpoint ${WORK_DIR}/crop --size 300)
+if(NOT step_err MATCHES "trained with input_size 224, not 300")
+  message(FATAL_ERROR "a contradicting --size: ${step_err}")
 endif()

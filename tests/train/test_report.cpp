@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "vqgrasp/support/error.hpp"
 #include "vqgrasp/train/report.hpp"
 
 namespace vqgrasp::train {
@@ -18,22 +19,55 @@ std::vector<EpochRecord> two_phases() {
           {"grasp", 2, 0.125, 4, 0.5, {{"width", 0.0625}}}};
 }
 
-TEST(TrainingReport, HistoryJsonHasOneObjectPerEpoch) {
-  const std::string compact = history_json(two_phases());
+TEST(TrainingReport, HistoryJsonHasOneObjectPerEpochAndTotalsPerPhase) {
+  std::vector<EpochRecord> history = two_phases();
+  history[0].train_seconds = 1.25;
+  history[1].train_seconds = 0.5;
+  history[2].train_seconds = 0.5;
+  const std::string compact = history_json(history);
   EXPECT_EQ(compact.find('\n'), std::string::npos);
-  const nlohmann::json j = nlohmann::json::parse(compact);
+  const nlohmann::json all = nlohmann::json::parse(compact);
+  const nlohmann::json& j = all["epochs"];
   ASSERT_EQ(j.size(), 3u);
   EXPECT_EQ(j[0]["phase"], "pretrain");
   EXPECT_EQ(j[2]["epoch"], 2);
   EXPECT_DOUBLE_EQ(j[1]["mean_loss"].get<double>(), 0.25);
   EXPECT_EQ(j[0]["images"], 10);
   EXPECT_DOUBLE_EQ(j[2]["seconds"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(j[0]["train_seconds"].get<double>(), 1.25);
   EXPECT_DOUBLE_EQ(j[0]["metrics"]["perplexity"].get<double>(), 12.5);
   EXPECT_DOUBLE_EQ(j[0]["metrics"]["codes_used"].get<double>(), 0.25);
   EXPECT_TRUE(j[1]["metrics"].empty());
   EXPECT_DOUBLE_EQ(j[2]["metrics"]["width"].get<double>(), 0.0625);
-  EXPECT_EQ(nlohmann::json::parse(history_json(two_phases(), 2)), j);
-  EXPECT_NE(history_json(two_phases(), 2).find("\n  {"), std::string::npos);
+  // Per phase: wall time, images and images per second of the training steps alone.
+  const nlohmann::json& grasp = all["phases"]["grasp"];
+  EXPECT_EQ(grasp["epochs"], 2);
+  EXPECT_EQ(grasp["images"], 8);
+  EXPECT_DOUBLE_EQ(grasp["seconds"].get<double>(), 1.25);
+  EXPECT_DOUBLE_EQ(grasp["images_per_second"].get<double>(), 8.0);
+  EXPECT_DOUBLE_EQ(all["phases"]["pretrain"]["images_per_second"].get<double>(), 8.0);
+  EXPECT_EQ(nlohmann::json::parse(history_json(history, 2)), all);
+  EXPECT_NE(history_json(history, 2).find("\n  \""), std::string::npos);
+}
+
+// A history read back from its JSON is the same history (what resuming a run relies on).
+TEST(TrainingReport, HistoryReadsBackFromItsJson) {
+  std::vector<EpochRecord> history = two_phases();
+  history[2].train_seconds = 0.1;
+  const std::vector<EpochRecord> back = history_from_json(history_json(history), "h.json");
+  ASSERT_EQ(back.size(), history.size());
+  for (std::size_t i = 0; i < back.size(); ++i) {
+    EXPECT_EQ(back[i].phase, history[i].phase);
+    EXPECT_EQ(back[i].epoch, history[i].epoch);
+    EXPECT_EQ(back[i].mean_loss, history[i].mean_loss);
+    EXPECT_EQ(back[i].images, history[i].images);
+    EXPECT_EQ(back[i].seconds, history[i].seconds);
+    EXPECT_EQ(back[i].train_seconds, history[i].train_seconds);
+    for (const auto& [name, value] : history[i].metrics) EXPECT_EQ(back[i].metric(name), value);
+    EXPECT_EQ(back[i].metrics.size(), history[i].metrics.size());
+  }
+  EXPECT_THROW(history_from_json("[1, 2]", "h.json"), FileError);
+  EXPECT_THROW(history_from_json("{\"epochs\": [{\"phase\": 1}]}", "h.json"), FileError);
 }
 
 TEST(TrainingReport, RunSummaryNamesTheCheckpointAndTheShares) {
@@ -52,7 +86,7 @@ TEST(TrainingReport, RunSummaryNamesTheCheckpointAndTheShares) {
   EXPECT_EQ(j["labelled_images"], 2);
   EXPECT_EQ(j["unlabelled_images"], 3);
   EXPECT_EQ(j["held_out_images"], 7);
-  EXPECT_EQ(j["history"], nlohmann::json::parse(history_json(run.history)));
+  EXPECT_EQ(j["history"], nlohmann::json::parse(history_json(run.history))["epochs"]);
 }
 
 TEST(TrainingReport, LossChartIsAPng) {

@@ -3,56 +3,18 @@
 // decoder, uses only the labelled share, and lowers the grasp loss; phase 1 keeps its codebook in
 // use (the collapse to a few codes that left RGGCNN2 detecting nothing on real images).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <map>
 
+#include "small_run.hpp"
 #include "vqgrasp/data/inputs.hpp"
-#include "vqgrasp/data/synthetic_dataset.hpp"
 #include "vqgrasp/models/cascade.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/train/two_phase.hpp"
 
 namespace vqgrasp::train {
-namespace {
-namespace fs = std::filesystem;
-
-const data::CornellDataset& small_dataset() {
-  static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("vqg_train_test_" + std::to_string(getpid()));
-    fs::remove_all(d);
-    data::write_synthetic_dataset(d, {5, 10});
-    return d;
-  }();
-  static const data::CornellDataset dataset(dir);
-  return dataset;
-}
-
-TrainOptions small_options() {
-  TrainOptions o;
-  o.batch_size = 4;
-  o.workers = 1;
-  o.sample.crop.crop_size = 240;
-  o.sample.crop.output_size = 64;
-  o.pretrain_epochs = 1;
-  o.grasp_epochs = 6;
-  o.grasp_learning_rate = 3e-3;
-  o.labelled_ratio = 0.5;
-  o.seed = 3;
-  o.validation_share = 0;
-  return o;
-}
-
-std::vector<float> values_of(const nn::Module& m) {
-  std::vector<float> all;
-  for (const auto& [name, t] : m.state())
-    for (float v : t.to_vector()) all.push_back(v);
-  return all;
-}
-}  // namespace
 
 TEST(TwoPhase, FreezesTheRepresentationAndTrainsOnTheLabelledShare) {
   const data::CornellDataset& dataset = small_dataset();
@@ -61,7 +23,7 @@ TEST(TwoPhase, FreezesTheRepresentationAndTrainsOnTheLabelledShare) {
   for (std::size_t i = 0; i < train.size(); ++i) train[i] = i;
   std::vector<float> encoder_after_phase1, decoder_after_phase1;
   const TrainingRun run = train_two_phase(
-      dataset, train, small_options(), [&](const EpochRecord& record, models::Model& m) {
+      dataset, train, small_options(), {}, [&](const EpochRecord& record, models::Model& m) {
         auto& cascade = dynamic_cast<models::Cascade&>(m);
         if (record.phase == "pretrain") {
           encoder_after_phase1 = values_of(cascade.vqvae().submodule("encoder"));

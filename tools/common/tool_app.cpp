@@ -2,7 +2,6 @@
 #include "tool_app.hpp"
 
 #include <cstdlib>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -62,12 +61,6 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
                      " comma-separated numbers, got " + std::to_string(values.size()) + " in '" +
                      text + "'");
   return values;
-}
-
-void write_text_file(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw FileError(path.string(), "cannot write");
 }
 
 }  // namespace vqgrasp::tools

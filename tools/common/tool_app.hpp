@@ -3,7 +3,6 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <filesystem>
 #include <functional>
 #include <string>
 
@@ -18,8 +17,5 @@ int run_tool(CLI::App& app, int argc, char** argv, const std::function<int()>& b
 /// count > 0. Throws UsageError naming `option` on a bad token.
 std::vector<double> parse_number_list(const std::string& text, const std::string& option,
                                       std::size_t count = 0);
-
-/// Writes `text` to `path` (binary, replacing it); FileError naming the path when that fails.
-void write_text_file(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace vqgrasp::tools

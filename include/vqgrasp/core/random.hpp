@@ -3,6 +3,7 @@
 // (the std:: distributions differ between standard libraries).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -10,7 +11,18 @@ namespace vqgrasp {
 
 class Generator {
  public:
+  /// Everything a generator's future draws depend on (saved to resume a training run).
+  struct State {
+    std::array<std::uint64_t, 4> words{};
+    bool has_spare_normal = false;
+    double spare_normal = 0.0;
+  };
+
   explicit Generator(std::uint64_t seed = 0);
+
+  State state() const;
+  /// Continues from `state` (ValueError when its words are all zero: xoshiro's fixed point).
+  void set_state(const State& state);
 
   std::uint64_t next_u64();
   /// Uniform in [0, 1) with 24 random bits (every float step of 2^-24).

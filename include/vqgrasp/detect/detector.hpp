@@ -16,6 +16,7 @@
 #include "vqgrasp/grasp/post_process.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/model.hpp"
+#include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::detect {
 
@@ -26,8 +27,16 @@ struct DetectorOptions {
   /// Side of the network input the window is resized to; 0: the checkpoint's ("input_size"),
   /// else the crop side.
   int input_size = 0;
-  grasp::PostProcessOptions post_process;
+  /// Its width_scale 0: the checkpoint's ("width_scale"), else grasp::kDefaultWidthScale.
+  grasp::PostProcessOptions post_process{0.0};
   grasp::PeakOptions peaks;  ///< peaks.max_peaks is the number of grasps returned
+};
+
+/// An option given to the detector (a size, the width scale) differs from the one the model was
+/// trained with; the message names both values. Tools report it as a usage error.
+class TrainingMismatch : public ValueError {
+ public:
+  using ValueError::ValueError;
 };
 
 /// One image's detection.
@@ -39,9 +48,11 @@ struct Detection {
 
 class GraspDetector {
  public:
-  /// Loads a checkpoint of a grasp model (ggcnn, ggcnn2, rggcnn, rggcnn2). FileError or
-  /// ValueError naming the file when it cannot be read or is not a grasp model, or when a size
-  /// given in `options` differs from the one the model was trained with.
+  /// Loads a checkpoint of a grasp model (ggcnn, ggcnn2, rggcnn, rggcnn2) and the preprocessing
+  /// it was trained with (data/preprocessing.hpp). FileError or ValueError naming the file when
+  /// it cannot be read or is not a grasp model, when its input kind does not fit the model or its
+  /// normalisation is unknown; TrainingMismatch when a size or width scale given in `options`
+  /// differs from the one the model was trained with.
   explicit GraspDetector(const std::filesystem::path& checkpoint,
                          const DetectorOptions& options = {});
   /// Uses `model` as it is (put in evaluation mode).

@@ -37,6 +37,13 @@ struct VectorQuantizerOutput {
   std::int64_t restarted = 0;  ///< codes restarted after this batch (restart_after > 0)
 };
 
+/// What restarting codes depends on beyond the module's state: kept by training to resume a run
+/// exactly.
+struct VectorQuantizerRestartState {
+  std::vector<std::int64_t> idle_batches;  ///< per code, training batches since last chosen
+  Generator::State generator;              ///< the draws of the vectors restarted codes move to
+};
+
 class VectorQuantizer : public Module {
  public:
   /// Codebook drawn uniform(-1/K, 1/K), or (EMA) normal(0, 1) with ema_weight normal(0, 1).
@@ -50,6 +57,10 @@ class VectorQuantizer : public Module {
   const VectorQuantizerOptions& options() const { return options_; }
   /// [K, D]: a parameter, or in the EMA variant a buffer.
   Tensor codebook() const { return codebook_; }
+
+  VectorQuantizerRestartState restart_state() const;
+  /// ValueError when `state` does not hold one count per code.
+  void set_restart_state(const VectorQuantizerRestartState& state);
 
  protected:
   void reset_own_parameters(Generator& gen) override;

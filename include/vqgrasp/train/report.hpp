@@ -11,9 +11,14 @@
 
 namespace vqgrasp::train {
 
-/// [{"phase", "epoch", "mean_loss", "images", "seconds", "metrics": {name: mean}}, ...];
-/// compact when indent < 0.
+/// {"epochs": [{"phase", "epoch", "mean_loss", "images", "seconds", "train_seconds",
+///   "metrics": {name: mean}}, ...],
+///  "phases": {phase: {"epochs", "images", "seconds", "train_seconds", "images_per_second"}}}
+/// (images per second of the training steps alone); compact when indent < 0.
 std::string history_json(const std::vector<EpochRecord>& history, int indent = -1);
+
+/// The epochs of a history_json text. FileError naming `source` when it is not one.
+std::vector<EpochRecord> history_from_json(const std::string& text, const std::string& source);
 
 /// The mean loss per epoch of each phase (log scale), titled with the model and labelled ratio,
 /// and below it, when phase 2 was validated, the validation accuracy with its 95% interval.

@@ -2,10 +2,13 @@
 // reconstruct every training image, labelled or not. Phase 2: the encoder, pre-quantisation conv
 // and quantizer are frozen, the decoder is re-initialised, and decoder + grasp network learn the
 // grasp maps from the labelled images only. The plain GGCNN and GGCNN2 baselines run phase 2
-// alone, on the same labelled images.
+// alone, on the same labelled images. Phase 1 can run alone, or be taken from an earlier run (the
+// paper pretrains once, whatever the labelled ratio); a run that writes its files into a folder
+// can be stopped after any epoch and resumed to the same weights an uninterrupted run ends with.
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -16,7 +19,9 @@
 #include "vqgrasp/data/cornell.hpp"
 #include "vqgrasp/data/sample_prep.hpp"
 #include "vqgrasp/data/splits.hpp"
+#include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/model.hpp"
+#include "vqgrasp/train/lr_schedule.hpp"
 
 namespace vqgrasp::train {
 
@@ -30,6 +35,8 @@ struct TrainOptions {
   /// Phase 1 weighs the reconstruction by 1 / the batch's variance (see inverse_variance).
   bool normalise_reconstruction = true;
   double grasp_learning_rate = 1e-3;
+  /// The learning rate over each phase's epochs (both phases, each over its own epoch count).
+  LrSchedule lr_schedule;
   int batch_size = 8;
   /// Phase 2 batches per epoch, drawn from fresh shuffles (0: one pass over the labelled images).
   std::size_t grasp_batches_per_epoch = 0;
@@ -41,6 +48,12 @@ struct TrainOptions {
   /// Rounded to a count; 0 images (or a share of 0) means no validation.
   double validation_share = 0.1;
   std::uint64_t seed = 0;
+  /// Cascades: phase 2 starts from this phase-1 checkpoint (a "vqvae" model, e.g. an earlier
+  /// run's vqvae.safetensors, or a cascade's) instead of running phase 1. ValueError naming the
+  /// file when it holds no VQ-VAE of this model's shape.
+  std::filesystem::path pretrained;
+  /// Cascades: run phase 1 alone (its result is the run's vqvae.safetensors).
+  bool pretrain_only = false;
 };
 
 /// Named figures of one batch (or their means over an epoch): the loss's parts, and in phase 1
@@ -55,8 +68,9 @@ struct EpochRecord {
   int epoch = 0;
   double mean_loss = 0.0;
   std::size_t images = 0;
-  double seconds = 0.0;
+  double seconds = 0.0;  ///< the whole epoch, validation included
   Metrics metrics;
+  double train_seconds = 0.0;  ///< the training steps alone (images / train_seconds: images/s)
 
   /// The value of the metric `name`, or nothing when the epoch did not record it.
   std::optional<double> metric(const std::string& name) const {
@@ -70,17 +84,45 @@ struct TrainingRun {
   std::shared_ptr<models::Model> model;
   std::vector<std::size_t> validation;  ///< the held-back validation images
   data::Partition partition;            ///< which of the other training images were labelled
-  std::vector<EpochRecord> history;
+  std::vector<EpochRecord> history;     ///< a resumed run's includes the epochs before
+  /// False when RunOutput::stop_after_epochs stopped the run early.
+  bool finished = true;
+  /// The best phase-2 validation accuracy (-1 without validation or phase 2).
+  double best_val_accuracy = -1.0;
 };
 
-/// Called after each epoch (for checkpoints, logs or plots).
+/// The highest val_accuracy among the phase-2 epochs of `history`, -1 when none has one.
+double best_val_accuracy(const std::vector<EpochRecord>& history);
+
+/// Where a run writes its files (see run_folder.hpp) and when it stops early.
+struct RunOutput {
+  std::filesystem::path dir;  ///< "" writes no files
+  /// Metadata every checkpoint carries besides what training fills in (the split, held-out
+  /// ids, ...).
+  models::CheckpointInfo info;
+  /// Stop, as if killed, once this many epochs (both phases, a resumed run's earlier ones
+  /// included) are finished and written (0: never).
+  int stop_after_epochs = 0;
+};
+
+/// Called after each epoch, once its files are written (for logs or plots).
 using EpochCallback = std::function<void(const EpochRecord&, models::Model&)>;
 
 /// Trains on the samples `train` of `dataset` (less the validation share). A progress line per
 /// epoch goes to stderr, with the validation accuracy in phase 2.
-/// Throws ValueError for an unknown model name or a ratio outside (0, 1].
+/// Throws ValueError for an unknown model name, a ratio outside (0, 1] or options that do not
+/// fit the model (pretrained or pretrain_only for a model without phase 1).
 TrainingRun train_two_phase(const data::CornellDataset& dataset,
                             const std::vector<std::size_t>& train, const TrainOptions& options,
-                            const EpochCallback& on_epoch = {});
+                            const RunOutput& output = {}, const EpochCallback& on_epoch = {});
+
+/// Continues the run whose files are in output.dir from its last.safetensors (the options it was
+/// started with, the model and optimiser state, the epoch, the codebook's restart state and the
+/// history), on the same dataset and training images (read_run tells which). A run resumed
+/// after any epoch ends with the weights of an uninterrupted one. FileError naming the file when
+/// the folder holds no resumable checkpoint; ValueError when `train` is not the run's.
+TrainingRun resume_two_phase(const data::CornellDataset& dataset,
+                             const std::vector<std::size_t>& train, const RunOutput& output,
+                             const EpochCallback& on_epoch = {});
 
 }  // namespace vqgrasp::train

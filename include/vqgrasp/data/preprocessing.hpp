@@ -1,0 +1,38 @@
+// The preprocessing a model was trained with, as checkpoint metadata: the input kind, the crop
+// side, the network input side, the width scale and the name of the input normalisation. Training
+// writes them; the detector reads them back, so an image is prepared exactly as in training.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+
+#include "vqgrasp/data/inputs.hpp"
+#include "vqgrasp/data/sample_prep.hpp"
+
+namespace vqgrasp::data {
+
+/// The one input normalisation of this library (see inputs.hpp): RGB / 255 minus the image's
+/// mean, depth minus its mean clipped to [-1, 1].
+inline constexpr const char* kNormalisation = "ggcnn";
+
+/// What a checkpoint's metadata says; a key it lacks (older checkpoints) stays empty.
+struct StoredPreprocessing {
+  std::optional<InputKind> input;
+  std::optional<int> crop_size;
+  std::optional<int> input_size;
+  std::optional<double> width_scale;
+  std::optional<std::string> normalisation;
+};
+
+/// Metadata entries "input", "crop_size", "input_size", "width_scale" and "normalisation" for
+/// samples prepared with `options`.
+std::map<std::string, std::string> preprocessing_metadata(const SampleOptions& options);
+
+/// Reads those entries from `metadata` (other keys are ignored). FileError naming `file` and the
+/// key when a value is malformed: an unknown input kind, a size that is not a positive whole
+/// number, a width scale that is not a positive number.
+StoredPreprocessing read_preprocessing(const std::map<std::string, std::string>& metadata,
+                                       const std::string& file);
+
+}  // namespace vqgrasp::data

@@ -1,0 +1,63 @@
+// The files of a training run in its folder, written after every epoch so that a run can be
+// watched, stopped and resumed: last.safetensors (the model with the optimiser's state and what
+// resuming needs: the training options, the history, the codebook's restart state),
+// best.safetensors (the phase-2 epoch with the highest validation accuracy, ties to the later
+// epoch; every phase-2 epoch when there is no validation), vqvae.safetensors (phase 1's VQ-VAE, for
+// TrainOptions::pretrained), history.json and loss.png. Every checkpoint carries the
+// preprocessing (data/preprocessing.hpp) and is written atomically.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "vqgrasp/models/checkpoint.hpp"
+#include "vqgrasp/models/vqvae.hpp"
+#include "vqgrasp/optim/optimizer.hpp"
+#include "vqgrasp/train/two_phase.hpp"
+
+namespace vqgrasp::train {
+
+inline constexpr const char* kLastCheckpoint = "last.safetensors";
+inline constexpr const char* kBestCheckpoint = "best.safetensors";
+inline constexpr const char* kPretrainedCheckpoint = "vqvae.safetensors";
+inline constexpr const char* kHistoryFile = "history.json";
+inline constexpr const char* kLossChart = "loss.png";
+
+/// What a run folder's last.safetensors says about its run.
+struct RunRecord {
+  TrainOptions options;
+  models::CheckpointInfo info;  ///< its metadata: phase, epoch, split, held-out ids, ...
+};
+
+/// FileError naming the file when `dir` holds no last.safetensors written by a training run.
+RunRecord read_run(const std::filesystem::path& dir);
+
+/// A stamp of the training images (their count and ids), stored to check that a resumed run
+/// trains on the same images.
+std::string training_images_stamp(const data::CornellDataset& dataset,
+                                  const std::vector<std::size_t>& train);
+
+class RunFolder {
+ public:
+  /// Creates output.dir. `train_stamp` is training_images_stamp of the run's images.
+  RunFolder(const RunOutput& output, const TrainOptions& options, const std::string& train_stamp);
+
+  /// After the epoch history.back(): best.safetensors when it is the best phase-2 epoch so far,
+  /// then last.safetensors (with `optimizer`'s state and `resume_state`, a JSON object), then
+  /// history.json and loss.png.
+  void save_epoch(const models::Model& model, const optim::Optimizer& optimizer,
+                  const std::vector<EpochRecord>& history, const std::string& resume_state);
+  /// After phase 1: vqvae.safetensors.
+  void save_pretrained(const models::VQVAE& vqvae, const std::vector<EpochRecord>& history);
+
+ private:
+  models::CheckpointInfo info_for(const EpochRecord& record,
+                                  const std::vector<EpochRecord>& history) const;
+
+  std::filesystem::path dir_;
+  models::CheckpointInfo info_;
+  TrainOptions options_;
+};
+
+}  // namespace vqgrasp::train
