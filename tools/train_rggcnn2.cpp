@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tool_app.hpp"
+#include "training_flags.hpp"
 #include "vqgrasp/data/cornell.hpp"
 #include "vqgrasp/data/split_spec.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
@@ -45,82 +46,42 @@ struct RunData {
   std::string spec;
 };
 
-data::Split split_of(const data::CornellDataset& dataset, const std::string& spec) {
-  try {
-    return data::make_split(dataset, spec);
-  } catch (const ValueError& e) {
-    throw UsageError(e.what());
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Train RGGCNN2 and its baselines on Cornell-format data", "train_rggcnn2"};
-  std::string describe_name, model_options = "{}", data_dir, out_dir = "runs/rggcnn2",
-                             split = "image", input = "rgb", lr_schedule = "constant",
-                             phase = "both", resume_dir, pretrained;
-  bool json = false, augment = false;
+  std::string describe_name, data_dir, out_dir = "runs/rggcnn2", split = "image", phase = "both",
+                                       resume_dir, pretrained;
+  bool json = false;
   train::TrainOptions options;
+  tools::TrainingFlags flags;
   train::RunOutput output;
   app.add_option(
       "--describe", describe_name,
       "print the summary of a model (" + models::join_names(models::model_names()) + ") and exit");
   // The options that define a run (a resumed run keeps its own).
-  std::vector<CLI::Option*> defining;
-  const auto define = [&](CLI::Option* o) {
+  std::vector<CLI::Option*> defining = tools::add_training_flags(app, options, flags);
+  for (CLI::Option* o : std::vector<CLI::Option*>{
+           app.add_option("--model", options.model, "the model to train")
+               ->check(CLI::IsMember(models::model_names(true))),
+           app.add_option("--data", data_dir,
+                          "Cornell-format folder (default: the built-in synthetic set)"),
+           app.add_option("--split", split,
+                          "all, image, object or kfold:K:I (training part is used)"),
+           app.add_option("--labelled-ratio", options.labelled_ratio,
+                          "share of the training images whose labels phase 2 uses, in (0, 1]")
+               ->check(CLI::Range(1e-9, 1.0)),
+           app.add_option("--phase", phase,
+                          "both, or pretrain: phase 1 alone (cascades; its VQ-VAE is written to "
+                          "vqvae.safetensors for --pretrained)")
+               ->check(CLI::IsMember({"both", "pretrain"})),
+           app.add_option("--pretrained", pretrained,
+                          "start phase 2 from this phase-1 VQ-VAE (vqvae.safetensors of a "
+                          "--phase pretrain run, or a cascade's checkpoint) instead of phase 1"),
+           app.add_option("--seed", options.seed,
+                          "seed of the partition, initialisation and order"),
+           app.add_option("--out", out_dir, "folder for the checkpoints, history and pictures")})
     defining.push_back(o);
-    return o;
-  };
-  define(app.add_option("--options", model_options, "model options as a JSON object"));
-  define(app.add_option("--model", options.model, "the model to train"))
-      ->check(CLI::IsMember(models::model_names(true)));
-  define(app.add_option("--data", data_dir,
-                        "Cornell-format folder (default: the built-in synthetic set)"));
-  define(
-      app.add_option("--split", split, "all, image, object or kfold:K:I (training part is used)"));
-  define(app.add_option("--labelled-ratio", options.labelled_ratio,
-                        "share of the training images whose labels phase 2 uses, in (0, 1]"))
-      ->check(CLI::Range(1e-9, 1.0));
-  define(app.add_option("--pretrain-epochs", options.pretrain_epochs,
-                        "phase 1 epochs (cascades only)"))
-      ->check(CLI::NonNegativeNumber);
-  define(app.add_option("--epochs", options.grasp_epochs, "phase 2 epochs"))
-      ->check(CLI::PositiveNumber);
-  define(app.add_option("--phase", phase,
-                        "both, or pretrain: phase 1 alone (cascades; its VQ-VAE is written to "
-                        "vqvae.safetensors for --pretrained)"))
-      ->check(CLI::IsMember({"both", "pretrain"}));
-  define(app.add_option("--pretrained", pretrained,
-                        "start phase 2 from this phase-1 VQ-VAE (vqvae.safetensors of a "
-                        "--phase pretrain run, or a cascade's checkpoint) instead of phase 1"));
-  define(app.add_option("--batch", options.batch_size, "batch size"))->check(CLI::PositiveNumber);
-  define(app.add_option("--batches-per-epoch", options.grasp_batches_per_epoch,
-                        "phase 2 batches per epoch, each from fresh shuffles and augmentation "
-                        "(default: one pass over the labelled images)"));
-  define(app.add_option("--lr", options.grasp_learning_rate, "phase 2 learning rate (Adam)"));
-  define(app.add_option("--pretrain-lr", options.pretrain_learning_rate,
-                        "phase 1 learning rate (Adam)"));
-  define(app.add_option("--lr-schedule", lr_schedule,
-                        "constant, cosine or step:E:G (times G every E epochs), over each "
-                        "phase's epochs"));
-  define(
-      app.add_option("--crop", options.sample.crop.crop_size, "side of the crop about the grasps"))
-      ->check(CLI::Range(32, 4096));
-  define(app.add_option("--size", options.sample.crop.output_size,
-                        "network input side (default: the crop side)"))
-      ->check(CLI::Range(0, 4096));
-  define(app.add_option("--input", input, "rgb (the paper's), depth or rgbd"))
-      ->check(CLI::IsMember({"rgb", "depth", "rgbd"}));
-  define(app.add_flag("--augment", augment, "random 90-degree rotations and zoom in [0.5, 1]"));
-  define(app.add_option("--workers", options.workers, "loader threads"))
-      ->check(CLI::PositiveNumber);
-  define(app.add_option("--seed", options.seed, "seed of the partition, initialisation and order"));
-  define(app.add_option("--val-share", options.validation_share,
-                        "share of the training images held back and scored after every phase-2 "
-                        "epoch (best.safetensors keeps the best); 0: none"))
-      ->check(CLI::Range(0.0, 0.9));
-  define(app.add_option("--out", out_dir, "folder for the checkpoints, history and pictures"));
   app.add_option("--resume", resume_dir,
                  "continue the interrupted run in this folder from its last.safetensors, with "
                  "the options it was started with");
@@ -130,7 +91,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--json", json, "print one JSON object (or the summary with --describe)");
   return tools::run_tool(app, argc, argv, [&] {
-    if (!describe_name.empty()) return describe(describe_name, model_options, json);
+    if (!describe_name.empty()) return describe(describe_name, flags.model_options, json);
     train::TrainingRun run;
     RunData source;
     if (!resume_dir.empty()) {
@@ -148,21 +109,14 @@ int main(int argc, char** argv) {
       source = {recorded["data"].get<std::string>(), recorded["spec"].get<std::string>()};
       out_dir = resume_dir;
     } else {
-      options.model_options = model_options;
-      options.sample.input = data::parse_input_kind(input);
-      options.sample.crop.random_rotate = options.sample.crop.random_zoom = augment;
+      tools::apply_training_flags(flags, options);
       options.pretrain_only = phase == "pretrain";
       options.pretrained = pretrained;
-      try {
-        options.lr_schedule = train::LrSchedule::parse(lr_schedule);
-      } catch (const ValueError& e) {
-        throw UsageError("--lr-schedule: " + std::string(e.what()));
-      }
       source = {data_dir.empty() ? data::default_dataset() : fs::path(data_dir), split};
     }
     const data::CornellDataset dataset(source.path);
     if (dataset.size() == 0) throw FileError(source.path.string(), "no Cornell samples found");
-    const data::Split parts = split_of(dataset, source.spec);
+    const data::Split parts = tools::split_for_flag(dataset, source.spec);
     std::cerr << "train_rggcnn2: " << options.model << " on " << parts.train.size()
               << " training images (" << dataset.incomplete().size()
               << " incomplete samples skipped), labelled ratio " << options.labelled_ratio

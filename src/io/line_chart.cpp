@@ -47,13 +47,18 @@ cv::Mat draw_line_chart(const std::vector<Series>& series, const ChartOptions& o
     if (s.x.size() != s.y.size())
       throw ValueError("line chart: series '" + s.label + "' has " + std::to_string(s.x.size()) +
                        " x values and " + std::to_string(s.y.size()) + " y values");
+    const bool bars = !s.y_low.empty() || !s.y_high.empty();
+    if (bars && (s.y_low.size() != s.y.size() || s.y_high.size() != s.y.size()))
+      throw ValueError("line chart: series '" + s.label + "' needs one error bar per point");
     for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (options.log_y && !(s.y[i] > 0))
-        throw ValueError("line chart: series '" + s.label + "' has a value <= 0 on a log axis");
+      for (const double y : {s.y[i], bars ? s.y_low[i] : s.y[i], bars ? s.y_high[i] : s.y[i]}) {
+        if (options.log_y && !(y > 0))
+          throw ValueError("line chart: series '" + s.label + "' has a value <= 0 on a log axis");
+        y_min = std::min(y_min, ty(y));
+        y_max = std::max(y_max, ty(y));
+      }
       x_min = std::min(x_min, s.x[i]);
       x_max = std::max(x_max, s.x[i]);
-      y_min = std::min(y_min, ty(s.y[i]));
-      y_max = std::max(y_max, ty(s.y[i]));
     }
   }
   if (!std::isfinite(x_min)) x_min = 0, x_max = 1, y_min = 0, y_max = 1;
@@ -94,11 +99,25 @@ cv::Mat draw_line_chart(const std::vector<Series>& series, const ChartOptions& o
     std::vector<cv::Point> points;
     for (std::size_t i = 0; i < series[k].x.size(); ++i)
       points.emplace_back(px(series[k].x[i]), py(ty(series[k].y[i])));
-    if (points.size() > 1) cv::polylines(image, points, false, colour, 2, cv::LINE_AA);
-    for (const cv::Point& p : points) cv::circle(image, p, 3, colour, cv::FILLED, cv::LINE_AA);
+    const Series& s = series[k];
+    for (std::size_t i = 0; i < s.y_low.size() && i < points.size(); ++i) {
+      const int x = points[i].x, low = py(ty(s.y_low[i])), high = py(ty(s.y_high[i]));
+      cv::line(image, {x, low}, {x, high}, colour, 1, cv::LINE_AA);
+      cv::line(image, {x - 4, low}, {x + 4, low}, colour, 1, cv::LINE_AA);
+      cv::line(image, {x - 4, high}, {x + 4, high}, colour, 1, cv::LINE_AA);
+    }
+    if (s.markers_only) {
+      for (const cv::Point& p : points) cv::rectangle(image, {p.x - 5, p.y - 5, 11, 11}, colour, 2);
+    } else {
+      if (points.size() > 1) cv::polylines(image, points, false, colour, 2, cv::LINE_AA);
+      for (const cv::Point& p : points) cv::circle(image, p, 3, colour, cv::FILLED, cv::LINE_AA);
+    }
     const int ly = plot.y + 18 + 20 * static_cast<int>(k);
-    cv::line(image, {plot.x + plot.width - 150, ly - 4}, {plot.x + plot.width - 125, ly - 4},
-             colour, 2);
+    if (s.markers_only)
+      cv::rectangle(image, {plot.x + plot.width - 142, ly - 9, 11, 11}, colour, 2);
+    else
+      cv::line(image, {plot.x + plot.width - 150, ly - 4}, {plot.x + plot.width - 125, ly - 4},
+               colour, 2);
     cv::putText(image, series[k].label, {plot.x + plot.width - 118, ly}, font, 0.45, {0, 0, 0}, 1,
                 cv::LINE_AA);
   }

@@ -1,2 +1,3 @@
-target_sources(vqgrasp PRIVATE losses.cpp lr_schedule.cpp options_json.cpp report.cpp run_folder.cpp
+target_sources(vqgrasp PRIVATE losses.cpp lr_schedule.cpp options_json.cpp ratio_sweep.cpp report.cpp
+                               run_folder.cpp sweep_report.cpp
                                two_phase.cpp)

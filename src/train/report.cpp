@@ -74,7 +74,8 @@ void save_loss_chart(const std::filesystem::path& path, const std::vector<EpochR
                      const std::string& model, double labelled_ratio) {
   std::vector<io::Series> series;
   for (const std::string phase : {"pretrain", "grasp"}) {
-    io::Series s{phase == "pretrain" ? "phase 1: VQ-VAE" : "phase 2: grasp", {}, {}};
+    io::Series s;
+    s.label = phase == "pretrain" ? "phase 1: VQ-VAE" : "phase 2: grasp";
     for (const EpochRecord& r : history)
       if (r.phase == phase && r.mean_loss > 0) {
         s.x.push_back(r.epoch);
@@ -86,22 +87,20 @@ void save_loss_chart(const std::filesystem::path& path, const std::vector<EpochR
   std::snprintf(title, sizeof title, "%s training loss (labelled ratio %.2f)", model.c_str(),
                 labelled_ratio);
   cv::Mat chart = io::draw_line_chart(series, {title, "epoch", "mean loss (log)", 800, 500, true});
-  // Below it, when phase 2 was validated: the validation accuracy and its Wilson interval.
-  io::Series accuracy{"validation accuracy", {}, {}}, low{"95% CI low", {}, {}},
-      high{"95% CI high", {}, {}};
-  for (const EpochRecord& r : history)
-    for (const auto& [name, value] : r.metrics) {
-      io::Series* target = name == "val_accuracy"  ? &accuracy
-                           : name == "val_ci_low"  ? &low
-                           : name == "val_ci_high" ? &high
-                                                   : nullptr;
-      if (!target) continue;
-      target->x.push_back(r.epoch);
-      target->y.push_back(100 * value);
-    }
+  // Below it, when phase 2 was validated: the validation accuracy with its Wilson interval.
+  io::Series accuracy;
+  accuracy.label = "validation accuracy (95% CI)";
+  for (const EpochRecord& r : history) {
+    const std::optional<double> value = r.metric("val_accuracy");
+    if (!value) continue;
+    accuracy.x.push_back(r.epoch);
+    accuracy.y.push_back(100 * *value);
+    accuracy.y_low.push_back(100 * r.metric("val_ci_low").value_or(*value));
+    accuracy.y_high.push_back(100 * r.metric("val_ci_high").value_or(*value));
+  }
   if (!accuracy.x.empty()) {
     const cv::Mat below = io::draw_line_chart(
-        {accuracy, low, high},
+        {accuracy},
         {"phase 2: Cornell metric on the validation images", "epoch", "accuracy (%)", 800, 400});
     cv::vconcat(chart, below, chart);
   }

@@ -10,3 +10,11 @@ add_test(NAME tools.train_rggcnn2_end_to_end
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/train_tool
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_train_tool.cmake)
 set_tests_properties(tools.train_rggcnn2_end_to_end PROPERTIES TIMEOUT 600)
+
+# sweep_ratios: a 2-model x 2-ratio x 1-seed sweep on tiny synthetic data, then its resumption.
+add_test(NAME tools.sweep_ratios_tiny
+         COMMAND ${CMAKE_COMMAND} -DSWEEP=$<TARGET_FILE:sweep_ratios>
+                 -DMAKE_DATA=$<TARGET_FILE:make_synthetic_cornell>
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_tool
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_sweep_tool.cmake)
+set_tests_properties(tools.sweep_ratios_tiny PROPERTIES TIMEOUT 300)

@@ -1,5 +1,6 @@
 // Line charts as images (loss curves, accuracy against the labelled ratio), drawn with OpenCV:
-// axes with rounded tick values, one coloured polyline with markers per series, and a legend.
+// axes with rounded tick values, one coloured polyline with markers per series (or markers alone),
+// optional error bars, and a legend.
 #pragma once
 
 #include <filesystem>
@@ -12,6 +13,9 @@ namespace vqgrasp::io {
 struct Series {
   std::string label;
   std::vector<double> x, y;  ///< same length
+  /// Error bars: empty, or one low and one high value per point.
+  std::vector<double> y_low, y_high;
+  bool markers_only = false;  ///< points (hollow squares) without a connecting line
 };
 
 struct ChartOptions {
@@ -23,8 +27,8 @@ struct ChartOptions {
   bool log_y = false;  ///< a logarithmic y axis (values must be positive)
 };
 
-/// The chart as a BGR image. Throws ValueError when a series' x and y differ in length or a
-/// log axis meets a value <= 0.
+/// The chart as a BGR image. Throws ValueError when a series' x and y (or its error bars) differ
+/// in length or a log axis meets a value <= 0.
 cv::Mat draw_line_chart(const std::vector<Series>& series, const ChartOptions& options);
 
 /// Draws and writes a PNG; FileError naming the path when it cannot be written.

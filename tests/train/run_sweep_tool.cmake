@@ -1,0 +1,62 @@
+# sweep_ratios as a user runs it: 2 models x 2 ratios x 1 seed on 12 synthetic images at 64x64
+# (fold 0 of 4 tested: 9 training, 3 test images). Checks table1.md (a row per model, the
+# paper's RGGCNN2 figure beside its cell), table1.json (4 cells, phase 1 once) and table1.png;
+# then that a second run resumes: every finished cell is read back, and a cell whose result was
+# lost is scored again from its run folder without training anew.
+file(REMOVE_RECURSE "${WORK_DIR}")
+execute_process(COMMAND ${MAKE_DATA} --out ${WORK_DIR}/data --count 12 --seed 4
+                RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "make_synthetic_cornell failed: ${err}")
+endif()
+set(sweep ${SWEEP} --data ${WORK_DIR}/data --split kfold:4:0 --models ggcnn2,rggcnn2
+          --ratios 0.1,0.5 --pretrain-epochs 1 --epochs 2 --batch 3 --crop 240 --size 64
+          --workers 1 --val-share 0.2 --out ${WORK_DIR}/sweep --threads 1)
+execute_process(COMMAND ${sweep} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "sweep_ratios failed (${status}): ${err}")
+endif()
+if(NOT err MATCHES "sweep: 4/4 cells done; rggcnn2 ratio 0.5 seed 1: [0-9.]+% on 3 test images")
+  message(FATAL_ERROR "no progress per cell: ${err}")
+endif()
+foreach(file table1.md table1.json table1.png pretrain-seed1/vqvae.safetensors
+        rggcnn2-ratio0.1-seed1/best.safetensors ggcnn2-ratio0.5-seed1/result.json)
+  if(NOT EXISTS ${WORK_DIR}/sweep/${file})
+    message(FATAL_ERROR "sweep_ratios did not write ${file}")
+  endif()
+endforeach()
+file(READ ${WORK_DIR}/sweep/table1.md md)
+if(NOT md MATCHES "\\| model \\| 0.1 \\| 0.5 \\|" OR NOT md MATCHES "\\| ggcnn2 \\|"
+   OR NOT md MATCHES "\\| rggcnn2 \\| [0-9.]+ \\([0-9.]+–[0-9.]+\\) \\[83.1\\] \\|")
+  message(FATAL_ERROR "unexpected table1.md:\n${md}")
+endif()
+file(READ ${WORK_DIR}/sweep/table1.json table)
+string(JSON cells LENGTH "${table}" cells)
+string(JSON pretrain LENGTH "${table}" pretrain)
+string(JSON test_images GET "${table}" test_images)
+string(JSON paper GET "${table}" summary 2 paper_percent)
+if(NOT cells EQUAL 4 OR NOT pretrain EQUAL 1 OR NOT test_images EQUAL 3 OR NOT paper EQUAL 83.1)
+  message(FATAL_ERROR "unexpected table1.json: ${table}")
+endif()
+
+# Resume: all cells read back; then one cell's result lost, scored again without training.
+file(READ ${WORK_DIR}/sweep/ggcnn2-ratio0.5-seed1/result.json before)
+file(REMOVE ${WORK_DIR}/sweep/ggcnn2-ratio0.5-seed1/result.json)
+execute_process(COMMAND ${sweep} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "the resumed sweep failed (${status}): ${err}")
+endif()
+if(err MATCHES "phase 1 for seed" OR err MATCHES "epoch 1/")
+  message(FATAL_ERROR "the resumed sweep trained again: ${err}")
+endif()
+file(READ ${WORK_DIR}/sweep/ggcnn2-ratio0.5-seed1/result.json after)
+string(JSON accuracy_before GET "${before}" accuracy)
+string(JSON accuracy_after GET "${after}" accuracy)
+if(NOT accuracy_before EQUAL accuracy_after)
+  message(FATAL_ERROR "the rescored cell changed: ${before} vs ${after}")
+endif()
+execute_process(COMMAND ${SWEEP} --ratios 0,0.5 RESULT_VARIABLE status OUTPUT_QUIET
+                ERROR_VARIABLE err)
+if(NOT status EQUAL 2 OR NOT err MATCHES "--ratios")
+  message(FATAL_ERROR "a ratio of 0 should be a usage error (exit 2), got ${status}: ${err}")
+endif()
