@@ -10,6 +10,11 @@
 #include "vqgrasp/support/atomic_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
+// The file format is little-endian; tensors are copied to and from memory as they are.
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+#error "vqgrasp's safetensors reader and writer assume a little-endian host"
+#endif
+
 namespace vqgrasp::io {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
@@ -119,7 +124,8 @@ void save_safetensors(const fs::path& path, const NamedTensors& tensors,
   });
 }
 
-SafetensorsContents load_safetensors(const fs::path& path) {
+SafetensorsContents load_safetensors(const fs::path& path,
+                                     const std::vector<std::string>& accepted_dtypes) {
   const std::string where = path.string();
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(where, "cannot open the file");
@@ -157,18 +163,34 @@ SafetensorsContents load_safetensors(const fs::path& path) {
       const Shape shape = entry.at("shape").get<Shape>();
       const auto offsets = entry.at("data_offsets").get<std::vector<std::uint64_t>>();
       const std::size_t element = dtype_bytes(dtype);
-      if (element == 0)
-        throw FileError(where, "tensor '" + name + "' has dtype " + dtype +
-                                   " (only F32, F64, F16 and BF16 are read)");
-      const std::int64_t n = shape_numel(shape);
-      if (offsets.size() != 2 || offsets[0] > offsets[1] || offsets[1] > data_size ||
-          offsets[1] - offsets[0] != static_cast<std::uint64_t>(n) * element)
+      if (element == 0 || std::find(accepted_dtypes.begin(), accepted_dtypes.end(), dtype) ==
+                              accepted_dtypes.end()) {
+        std::string accepted;
+        for (const std::string& d : accepted_dtypes) accepted += (accepted.empty() ? "" : ", ") + d;
+        throw FileError(where, "tensor '" + name + "' is stored as " + dtype + "; " +
+                                   (accepted.empty() ? "no dtype" : accepted) +
+                                   (element == 0 ? " can be read" : " is accepted here"));
+      }
+      if (offsets.size() != 2 || offsets[0] > offsets[1] || offsets[1] > data_size)
+        throw FileError(where, "tensor '" + name + "' has data offsets that do not fit the file (" +
+                                   std::to_string(data_size) + " data bytes; truncated?)");
+      // The element count, bounded by the file's data before anything is allocated.
+      std::uint64_t n = 1;
+      for (const std::int64_t d : shape) {
+        if (d < 0 || (d > 0 && n > data_size / element / static_cast<std::uint64_t>(d)))
+          throw FileError(where, "tensor '" + name + "' has shape " + shape_string(shape) +
+                                     ", which does not fit in the file's " +
+                                     std::to_string(data_size) + " data bytes");
+        n = d == 0 ? 0 : n * static_cast<std::uint64_t>(d);
+      }
+      if (offsets[1] - offsets[0] != n * element)
         throw FileError(where, "tensor '" + name + "' has data offsets that do not fit its shape " +
                                    shape_string(shape) + " or the file (truncated?)");
       ranges.emplace_back(offsets[0], offsets[1]);
       Tensor t = Tensor::empty(shape);
-      convert(dtype, data + offsets[0], n, t.data());
+      convert(dtype, data + offsets[0], static_cast<std::int64_t>(n), t.data());
       contents.tensors.emplace_back(name, std::move(t));
+      contents.dtypes[name] = dtype;
     } catch (const Json::exception& e) {
       throw FileError(where, "entry '" + name + "' is malformed: " + e.what());
     }

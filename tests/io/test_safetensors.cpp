@@ -100,6 +100,48 @@ TEST(Safetensors, TruncatedAndCorruptFilesGiveClearErrors) {
   EXPECT_NE(error_of(temp_path("missing.safetensors")).find("cannot open"), std::string::npos);
 }
 
+// A file written by hand: an 8-byte little-endian header length, the header, the data.
+std::string safetensors_bytes(const std::string& header, const std::string& data) {
+  std::string bytes(8, '\0');
+  for (int i = 0; i < 8; ++i)
+    bytes[static_cast<std::size_t>(i)] = static_cast<char>((header.size() >> (8 * i)) & 0xff);
+  return bytes + header + data;
+}
+
+// The stored dtype is reported, a caller can refuse what it cannot take, and a shape larger than
+// the file (even one whose element count overflows 64 bits) is refused before any allocation.
+TEST(Safetensors, StoredDtypesAreReportedAndShapesBoundedByTheFile) {
+  const fs::path half = temp_path("half.safetensors");
+  write_bytes(half, safetensors_bytes(R"({"h":{"dtype":"F16","shape":[2],"data_offsets":[0,4]}})",
+                                      std::string("\x00\x3c\x00\xc0", 4)));  // 1.0 and -2.0
+  const SafetensorsContents contents = load_safetensors(half);
+  EXPECT_EQ(contents.dtypes.at("h"), "F16");
+  EXPECT_EQ(contents.find("h").to_vector(), (std::vector<float>{1.0f, -2.0f}));
+  try {
+    load_safetensors(half, {"F32"});
+    ADD_FAILURE() << "an F16 tensor was taken by an F32-only caller";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("stored as F16; F32 is accepted"), std::string::npos)
+        << e.what();
+  }
+  const auto refused = [&](const std::string& name, const std::string& header,
+                           const std::string& expected) {
+    const fs::path path = temp_path(name);
+    write_bytes(path, safetensors_bytes(header, std::string(16, '\0')));
+    EXPECT_NE(error_of(path).find(expected), std::string::npos) << name << ": " << error_of(path);
+  };
+  refused("int.safetensors", R"({"i":{"dtype":"I32","shape":[4],"data_offsets":[0,16]}})",
+          "stored as I32");
+  refused("negative.safetensors", R"({"n":{"dtype":"F32","shape":[-4],"data_offsets":[0,16]}})",
+          "does not fit in the file's 16 data bytes");
+  // 2^62 x 4 elements of 4 bytes wrap around to 0 bytes in 64-bit arithmetic.
+  refused("overflow.safetensors",
+          R"({"o":{"dtype":"F32","shape":[4611686018427387904,4,0],"data_offsets":[0,0]}})",
+          "does not fit");
+  refused("large.safetensors", R"({"l":{"dtype":"F32","shape":[1000,1000],"data_offsets":[0,16]}})",
+          "does not fit");
+}
+
 TEST(Safetensors, FailedWriteKeepsTheOldFile) {
   const fs::path path = temp_path("keep.safetensors");
   save_safetensors(path, {{"w", Tensor::ones({2})}});

@@ -16,7 +16,8 @@ namespace vqgrasp::io {
 using NamedTensors = std::vector<std::pair<std::string, Tensor>>;
 
 struct SafetensorsContents {
-  NamedTensors tensors;  ///< in the order of the file's header
+  NamedTensors tensors;                       ///< in the order of the file's header, as float32
+  std::map<std::string, std::string> dtypes;  ///< each tensor's dtype in the file: F32, F64, ...
   std::map<std::string, std::string> metadata;
 
   /// The tensor called `name`; FileError-free lookup returning an undefined tensor when absent.
@@ -28,9 +29,13 @@ struct SafetensorsContents {
 void save_safetensors(const std::filesystem::path& path, const NamedTensors& tensors,
                       const std::map<std::string, std::string>& metadata = {});
 
-/// Reads a safetensors file with F32 tensors (F64 and F16/BF16 are converted to float32).
-/// A truncated or corrupted file, an unknown dtype, or overlapping or out-of-range data offsets
-/// give a FileError naming the file and what is wrong.
-SafetensorsContents load_safetensors(const std::filesystem::path& path);
+/// Reads a safetensors file whose tensors are stored in one of `accepted_dtypes` (of F32, F64,
+/// F16 and BF16; all are converted to float32 and the stored dtype is kept in `dtypes`). A
+/// truncated or corrupted file, a dtype not accepted, a shape larger than the file's data, or
+/// overlapping or out-of-range data offsets give a FileError naming the file and what is wrong;
+/// nothing larger than the file is allocated. (A little-endian host is required at build time.)
+SafetensorsContents load_safetensors(const std::filesystem::path& path,
+                                     const std::vector<std::string>& accepted_dtypes = {
+                                         "F32", "F64", "F16", "BF16"});
 
 }  // namespace vqgrasp::io
