@@ -71,7 +71,7 @@ int run_ik(const Common& common, const std::string& position_text,
 }
 
 struct PlanArgs {
-  std::string pixel, crop = "0,0", camera, mapping;
+  std::string pixel, camera, mapping;
   double angle = 0.0, opening = 0.0, depth = 0.0, object_height = 0.0;
   std::optional<double> table_z;
   kin::PlanOptions options;
@@ -80,14 +80,10 @@ struct PlanArgs {
 int run_plan(const Common& common, PlanArgs& args) {
   const kin::ArmModel model = kin::ArmModel::load(kin::parse_arm(common.arm));
   const std::vector<double> pixel = parse_number_list(args.pixel, "--pixel", 2);
-  const std::vector<double> crop = parse_number_list(args.crop, "--crop", 2);
   const kin::CameraModel camera =
       kin::load_camera(args.camera.empty() ? kin::default_camera_file() : args.camera);
   const kin::GraspMapping mapping = kin::load_mapping(args.mapping);
-  const kin::PixelGrasp pixel_grasp{
-      pixel[0],   pixel[1],
-      args.angle, args.opening,
-      args.depth, kin::CropOffset{static_cast<int>(crop[0]), static_cast<int>(crop[1])}};
+  const kin::PixelGrasp pixel_grasp{pixel[0], pixel[1], args.angle, args.opening, args.depth};
   const kin::RobotGrasp grasp = kin::robot_grasp(camera, mapping, pixel_grasp);
   args.options.table_z = args.table_z;
   args.options.frame = common.frame;
@@ -118,7 +114,8 @@ int main(int argc, char** argv) {
   PlanArgs plan_args;
   CLI::App* plan = app.add_subcommand("plan", "pixel grasp -> joint waypoints of the safe grasp");
   add_common(plan, plan_common);
-  plan->add_option("--pixel", plan_args.pixel, "u,v grasp centre in pixels")->required();
+  plan->add_option("--pixel", plan_args.pixel, "u,v grasp centre in pixels of the camera image")
+      ->required();
   plan->add_option("--angle", plan_args.angle, "grasp angle in radians (GGCNN)")->required();
   plan->add_option("--opening", plan_args.opening, "gripper opening in pixels")->required();
   plan->add_option("--depth", plan_args.depth, "depth at the grasp centre in metres")->required();
@@ -127,7 +124,6 @@ int main(int argc, char** argv) {
   plan->add_option("--camera", plan_args.camera, "camera YAML (default: the shipped D435)");
   plan->add_option("--mapping", plan_args.mapping, "mapping YAML from calibrate_mapping")
       ->required();
-  plan->add_option("--crop", plan_args.crop, "x,y of the network input in the image (0,0)");
   plan->add_option("--table-z", plan_args.table_z,
                    "table height in base (default: grasp z - object height)");
   plan->add_option("--safe-height", plan_args.options.safe_height_m, "T above the table (0.20)");

@@ -7,12 +7,14 @@ target_sources(vqgrasp_kinematics PRIVATE
   csv_table.cpp
   file_storage.cpp
   grasp_target.cpp
+  gripper.cpp
   ik.cpp
   least_squares.cpp
   mapping_file.cpp
   mapping_fit.cpp
   observations.cpp
   orientation.cpp
+  plan_error.cpp
   pose.cpp
   public_layout.cpp
   rigid_mapping.cpp

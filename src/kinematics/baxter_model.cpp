@@ -163,4 +163,20 @@ ArmJacobian ArmModel::jacobian(const JointVector& q, const std::string& frame_na
   return j;
 }
 
+ArmModel::Reach ArmModel::reach(const std::string& frame_name) const {
+  const Frame& f = frame(frame_name);
+  std::size_t first = 0;
+  while (chain_[first].axis.isZero()) ++first;  // load() guarantees 7 revolute joints
+  Reach r;
+  if (f.after_link < first) {  // a frame fixed in base, before the first joint
+    r.centre = forward(JointVector::Zero(), frame_name).position;
+    return r;
+  }
+  r.centre = link_poses(JointVector::Zero(), first).back().position;
+  for (std::size_t i = first + 1; i <= f.after_link; ++i)
+    r.radius += chain_[i].origin.position.norm();
+  r.radius += f.offset.position.norm();
+  return r;
+}
+
 }  // namespace vqgrasp::kinematics

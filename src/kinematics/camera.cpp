@@ -48,14 +48,6 @@ std::string default_camera_file() {
   return data_file("cameras/realsense_d435_640x480.yaml").string();
 }
 
-CropOffset centre_crop(const CameraModel& camera, int width, int height) {
-  if (width <= 0 || height <= 0 || width > camera.width || height > camera.height)
-    throw ValueError("crop " + std::to_string(width) + "x" + std::to_string(height) +
-                     " does not fit the " + std::to_string(camera.width) + "x" +
-                     std::to_string(camera.height) + " image");
-  return CropOffset{(camera.width - width) / 2, (camera.height - height) / 2};
-}
-
 namespace {
 // OpenCV's rational + tangential model: normalised undistorted (x, y) -> distorted.
 Eigen::Vector2d distort(const std::vector<double>& d, const Eigen::Vector2d& p) {
@@ -89,23 +81,19 @@ Eigen::Vector2d undistort(const std::vector<double>& d, const Eigen::Vector2d& d
 }
 }  // namespace
 
-Eigen::Vector3d pixel_to_camera(const CameraModel& camera, double u, double v, double depth,
-                                const CropOffset& crop) {
+Eigen::Vector3d pixel_to_camera(const CameraModel& camera, double u, double v, double depth) {
   if (!(depth > 0.0) || !std::isfinite(depth))
     throw ValueError("depth " + std::to_string(depth) + " m is not a positive distance");
-  const Eigen::Vector2d distorted((u + crop.x - camera.cx) / camera.fx,
-                                  (v + crop.y - camera.cy) / camera.fy);
+  const Eigen::Vector2d distorted((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy);
   const Eigen::Vector2d p = undistort(camera.distortion, distorted);
   return Eigen::Vector3d(p.x() * depth, p.y() * depth, depth);
 }
 
-Eigen::Vector2d camera_to_pixel(const CameraModel& camera, const Eigen::Vector3d& point,
-                                const CropOffset& crop) {
+Eigen::Vector2d camera_to_pixel(const CameraModel& camera, const Eigen::Vector3d& point) {
   if (!(point.z() > 0.0))
     throw ValueError("point with z = " + std::to_string(point.z()) + " is behind the camera");
   const Eigen::Vector2d p = distort(camera.distortion, point.head<2>() / point.z());
-  return Eigen::Vector2d(camera.fx * p.x() + camera.cx - crop.x,
-                         camera.fy * p.y() + camera.cy - crop.y);
+  return Eigen::Vector2d(camera.fx * p.x() + camera.cx, camera.fy * p.y() + camera.cy);
 }
 
 }  // namespace vqgrasp::kinematics

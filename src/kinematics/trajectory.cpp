@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "vqgrasp/kinematics/gripper.hpp"
+#include "vqgrasp/kinematics/plan_error.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/support/units.hpp"
 
@@ -33,23 +35,24 @@ class Planner {
     const int samples = std::max(1, static_cast<int>(std::ceil(seconds * options_.rate_hz)));
     const Eigen::Vector3d origin = last.pose.position;
     const double t0 = last.time_s;
+    // The segment's end first, so that a target out of reach is named as such rather than the
+    // first sample on the way that the arm cannot follow.
+    if (!final_joints) solve(phase, target, last.joints);
     for (int k = 1; k <= samples; ++k) {
       const double s = static_cast<double>(k) / samples;
       const Pose pose{origin + s * (target.position - origin),
                       from.slerp(s, to).toRotationMatrix()};
       const JointVector previous = plan_.waypoints.back().joints;
       const JointVector q =
-          k == samples && final_joints
-              ? *final_joints
-              : solve_ik_or_throw(model_, pose, plan_.frame, previous, options_.ik);
+          k == samples && final_joints ? *final_joints : solve(phase, pose, previous);
       const double step = (q - previous).cwiseAbs().maxCoeff();
       if (step > options_.max_joint_step_rad) {
-        char message[200];
+        char message[240];
         std::snprintf(message, sizeof message,
                       "plan: phase %s needs a joint step of %.3f rad at sample %d of %d (maximum "
-                      "%.3f rad)",
+                      "%.3f rad): no continuous path within the joint limits",
                       phase.c_str(), step, k, samples, options_.max_joint_step_rad);
-        throw ValueError(message);
+        throw PlanError(PlanFailure::kJointLimits, message);
       }
       push(phase, q, t0 + s * seconds);
     }
@@ -64,6 +67,26 @@ class Planner {
   bool closed() const { return !plan_.waypoints.empty() && plan_.waypoints.back().gripper_closed; }
 
  private:
+  // IK of one pose; a failure is kUnreachable when the pose lies outside the ball the arm can
+  // reach at all, else kJointLimits.
+  JointVector solve(const std::string& phase, const Pose& pose, const JointVector& seed) const {
+    const IkResult r = solve_ik(model_, pose, plan_.frame, seed, options_.ik);
+    if (r.success) return r.joints;
+    const ArmModel::Reach reach = model_.reach(plan_.frame);
+    const double distance = (pose.position - reach.centre).norm();
+    const bool beyond = distance > reach.radius;
+    char message[400];
+    std::snprintf(
+        message, sizeof message,
+        "plan: no IK solution for phase %s of the %s arm: %s at (%.4f, %.4f, %.4f) is "
+        "%.3f m from the shoulder, %s (%.3f m); best reached %.4f m and %.3f deg away",
+        phase.c_str(), arm_name(model_.arm()), plan_.frame.c_str(), pose.position.x(),
+        pose.position.y(), pose.position.z(), distance,
+        beyond ? "beyond the arm's reach" : "within reach but not within the joint limits",
+        reach.radius, r.position_error_m, rad_to_deg(r.orientation_error_rad));
+    throw PlanError(beyond ? PlanFailure::kUnreachable : PlanFailure::kJointLimits, message);
+  }
+
   void push(const std::string& phase, const JointVector& q, double time) {
     Waypoint w;
     w.time_s = time;
@@ -88,32 +111,21 @@ void check_options(const PlanOptions& o, double object_height) {
     throw ValueError("plan: rate and speeds must be positive");
 }
 
-}  // namespace
+// The yaw of a rotation's x axis.
+double yaw_of(const Eigen::Matrix3d& rotation) {
+  return std::atan2(rotation(1, 0), rotation(0, 0));
+}
 
-GraspPlan plan_grasp(const ArmModel& model, const Pose& grasp, double object_height,
-                     const PlanOptions& options) {
-  check_options(options, object_height);
-  GraspPlan plan;
-  plan.frame = options.frame.empty() ? model.default_frame() : options.frame;
-  plan.table_z = options.table_z.value_or(grasp.position.z() - object_height);
-  plan.safe_z = plan.table_z + options.safe_height_m;
-  plan.grasp_z = grasp.position.z() - options.depth_fraction * object_height;
-  if (plan.grasp_z < plan.table_z)
-    throw ValueError("plan: the grasp height " + std::to_string(plan.grasp_z) +
-                     " m is below the table at " + std::to_string(plan.table_z) + " m");
-  if (plan.grasp_z > plan.safe_z)
-    throw ValueError("plan: the grasp height " + std::to_string(plan.grasp_z) +
-                     " m is above the safe height " + std::to_string(plan.safe_z) + " m");
-
+// The waypoints from home with the tool at `tool_yaw` at the grasp (top-down with the home yaw
+// while travelling).
+void plan_with_tool_yaw(const ArmModel& model, const Pose& grasp, const PlanOptions& options,
+                        double tool_yaw, GraspPlan& plan) {
+  plan.waypoints.clear();
   Planner planner(model, options, plan);
   planner.start(model.neutral());
   const Pose home = plan.waypoints.front().pose;
-  // Top-down with the home yaw while travelling; at the grasp, the jaw angle nearer that yaw.
-  const double home_yaw = std::atan2(home.rotation(1, 0), home.rotation(0, 0));
-  const Eigen::Matrix3d travel = rpy_to_rotation(Rpy{kPi, 0.0, home_yaw});
-  double grasp_yaw = grasp_angle_of(grasp.rotation);
-  grasp_yaw += kPi * std::round((home_yaw - grasp_yaw) / kPi);
-  const Eigen::Matrix3d at_grasp = rpy_to_rotation(Rpy{kPi, 0.0, grasp_yaw});
+  const Eigen::Matrix3d travel = rpy_to_rotation(Rpy{kPi, 0.0, yaw_of(home.rotation)});
+  const Eigen::Matrix3d at_grasp = rpy_to_rotation(Rpy{kPi, 0.0, tool_yaw});
   const Eigen::Vector3d above_grasp(grasp.position.x(), grasp.position.y(), plan.safe_z);
   // A home below the safe height first rises straight up; from a home above it the straight line
   // to the point above the grasp stays above the safe height anyway.
@@ -134,6 +146,43 @@ GraspPlan plan_grasp(const ArmModel& model, const Pose& grasp, double object_hei
     planner.move_to("home", home, model.neutral());
   } else {
     planner.move_to("return", home, model.neutral());
+  }
+}
+
+}  // namespace
+
+GraspPlan plan_grasp(const ArmModel& model, const Pose& grasp, double object_height,
+                     const PlanOptions& options) {
+  check_options(options, object_height);
+  GraspPlan plan;
+  plan.frame = options.frame.empty() ? model.default_frame() : options.frame;
+  plan.table_z = options.table_z.value_or(grasp.position.z() - object_height);
+  plan.safe_z = plan.table_z + options.safe_height_m;
+  plan.grasp_z = grasp.position.z() - options.depth_fraction * object_height;
+  if (plan.grasp_z < plan.table_z)
+    throw PlanError(PlanFailure::kBelowTable,
+                    "plan: the grasp height " + std::to_string(plan.grasp_z) +
+                        " m is below the table at " + std::to_string(plan.table_z) + " m");
+  if (plan.grasp_z > plan.safe_z)
+    throw ValueError("plan: the grasp height " + std::to_string(plan.grasp_z) +
+                     " m is above the safe height " + std::to_string(plan.safe_z) + " m");
+
+  // The jaws are symmetric: of the two tool yaws that close along the grasp's x axis (the
+  // tool's y axis there) the one nearer home's comes first, the other when the first has no path
+  // within the joint limits.
+  const double home_yaw = yaw_of(model.forward(model.neutral(), plan.frame).rotation);
+  double tool_yaw = grasp_angle_of(grasp.rotation) + kClosingAxisYaw;
+  tool_yaw += kPi * std::round((home_yaw - tool_yaw) / kPi);
+  try {
+    plan_with_tool_yaw(model, grasp, options, tool_yaw, plan);
+  } catch (const PlanError& first) {
+    if (first.failure() != PlanFailure::kJointLimits) throw;
+    try {
+      plan_with_tool_yaw(model, grasp, options, tool_yaw + kPi, plan);
+    } catch (const PlanError&) {
+      throw PlanError(first.failure(),
+                      std::string(first.what()) + " (nor with the jaws turned a half turn)");
+    }
   }
   return plan;
 }

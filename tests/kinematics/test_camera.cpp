@@ -50,19 +50,15 @@ TEST(Camera, PrincipalPointLiesOnTheAxis) {
   EXPECT_NEAR(pixel_to_camera(c, c.cx, c.cy + c.fy, 0.5).y(), 0.5, 1e-12);
 }
 
-TEST(Camera, DistortedRoundTripAndCropOffset) {
+TEST(Camera, DistortedRoundTrip) {
   const CameraModel c{615.0, 612.0, 318.0, 243.0, {0.12, -0.25, 0.001, -0.0015, 0.1}, 640, 480};
-  const CropOffset crop = centre_crop(c, 300, 300);
-  EXPECT_EQ(crop.x, 170);
-  EXPECT_EQ(crop.y, 90);
-  for (double u : {0.0, 75.0, 150.0, 299.0})
-    for (double v : {0.0, 120.0, 299.0}) {
-      const Eigen::Vector3d p = pixel_to_camera(c, u, v, 0.8, crop);
-      const Eigen::Vector2d back = camera_to_pixel(c, p, crop);
+  for (double u : {0.0, 170.0, 245.0, 320.0, 639.0})
+    for (double v : {0.0, 90.0, 210.0, 479.0}) {
+      const Eigen::Vector3d p = pixel_to_camera(c, u, v, 0.8);
+      EXPECT_NEAR(p.z(), 0.8, 1e-12);
+      const Eigen::Vector2d back = camera_to_pixel(c, p);
       EXPECT_NEAR(back.x(), u, 1e-6);
       EXPECT_NEAR(back.y(), v, 1e-6);
-      // The crop offset is the same as asking for the full-image pixel.
-      EXPECT_LT((pixel_to_camera(c, u + crop.x, v + crop.y, 0.8) - p).norm(), 1e-12);
     }
   // With distortion the back-projection differs from the ideal pinhole one.
   const Eigen::Vector3d corner = pixel_to_camera(c, 0.0, 0.0, 1.0);

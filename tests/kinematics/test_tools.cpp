@@ -174,22 +174,25 @@ TEST_F(CalibratedTools, PlanKeepsTheSafeHeight) {
   EXPECT_TRUE(closed);
 }
 
-TEST_F(CalibratedTools, PlanCropOffsetIsTheSameAsTheFullImagePixel) {
+TEST_F(CalibratedTools, PlanPixelsAreThoseOfTheWholeImage) {
   ASSERT_EQ(calibrate("fit --observations " + dir_ + "fit.csv --output " + dir_ + "tm.yaml").status,
             0);
   const std::string common =
       " --angle 0.2 --opening 30 --depth 0.72 --object-height 0.05 --json --mapping " + dir_ +
       "tm.yaml";
   const ToolRun full = baxter("plan --pixel 330,250" + common);
-  const ToolRun cropped = baxter("plan --pixel 160,160 --crop 170,90" + common);
   ASSERT_EQ(full.status, 0) << full.err;
-  ASSERT_EQ(cropped.status, 0) << cropped.err;
-  const nlohmann::json a = parse_one_object(full), b = parse_one_object(cropped);
+  // The grasp is where the camera sees that pixel of the whole image (no crop offset to add).
+  const SyntheticScene scene;
+  const CameraModel camera = load_camera(default_camera_file());
+  const Eigen::Vector3d expected =
+      scene.camera_rotation * pixel_to_camera(camera, 330, 250, 0.72) + scene.camera_position;
+  const nlohmann::json a = parse_one_object(full);
   for (int i = 0; i < 3; ++i) {
-    EXPECT_NEAR(a["grasp"]["position"][i].get<double>(), b["grasp"]["position"][i].get<double>(),
-                1e-12);
+    EXPECT_NEAR(a["grasp"]["position"][i].get<double>(), expected(i), 0.01);
   }
-  EXPECT_NE(baxter("plan --pixel 160,160" + common).out, full.out);
+  // The detector maps its grasps back to the image: a second crop model is refused.
+  EXPECT_EQ(baxter("plan --pixel 160,160 --crop 170,90" + common).status, 2);
 }
 
 TEST_F(CalibratedTools, MalformedCsvNamesFileAndLine) {

@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "vqgrasp/kinematics/grasp_target.hpp"
+#include "vqgrasp/kinematics/gripper.hpp"
+#include "vqgrasp/kinematics/plan_error.hpp"
 #include "vqgrasp/kinematics/synthetic_observations.hpp"
 #include "vqgrasp/kinematics/trajectory.hpp"
 #include "vqgrasp/support/error.hpp"
@@ -48,12 +50,15 @@ TEST(Trajectory, KeepsTheSafeHeightAndDescendsToTheGrasp) {
   }
   EXPECT_NEAR(lowest, plan.grasp_z, 1e-4);
 
-  // The gripper closes at the bottom and stays closed; the grasp pose is reached in xy and yaw.
+  // The gripper closes at the bottom and stays closed; the grasp pose is reached in xy, pointing
+  // down, with the jaws (the tool's y axis) closing along the grasp's x axis.
   for (const Waypoint& w : plan.waypoints) {
     if (w.phase == "close") {
       EXPECT_TRUE(w.gripper_closed);
       EXPECT_LT((w.pose.position.head<2>() - kGrasp.position.head<2>()).norm(), 1e-4);
-      EXPECT_LT(grasp_orientation_error(w.pose.rotation, kGrasp.rotation), 1e-3);
+      EXPECT_NEAR(fold_grasp_angle(closing_yaw(w.pose.rotation) - 0.4), 0.0, 1e-3);
+      EXPECT_GT(w.pose.rotation.col(2).dot(Eigen::Vector3d(0, 0, -1)), 1 - 1e-6);
+      EXPECT_NEAR(std::abs(w.pose.rotation.col(1).dot(kGrasp.rotation.col(0))), 1.0, 1e-3);
     }
     if (w.phase == "lift") {
       EXPECT_TRUE(w.gripper_closed);
@@ -92,12 +97,12 @@ TEST(Trajectory, HomeBelowTheSafeHeightRisesFirst) {
 TEST(Trajectory, SamplesStaySpacedWhenThereIsNothingToTurn) {
   const ArmModel model = ArmModel::load(Arm::kLeft);
   const GraspPlan first = plan_grasp(model, kGrasp, kObjectHeight);
-  // A grasp whose angle is the travel yaw: the turn segment has length 0.
-  double travel_yaw = 0.0;
+  // A grasp the travelling tool already closes across: the turn segment has length 0.
+  double travel_closing = 0.0;
   for (const Waypoint& w : first.waypoints) {
-    if (w.phase == "above") travel_yaw = grasp_angle_of(w.pose.rotation);
+    if (w.phase == "above") travel_closing = closing_yaw(w.pose.rotation);
   }
-  const Pose aligned{kGrasp.position, grasp_rotation(travel_yaw)};
+  const Pose aligned{kGrasp.position, grasp_rotation(travel_closing)};
   const GraspPlan plan = plan_grasp(model, aligned, kObjectHeight);
   // Samples are ceil(duration * rate) per segment: never closer than half a sample period.
   const double period = 1.0 / PlanOptions().rate_hz;
@@ -107,18 +112,60 @@ TEST(Trajectory, SamplesStaySpacedWhenThereIsNothingToTurn) {
   }
 }
 
-TEST(Trajectory, RejectsImpossibleRequests) {
+PlanFailure failure_of(const ArmModel& model, const Pose& grasp, const PlanOptions& options,
+                       std::string& message) {
+  try {
+    plan_grasp(model, grasp, kObjectHeight, options);
+  } catch (const PlanError& e) {
+    message = e.what();
+    return e.failure();
+  }
+  ADD_FAILURE() << "expected a PlanError";
+  return PlanFailure::kBelowTable;
+}
+
+TEST(Trajectory, RejectsImpossibleRequestsSayingWhy) {
   const ArmModel model = ArmModel::load(Arm::kLeft);
   EXPECT_THROW(plan_grasp(model, kGrasp, 0.0), ValueError);
+  std::string message;
   PlanOptions below;
   below.table_z = -0.10;  // above the grasp point
-  EXPECT_THROW(plan_grasp(model, kGrasp, kObjectHeight, below), ValueError);
+  EXPECT_EQ(failure_of(model, kGrasp, below, message), PlanFailure::kBelowTable);
+  EXPECT_NE(message.find("below the table"), std::string::npos) << message;
   const Pose far{Eigen::Vector3d(1.8, 0.9, -0.1), grasp_rotation(0.0)};
-  try {
-    plan_grasp(model, far, kObjectHeight);
-    FAIL() << "expected ValueError";
-  } catch (const ValueError& e) {
-    EXPECT_NE(std::string(e.what()).find("no IK solution"), std::string::npos) << e.what();
+  EXPECT_EQ(failure_of(model, far, {}, message), PlanFailure::kUnreachable);
+  EXPECT_NE(message.find("no IK solution for phase above"), std::string::npos) << message;
+  EXPECT_NE(message.find("beyond the arm's reach"), std::string::npos) << message;
+  // Close to the left shoulder, on the right of the body: in reach, but not within the limits.
+  const Pose behind{Eigen::Vector3d(-0.25, -0.2, -0.1), grasp_rotation(0.0)};
+  EXPECT_EQ(failure_of(model, behind, {}, message), PlanFailure::kJointLimits);
+  EXPECT_NE(message.find("not within the joint limits"), std::string::npos) << message;
+  EXPECT_STREQ(to_string(PlanFailure::kUnreachable), "unreachable");
+}
+
+TEST(Trajectory, ReachBallHoldsEveryPose) {
+  const ArmModel model = ArmModel::load(Arm::kLeft);
+  const ArmModel::Reach reach = model.reach("left_fingertip");
+  // The left s0 axis point: arm mount (0.0246, 0.2196, 0.1186) + 0.0557 along its 45-degree x.
+  EXPECT_NEAR(reach.centre.z(), 0.118588 + 0.011038, 1e-9);
+  EXPECT_NEAR(reach.centre.x(), 0.024645 + 0.055695 * std::cos(0.7854), 1e-6);
+  double farthest = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    const JointVector u = (JointVector::Random().array() + 1.0) / 2.0;
+    const JointVector q = model.lower() + u.cwiseProduct(model.upper() - model.lower());
+    const double d = (model.forward(q, "left_fingertip").position - reach.centre).norm();
+    EXPECT_LE(d, reach.radius);
+    farthest = std::max(farthest, d);
+  }
+  EXPECT_GT(farthest, 0.8 * reach.radius);  // a bound, but not a loose one
+  EXPECT_GT(reach.radius, model.reach("left_gripper").radius + 0.13);
+}
+
+TEST(Trajectory, ClosingYawIsTheToolsYAxis) {
+  // A top-down tool of yaw t closes along t - 90 degrees (folded).
+  for (double t : {-2.0, -0.3, 0.0, 0.7, 2.5}) {
+    const Eigen::Matrix3d tool = rpy_to_rotation(Rpy{kPi, 0.0, t});
+    EXPECT_NEAR(fold_grasp_angle(closing_yaw(tool) - (t - kClosingAxisYaw)), 0.0, 1e-12) << t;
   }
 }
 
@@ -133,9 +180,8 @@ TEST(Trajectory, PixelGraspThroughCameraAndMapping) {
   const Eigen::Vector3d robot_point(0.68, 0.22, -0.15);
   const Eigen::Vector3d in_camera =
       scene.camera_rotation.transpose() * (robot_point - scene.camera_position);
-  const CropOffset crop = centre_crop(camera, 300, 300);
-  const Eigen::Vector2d pixel = camera_to_pixel(camera, in_camera, crop);
-  PixelGrasp grasp{pixel.x(), pixel.y(), 0.3, 40.0, in_camera.z(), crop};
+  const Eigen::Vector2d pixel = camera_to_pixel(camera, in_camera);
+  PixelGrasp grasp{pixel.x(), pixel.y(), 0.3, 40.0, in_camera.z()};
   const RobotGrasp target = robot_grasp(camera, mapping, grasp);
   EXPECT_LT((target.pose.position - robot_point).norm(), 1e-9);
   EXPECT_NEAR(target.opening_m, 40.0 * in_camera.z() / camera.fx, 1e-12);

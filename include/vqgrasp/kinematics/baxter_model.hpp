@@ -52,6 +52,14 @@ class ArmModel {
   /// d(frame velocity)/d(joint rates) at q, for the frame's origin.
   ArmJacobian jacobian(const JointVector& q, const std::string& frame) const;
 
+  /// A ball every position of a frame lies in, whatever the joints: centred on the first joint's
+  /// axis point (s0, fixed in base), its radius the sum of the link offsets after it.
+  struct Reach {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    double radius = 0.0;
+  };
+  Reach reach(const std::string& frame) const;
+
  private:
   struct Link {
     std::string child;

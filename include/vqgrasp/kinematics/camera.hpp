@@ -1,6 +1,7 @@
 // Pinhole camera with OpenCV distortion, read from the FileStorage YAML OpenCV's calibration
 // sample writes; back-projects pixel + depth to camera XYZ (x right, y down, z forward) and
-// projects back, with the offset of the network's crop of the image.
+// projects back. Pixels are always those of the whole camera image: the detector already maps its
+// grasps from the network's window back to the image, so there is one crop model only.
 #pragma once
 
 #include <Eigen/Core>
@@ -25,23 +26,11 @@ void save_camera(const CameraModel& camera, const std::string& path);
 /// The RealSense D435 colour stream at 640x480 shipped in data/cameras/.
 std::string default_camera_file();
 
-/// Where a network input of `width` x `height` was cut from the full image: a pixel (u, v) of
-/// the crop is (u + x, v + y) in the image.
-struct CropOffset {
-  int x = 0;
-  int y = 0;
-};
+/// Pixel (u, v) of the image (x = column) and depth along the optical axis (metres, > 0) ->
+/// camera XYZ, undistorting the pixel. Throws ValueError for a non-positive or non-finite depth.
+Eigen::Vector3d pixel_to_camera(const CameraModel& camera, double u, double v, double depth);
 
-/// The offset of a centred crop of the given size (GGCNN's centre crop).
-CropOffset centre_crop(const CameraModel& camera, int width, int height);
-
-/// Pixel (u, v) of the crop and depth along the optical axis (metres, > 0) -> camera XYZ,
-/// undistorting the pixel. Throws ValueError for a non-positive or non-finite depth.
-Eigen::Vector3d pixel_to_camera(const CameraModel& camera, double u, double v, double depth,
-                                const CropOffset& crop = {});
-
-/// Camera XYZ (z > 0) -> distorted pixel of the crop.
-Eigen::Vector2d camera_to_pixel(const CameraModel& camera, const Eigen::Vector3d& point,
-                                const CropOffset& crop = {});
+/// Camera XYZ (z > 0) -> distorted pixel of the image.
+Eigen::Vector2d camera_to_pixel(const CameraModel& camera, const Eigen::Vector3d& point);
 
 }  // namespace vqgrasp::kinematics

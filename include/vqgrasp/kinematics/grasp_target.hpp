@@ -9,11 +9,10 @@
 namespace vqgrasp::kinematics {
 
 struct PixelGrasp {
-  double u = 0.0, v = 0.0;  ///< grasp centre, pixels of the network input (x = column)
+  double u = 0.0, v = 0.0;  ///< grasp centre, pixels of the camera image (x = column)
   double angle = 0.0;       ///< radians, counter-clockwise on screen (GGCNN's convention)
   double opening_px = 0.0;  ///< gripper opening in pixels
   double depth_m = 0.0;     ///< depth at the grasp centre
-  CropOffset crop;          ///< where the network input sits in the camera image
 };
 
 struct RobotGrasp {

@@ -1,6 +1,7 @@
 // The paper's safe grasp as joint-space waypoints: from home (neutral) go to and keep the safe
-// height T above the table, move above the grasp centre, turn to the grasp angle, descend to
-// sd (a fraction of the object height) below the object's top, close, lift back to T, return.
+// height T above the table, move above the grasp centre, turn so that the jaws close along the
+// grasp's closing direction (gripper.hpp), descend to sd (a fraction of the object height) below
+// the object's top, close, lift back to T, return.
 // A home below T first rises straight up to T (and comes back down at the end); from a home
 // above T the straight line to the point above the grasp never goes below T.
 // Each Cartesian segment is sampled at a rate and solved by IK warm-started from the previous
@@ -43,8 +44,9 @@ struct GraspPlan {
 };
 
 /// `grasp` is the grasp centre on the object's top (base frame, top-down orientation from the
-/// mapping); `object_height` in metres (> 0). Throws ValueError when the options do not fit or
-/// when a sample has no IK solution or would need a joint step above the maximum.
+/// mapping, its x axis the closing direction); `object_height` in metres (> 0). Throws ValueError
+/// when the options do not fit, and PlanError (plan_error.hpp) when the grasp is below the table,
+/// a sample has no IK solution or would need a joint step above the maximum.
 GraspPlan plan_grasp(const ArmModel& model, const Pose& grasp, double object_height,
                      const PlanOptions& options = {});
 
