@@ -1,5 +1,6 @@
 # The three libraries: support (errors, paths, threads, build info), kinematics (no tensors) and
-# vqgrasp (tensors, networks, data, grasps, training). Each area adds its sources in its folder.
+# vqgrasp (tensors, networks, data, grasps, training, and robot: detection through kinematics).
+# Each area adds its sources in its folder.
 configure_file("${PROJECT_SOURCE_DIR}/include/vqgrasp/support/version.hpp.in"
                "${PROJECT_BINARY_DIR}/include/vqgrasp/support/version.hpp" @ONLY)
 configure_file("${PROJECT_SOURCE_DIR}/include/vqgrasp/support/config.hpp.in"
@@ -32,13 +33,15 @@ add_library(vqgrasp)
 add_library(vqgrasp::vqgrasp ALIAS vqgrasp)
 set_target_properties(vqgrasp PROPERTIES EXPORT_NAME vqgrasp)
 vqg_configure_library(vqgrasp)
-# Eigen (core/tensor.hpp) and OpenCV's core and imgproc (grasp, data) are in public headers.
-target_link_libraries(vqgrasp PUBLIC vqgrasp_support Eigen3::Eigen ${VQG_OPENCV_PUBLIC}
+# Eigen (core/tensor.hpp) and OpenCV's core and imgproc (grasp, data) are in public headers, and
+# kinematics in robot's.
+target_link_libraries(vqgrasp PUBLIC vqgrasp_support vqgrasp_kinematics Eigen3::Eigen
+                                     ${VQG_OPENCV_PUBLIC}
                               PRIVATE ${VQG_OPENCV_PRIVATE} OpenMP::OpenMP_CXX
                                       nlohmann_json::nlohmann_json)
 
 # Areas of the libraries, in dependency order (see docs/architecture.md).
-foreach(area IN ITEMS kinematics core io nn optim grasp models data detect train)
+foreach(area IN ITEMS kinematics core io nn optim grasp models data detect train robot)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt")
     add_subdirectory(${area})
   endif()

@@ -20,7 +20,7 @@ function(vqg_add_test name)
                        PROPERTIES ENVIRONMENT "VQG_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 endfunction()
 
-foreach(area IN ITEMS support kinematics core io nn optim grasp models data detect train tools)
+foreach(area IN ITEMS support kinematics core io nn optim grasp models data detect train robot tools)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt")
     add_subdirectory(${area})
   endif()
