@@ -34,7 +34,7 @@ std::vector<double> ticks(double low, double high) {
 
 std::string number(double v) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.3g", v);
+  std::snprintf(text, sizeof text, "%.3g", v + 0.0);  // + 0.0: a tick at -0 reads "0"
   return text;
 }
 }  // namespace
