@@ -11,9 +11,9 @@ bash scripts/build.sh
 out=out/main
 mkdir -p "$out"
 build/bin/train_rggcnn2 --model rggcnn2 --labelled-ratio "${VQG_LABELLED_RATIO:-0.5}" \
-  --pretrain-epochs "${VQG_PRETRAIN_EPOCHS:-3}" --epochs "${VQG_EPOCHS:-12}" \
-  --batches-per-epoch "${VQG_BATCHES_PER_EPOCH:-50}" --augment --crop "${VQG_CROP:-160}" \
-  --size "${VQG_SIZE:-160}" \
+  --pretrain-epochs "${VQG_PRETRAIN_EPOCHS:-3}" --epochs "${VQG_EPOCHS:-18}" \
+  --batches-per-epoch "${VQG_BATCHES_PER_EPOCH:-50}" --augment --crop "${VQG_CROP:-128}" \
+  --size "${VQG_SIZE:-128}" \
   --out "$out/rggcnn2"
 build/bin/evaluate_iou --checkpoint "$out/rggcnn2" --out "$out/evaluation" >"$out/evaluation.txt"
 echo "main job: results in $out (loss and validation curves: $out/rggcnn2/loss.png, overlays:" \
