@@ -3,12 +3,8 @@
 # paper's RGGCNN2 figure beside its cell), table1.json (4 cells, phase 1 once) and table1.png;
 # then that a second run resumes: every finished cell is read back, and a cell whose result was
 # lost is scored again from its run folder without training anew.
-file(REMOVE_RECURSE "${WORK_DIR}")
-execute_process(COMMAND ${MAKE_DATA} --out ${WORK_DIR}/data --count 12 --seed 4
-                RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE err)
-if(NOT status EQUAL 0)
-  message(FATAL_ERROR "make_synthetic_cornell failed: ${err}")
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/synthetic_data.cmake)
+make_synthetic_data(${WORK_DIR}/data 12 4)
 set(sweep ${SWEEP} --data ${WORK_DIR}/data --split kfold:4:0 --models ggcnn2,rggcnn2
           --ratios 0.1,0.5 --pretrain-epochs 1 --epochs 2 --batch 3 --crop 240 --size 64
           --workers 1 --val-share 0.2 --out ${WORK_DIR}/sweep --threads 1)

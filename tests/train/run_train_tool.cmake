@@ -4,12 +4,8 @@
 # (other options refused with it); GGCNN2 trained with --crop 200 --size 224 and with --input
 # depth, each evaluated by evaluate_iou with no flags (the preprocessing comes from the checkpoint;
 # a contradicting --size is a usage error).
-file(REMOVE_RECURSE "${WORK_DIR}")
-execute_process(COMMAND ${MAKE_DATA} --out ${WORK_DIR}/data --count 6 --seed 2
-                RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE err)
-if(NOT status EQUAL 0)
-  message(FATAL_ERROR "make_synthetic_cornell failed: ${err}")
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/synthetic_data.cmake)
+make_synthetic_data(${WORK_DIR}/data 6 2)
 execute_process(COMMAND ${TRAIN} --data ${WORK_DIR}/data --split all --labelled-ratio 0.5
                         --pretrain-epochs 1 --epochs 1 --batch 3 --crop 240 --size 64
                         --out ${WORK_DIR}/run --json --threads 1
