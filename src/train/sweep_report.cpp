@@ -28,6 +28,13 @@ const SweepSummary* find_summary(const std::vector<SweepSummary>& all, const std
     if (s.model == model && s.ratio == ratio) return &s;
   return nullptr;
 }
+// The cell of `model` at `ratio` (the last seed's when there are several), or null.
+const SweepCell* find_cell(const SweepResult& result, const std::string& model, double ratio) {
+  const SweepCell* found = nullptr;
+  for (const SweepCell& c : result.cells)
+    if (c.model == model && c.ratio == ratio) found = &c;
+  return found;
+}
 }  // namespace
 
 std::optional<double> paper_accuracy(const std::string& model, double ratio) {
@@ -100,10 +107,8 @@ void write_sweep_report(const fs::path& out, const SweepResult& result, const Sw
       std::string cell = " — ";
       if (s && several) {
         cell = format(" %.1f ± %.1f", s->mean, s->sd);
-      } else if (s) {
-        for (const SweepCell& c : result.cells)
-          if (c.model == model && c.ratio == r)
-            cell = format(" %.1f (%.1f–%.1f)", 100 * c.accuracy, 100 * c.ci_low, 100 * c.ci_high);
+      } else if (const SweepCell* c = find_cell(result, model, r)) {
+        cell = format(" %.1f (%.1f–%.1f)", 100 * c->accuracy, 100 * c->ci_low, 100 * c->ci_high);
       }
       if (const std::optional<double> paper = paper_accuracy(model, r))
         cell += format(" [%.1f]", *paper);
@@ -160,9 +165,8 @@ void write_sweep_report(const fs::path& out, const SweepResult& result, const Sw
       s.x.push_back(r);
       s.y.push_back(m->mean);
       double low = m->mean - m->sd, high = m->mean + m->sd;
-      if (!several)
-        for (const SweepCell& c : result.cells)
-          if (c.model == model && c.ratio == r) low = 100 * c.ci_low, high = 100 * c.ci_high;
+      if (const SweepCell* c = several ? nullptr : find_cell(result, model, r))
+        low = 100 * c->ci_low, high = 100 * c->ci_high;
       s.y_low.push_back(low);
       s.y_high.push_back(high);
     }
