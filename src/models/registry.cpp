@@ -36,23 +36,23 @@ std::shared_ptr<Model> make_cascade(const std::string& grasp, GraspFactory make_
 
 const std::vector<ModelEntry>& model_registry() {
   static const std::vector<ModelEntry> registry = {
-      {"ggcnn", true, false,
+      {"ggcnn", true, "",
        [](const std::string& o, Generator& gen) -> std::shared_ptr<Model> {
          return make_ggcnn(parse("ggcnn", o), gen);
        }},
-      {"ggcnn2", true, false,
+      {"ggcnn2", true, "",
        [](const std::string& o, Generator& gen) -> std::shared_ptr<Model> {
          return make_ggcnn2(parse("ggcnn2", o), gen);
        }},
-      {"vqvae", false, false,
+      {"vqvae", false, "",
        [](const std::string& o, Generator& gen) -> std::shared_ptr<Model> {
          return std::make_shared<VQVAE>(vqvae_options(parse("vqvae", o), "vqvae options"), gen);
        }},
-      {"rggcnn", true, true,
+      {"rggcnn", true, "ggcnn",
        [](const std::string& o, Generator& gen) {
          return make_cascade("ggcnn", make_ggcnn, o, gen);
        }},
-      {"rggcnn2", true, true,
+      {"rggcnn2", true, "ggcnn2",
        [](const std::string& o, Generator& gen) {
          return make_cascade("ggcnn2", make_ggcnn2, o, gen);
        }},

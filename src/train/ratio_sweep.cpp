@@ -100,7 +100,7 @@ SweepResult run_sweep(const data::CornellDataset& dataset, const data::Split& sp
     if (!entry || !entry->is_grasp_model)
       throw ValueError("sweep: '" + name + "' is not a grasp model (" +
                        models::join_names(models::model_names(true)) + ")");
-    any_cascade = any_cascade || entry->has_pretraining;
+    any_cascade = any_cascade || entry->has_pretraining();
   }
   for (const double r : options.ratios)
     if (!(r > 0 && r <= 1))
@@ -155,10 +155,10 @@ SweepResult run_sweep(const data::CornellDataset& dataset, const data::Split& sp
           o.model = model;
           o.labelled_ratio = ratio;
           o.seed = seed;
-          if (entry->has_pretraining) {
+          if (entry->has_pretraining()) {
             o.pretrained = vqvae;
             json cascade = base_options;
-            const std::string grasp = model.substr(1);  // rggcnn2 -> ggcnn2
+            const std::string& grasp = entry->cascade_grasp_network;
             for (auto it = cascade.begin(); it != cascade.end();)
               it = it.key() == "vqvae" || it.key() == grasp ? std::next(it) : cascade.erase(it);
             o.model_options = cascade.dump();

@@ -140,9 +140,8 @@ std::string with_input_channels(const models::ModelEntry& entry, const std::stri
                        data::to_string(input) + " gives " + std::to_string(channels) + " channels");
     o["input_channels"] = channels;
   };
-  if (entry.has_pretraining) {
-    const std::string grasp = entry.name.substr(1);  // rggcnn2 -> ggcnn2
-    for (const std::string& part : {std::string("vqvae"), grasp}) {
+  if (entry.has_pretraining()) {
+    for (const std::string& part : {std::string("vqvae"), entry.cascade_grasp_network}) {
       if (!options.contains(part)) options[part] = nlohmann::json::object();
       set(options[part], part + ".");
     }
@@ -232,7 +231,7 @@ void load_pretrained(models::Cascade& cascade, const std::filesystem::path& path
     if (info.model == "vqvae") {
       models::load_checkpoint(path, cascade.vqvae());
     } else if (const models::ModelEntry* entry = models::find_model(info.model);
-               entry && entry->has_pretraining) {
+               entry && entry->has_pretraining()) {
       const std::shared_ptr<models::Model> loaded = models::load_model(path);
       nn::load_state(cascade.vqvae(), dynamic_cast<models::Cascade&>(*loaded).vqvae().state(),
                      path.string());
@@ -255,7 +254,7 @@ TrainingRun run_training(const data::CornellDataset& dataset, const std::vector<
   if (options.validation_share < 0 || options.validation_share >= 1)
     throw ValueError("train: the validation share must be in [0, 1), not " +
                      std::to_string(options.validation_share));
-  if (!entry->has_pretraining && (options.pretrain_only || !options.pretrained.empty()))
+  if (!entry->has_pretraining() && (options.pretrain_only || !options.pretrained.empty()))
     throw ValueError("train: '" + options.model +
                      "' has no phase 1 to run alone or to start from a pretrained VQ-VAE");
   if (options.pretrain_only && !options.pretrained.empty())
@@ -284,7 +283,7 @@ TrainingRun run_training(const data::CornellDataset& dataset, const std::vector<
     return run;
   };
 
-  if (entry->has_pretraining && options.pretrained.empty() && !resume_in_grasp) {
+  if (entry->has_pretraining() && options.pretrained.empty() && !resume_in_grasp) {
     auto& cascade = dynamic_cast<models::Cascade&>(*run.model);
     // Phase 1: every training image, its labels unused.
     data::BatchLoader images(dataset, rest, false, loader_options(options, options.seed + 2));
@@ -318,7 +317,7 @@ TrainingRun run_training(const data::CornellDataset& dataset, const std::vector<
     if (folder && !run.history.empty()) folder->save_pretrained(cascade.vqvae(), run.history);
   }
   if (options.pretrain_only) return finish(true);
-  if (entry->has_pretraining) {
+  if (entry->has_pretraining()) {
     auto& cascade = dynamic_cast<models::Cascade&>(*run.model);
     if (!options.pretrained.empty() && !resume_in_grasp)
       load_pretrained(cascade, options.pretrained);

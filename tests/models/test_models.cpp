@@ -2,11 +2,14 @@
 // cascade's phase-2 operations (freezing the representation, re-initialising the decoder).
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "vqgrasp/core/ops.hpp"
 #include "vqgrasp/core/random.hpp"
 #include "vqgrasp/models/cascade.hpp"
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/models/ggcnn2.hpp"
+#include "vqgrasp/models/registry.hpp"
 #include "vqgrasp/models/summary.hpp"
 #include "vqgrasp/nn/state_dict.hpp"
 #include "vqgrasp/support/error.hpp"
@@ -67,6 +70,21 @@ TEST(Factory, OptionsRoundTripAndSeeds) {
   }
   EXPECT_NE(make_model("ggcnn", "{}", 1)->parameters()[0].to_vector(),
             make_model("ggcnn", "{}", 2)->parameters()[0].to_vector());
+}
+
+TEST(Registry, ACascadeNamesTheGraspNetworkItsOptionsAreKeyedBy) {
+  for (const ModelEntry& entry : model_registry()) {
+    if (!entry.has_pretraining()) continue;
+    const ModelEntry* grasp = find_model(entry.cascade_grasp_network);
+    ASSERT_NE(grasp, nullptr) << entry.name;
+    EXPECT_TRUE(grasp->is_grasp_model && !grasp->has_pretraining()) << entry.name;
+    // The cascade takes its grasp network's options under that network's name.
+    const nlohmann::json options = {{entry.cascade_grasp_network, {{"input_channels", 1}}},
+                                    {"vqvae", {{"input_channels", 1}}}};
+    EXPECT_EQ(make_model(entry.name, options.dump())->input_channels(), 1) << entry.name;
+  }
+  EXPECT_EQ(find_model("rggcnn2")->cascade_grasp_network, "ggcnn2");
+  EXPECT_FALSE(find_model("ggcnn2")->has_pretraining());
 }
 
 TEST(Factory, RejectsUnknownNamesAndOptions) {

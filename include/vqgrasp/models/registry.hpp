@@ -12,12 +12,17 @@
 namespace vqgrasp::models {
 
 struct ModelEntry {
-  std::string name;              ///< "ggcnn", "ggcnn2", "vqvae", "rggcnn", "rggcnn2"
-  bool is_grasp_model = false;   ///< a GraspModel: predicts the four grasp maps
-  bool has_pretraining = false;  ///< a cascade, whose VQ-VAE trains first (phase 1)
+  std::string name;             ///< "ggcnn", "ggcnn2", "vqvae", "rggcnn", "rggcnn2"
+  bool is_grasp_model = false;  ///< a GraspModel: predicts the four grasp maps
+  /// A cascade's grasp network ("ggcnn2" for rggcnn2), whose options sit beside "vqvae" in the
+  /// cascade's options; empty for the other models.
+  std::string cascade_grasp_network;
   /// Builds the model from its options (a JSON object as text) with `gen`; ValueError naming a
   /// malformed or unknown option.
   std::shared_ptr<Model> (*make)(const std::string& options_json, Generator& gen) = nullptr;
+
+  /// A cascade, whose VQ-VAE trains first (phase 1).
+  bool has_pretraining() const { return !cascade_grasp_network.empty(); }
 };
 
 /// Every model, in the order ggcnn, ggcnn2, vqvae, rggcnn, rggcnn2.
