@@ -15,3 +15,12 @@ target_link_libraries(vqgrasp_bench PRIVATE vqgrasp::vqgrasp vqgrasp_tool_common
                                             nlohmann_json::nlohmann_json)
 vqg_configure_executable(vqgrasp_bench)
 install(TARGETS vqgrasp_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# vqgrasp_bench --json as the peer runner reads it: one workload in-process and every model
+# through child processes, at a tiny size; the keys each record must carry.
+if(VQG_BUILD_TESTS)
+  add_test(NAME benchmarks.vqgrasp_bench_json
+           COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:vqgrasp_bench>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_json.cmake)
+  set_tests_properties(benchmarks.vqgrasp_bench_json PROPERTIES TIMEOUT 300)
+endif()

@@ -2,7 +2,9 @@
 // forward + backward + Adam) for GGCNN, GGCNN2, the VQ-VAE (phase 1) and RGGCNN2 (phase 2: frozen
 // encoder and quantizer, trained decoder and GGCNN2), in ms per image and GFLOP/s, with peak
 // memory, beside the machine's Eigen float matrix-multiply rate (2048^3, same threads) measured
-// in the same run. Each workload runs in a child process of its own, so its peak RSS is its own.
+// in the same process just before the workload (each record carries its own rate, since the
+// machines are shared and noisy). Each workload runs in a child process of its own, so its peak
+// RSS is its own.
 //
 //   vqgrasp_bench [--model M] [--workload inference|train_step] [--batch B] [--size S]
 //                 [--repetitions R] [--threads T] [--profile] [--json]
@@ -13,6 +15,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -95,9 +98,16 @@ std::function<void()> make_step(const Settings& s, int batch) {
     };
   }
   auto grasp = std::dynamic_pointer_cast<models::GraspModel>(model);
+  // The targets take the maps' shape: GGCNN's strided geometry returns 300 for 300 but not
+  // every size for itself.
+  Shape maps_shape;
+  {
+    autograd::NoGradGuard no_grad;
+    maps_shape = grasp->forward(x).quality.shape();
+  }
   grasp::NetworkMaps<Tensor> targets;
   for (Tensor* t : {&targets.quality, &targets.cos2, &targets.sin2, &targets.width})
-    *t = Tensor::uniform({batch, 1, s.size, s.size}, 0.0f, 1.0f, gen);
+    *t = Tensor::uniform(maps_shape, 0.0f, 1.0f, gen);
   return [grasp, adam, x, targets] {
     adam->zero_grad();
     train::grasp_loss(grasp->forward(x), targets).total.backward();
@@ -123,6 +133,8 @@ Json measure(const Settings& s, double matmul) {
   std::vector<double> sorted = runs;
   std::sort(sorted.begin(), sorted.end());
   const double median = sorted[sorted.size() / 2];
+  // Nearest rank: the smallest run that at least 90 % of the runs do not exceed.
+  const double p90 = sorted[static_cast<std::size_t>(std::ceil(0.9 * sorted.size())) - 1];
   const double gflop_per_image = flops / batch * 1e-9;
   const double gflops = gflop_per_image / (median / 1000.0);
   if (s.profile) {
@@ -139,9 +151,12 @@ Json measure(const Settings& s, double matmul) {
           {"ms_per_image", median},
           {"ms_per_image_min", sorted.front()},
           {"ms_per_image_runs", runs},
+          {"p50_ms", median},
+          {"p90_ms", p90},
           {"gflop_per_image", gflop_per_image},
           {"gflops", gflops},
           {"fraction_of_matmul", gflops / matmul},
+          {"matmul_gflops", matmul},
           {"peak_rss_mib", peak_rss_mib()}};
 }
 
@@ -168,16 +183,19 @@ Json run_child(const Settings& s, const std::string& model, const std::string& w
 }
 
 void print_table(const Json& report) {
-  std::printf("matmul (2048^3, %d threads): %.1f GFLOP/s\n", report["threads"].get<int>(),
-              report["matmul_gflops"].get<double>());
-  std::printf("%-8s %-11s %5s %12s %12s %9s %9s %10s\n", "model", "workload", "batch", "ms/image",
-              "min ms", "GFLOP/s", "of matmul", "peak MiB");
+  std::printf(
+      "matmul (2048^3, %d threads): %.1f GFLOP/s; \"of matmul\" is of the rate measured "
+      "just before each workload (the matmul column)\n",
+      report["threads"].get<int>(), report["matmul_gflops"].get<double>());
+  std::printf("%-8s %-11s %5s %10s %10s %10s %9s %9s %9s %10s\n", "model", "workload", "batch",
+              "p50 ms/im", "p90 ms/im", "min ms/im", "GFLOP/s", "matmul", "of matmul", "peak MiB");
   for (const Json& r : report["results"])
-    std::printf("%-8s %-11s %5d %12.2f %12.2f %9.1f %8.0f%% %10.0f\n",
+    std::printf("%-8s %-11s %5d %10.2f %10.2f %10.2f %9.1f %9.1f %8.0f%% %10.0f\n",
                 r["model"].get<std::string>().c_str(), r["workload"].get<std::string>().c_str(),
-                r["batch"].get<int>(), r["ms_per_image"].get<double>(),
+                r["batch"].get<int>(), r["p50_ms"].get<double>(), r["p90_ms"].get<double>(),
                 r["ms_per_image_min"].get<double>(), r["gflops"].get<double>(),
-                100 * r["fraction_of_matmul"].get<double>(), r["peak_rss_mib"].get<double>());
+                r["matmul_gflops"].get<double>(), 100 * r["fraction_of_matmul"].get<double>(),
+                r["peak_rss_mib"].get<double>());
 }
 }  // namespace
 
@@ -207,9 +225,7 @@ int main(int argc, char** argv) {
               (!s.workload.empty() && workload != s.workload))
             continue;
           std::cerr << "vqgrasp_bench: " << model << " " << workload << "\n";
-          Json result = run_child(s, model, workload);
-          result["fraction_of_matmul"] = result["gflops"].get<double>() / matmul;
-          report["results"].push_back(result);
+          report["results"].push_back(run_child(s, model, workload));
         }
     }
     if (s.json)
