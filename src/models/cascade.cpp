@@ -1,7 +1,10 @@
 // Cascade (RGGCNN, RGGCNN2): VQ-VAE representation -> decoder -> grasp network.
 #include "vqgrasp/models/cascade.hpp"
 
+#include <cmath>
+
 #include "options_json.hpp"
+#include "vqgrasp/core/autograd.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::models {
@@ -35,6 +38,32 @@ void Cascade::freeze_representation() {
 
 void Cascade::reinitialise_decoder(Generator& gen) {
   vqvae_->decoder().reset_parameters(gen);
+}
+
+namespace {
+double standard_deviation(const Tensor& t) {
+  const std::vector<float> v = t.to_vector();
+  double sum = 0, squares = 0;
+  for (float x : v) sum += x;
+  const double mean = sum / static_cast<double>(v.size());
+  for (float x : v) squares += (x - mean) * (x - mean);
+  return std::sqrt(squares / static_cast<double>(v.size()));
+}
+}  // namespace
+
+double Cascade::match_decoder_output_scale(const Tensor& input) {
+  double decoded = 0;
+  {
+    autograd::NoGradGuard no_grad;
+    decoded = standard_deviation(vqvae_->decoder()(vqvae_->encode(input).quantized));
+  }
+  const double wanted = standard_deviation(input);
+  if (!(wanted > 0) || !(decoded > 0) || !std::isfinite(wanted / decoded))
+    throw ValueError("cascade: cannot match the decoder's output scale: input spread " +
+                     std::to_string(wanted) + ", decoder output spread " + std::to_string(decoded));
+  const double gain = wanted / decoded;
+  vqvae_->decoder().scale_output(static_cast<float>(gain));
+  return gain;
 }
 
 }  // namespace vqgrasp::models

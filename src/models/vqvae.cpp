@@ -51,6 +51,14 @@ Tensor VQVAEDecoder::forward(const Tensor& z) {
   return (*convt2_)(relu((*convt1_)((*res_)((*conv1_)(z)))));
 }
 
+void VQVAEDecoder::scale_output(float gain) {
+  for (Tensor t : {convt2_->weight(), convt2_->bias()}) {
+    if (!t.defined()) continue;
+    float* p = t.data();
+    for (std::int64_t i = 0; i < t.numel(); ++i) p[i] *= gain;
+  }
+}
+
 VQVAE::VQVAE(const VQVAEOptions& o, Generator& gen) : Model("VQVAE"), options_(o) {
   if (o.hidden_channels < 2 || o.hidden_channels % 2 != 0)
     throw ValueError("vqvae: hidden_channels must be even and >= 2, not " +

@@ -17,6 +17,7 @@ std::string options_json(const TrainOptions& o) {
               {"grasp_epochs", o.grasp_epochs},
               {"pretrain_learning_rate", o.pretrain_learning_rate},
               {"normalise_reconstruction", o.normalise_reconstruction},
+              {"match_decoder_scale", o.match_decoder_scale},
               {"grasp_learning_rate", o.grasp_learning_rate},
               {"lr_schedule", o.lr_schedule.to_string()},
               {"batch_size", o.batch_size},
@@ -50,6 +51,8 @@ TrainOptions options_from_json(const std::string& text, const std::string& sourc
     o.pretrain_learning_rate = j.at("pretrain_learning_rate").get<double>();
     o.normalise_reconstruction = j.at("normalise_reconstruction").get<bool>();
     o.grasp_learning_rate = j.at("grasp_learning_rate").get<double>();
+    // Runs written before the option existed had the plain re-initialisation.
+    o.match_decoder_scale = j.value("match_decoder_scale", false);
     o.lr_schedule = LrSchedule::parse(j.at("lr_schedule").get<std::string>());
     o.batch_size = j.at("batch_size").get<int>();
     o.grasp_batches_per_epoch = j.at("grasp_batches_per_epoch").get<std::size_t>();

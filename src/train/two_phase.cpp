@@ -336,9 +336,16 @@ TrainingRun run_training(const data::CornellDataset& dataset, const std::vector<
     models::load_checkpoint(resume->path, *run.model, &adam);
     first = resume->epoch + 1;
   }
+  auto* scale_decoder = entry->has_pretraining() && options.match_decoder_scale && !resume_in_grasp
+                            ? dynamic_cast<models::Cascade*>(run.model.get())
+                            : nullptr;
   const bool go_on = run_phase(
       "grasp", first, options.grasp_epochs, options.grasp_learning_rate, labelled, *run.model, adam,
       [&](const data::Batch& batch) {
+        if (scale_decoder) {  // once, before the first step
+          scale_decoder->match_decoder_output_scale(batch.input);
+          scale_decoder = nullptr;
+        }
         adam.zero_grad();
         const GraspLoss loss = grasp_loss(model.forward(batch.input), batch.targets);
         loss.total.backward();

@@ -2,6 +2,7 @@
 // cascade's phase-2 operations (freezing the representation, re-initialising the decoder).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "vqgrasp/core/ops.hpp"
@@ -99,6 +100,31 @@ TEST(Factory, RejectsUnknownNamesAndOptions) {
   EXPECT_THROW(make_model("rggcnn2", R"({"ggcnn": {}})"), ValueError);
   EXPECT_THROW(make_model("vqvae", "{not json"), ValueError);
   EXPECT_THROW(make_model("rggcnn2", R"({"ggcnn2": {"input_channels": 1}})"), ValueError);
+}
+
+TEST(Cascade, AMatchedDecoderOutputSpreadsLikeTheInput) {
+  auto model = make_model("rggcnn2", R"({"vqvae": {"hidden_channels": 32, "code_dim": 16}})", 4);
+  auto& cascade = dynamic_cast<Cascade&>(*model);
+  Generator gen(5);
+  const Tensor x = Tensor::normal({2, 3, 32, 32}, 0.0f, 0.15f, gen);
+  const auto spread = [](const Tensor& t) {
+    const std::vector<float> v = t.to_vector();
+    double sum = 0, squares = 0;
+    for (float a : v) sum += a;
+    for (float a : v) squares += (a - sum / v.size()) * (a - sum / v.size());
+    return std::sqrt(squares / v.size());
+  };
+  const auto decoded = [&] {
+    return spread(cascade.vqvae().decoder()(cascade.vqvae().encode(x).quantized));
+  };
+  cascade.freeze_representation();
+  cascade.reinitialise_decoder(gen);
+  const double before = decoded();
+  const double gain = cascade.match_decoder_output_scale(x);
+  EXPECT_NEAR(gain, spread(x) / before, 1e-6 * gain);
+  EXPECT_GT(gain, 1.0) << "a fresh decoder shrinks its input's spread";
+  EXPECT_NEAR(decoded(), spread(x), 1e-5);
+  EXPECT_THROW(cascade.match_decoder_output_scale(Tensor::zeros({1, 3, 32, 32})), ValueError);
 }
 
 TEST(Cascade, Phase2FreezesTheRepresentationAndReinitialisesTheDecoder) {

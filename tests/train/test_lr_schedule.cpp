@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/train/lr_schedule.hpp"
@@ -45,6 +46,7 @@ TEST(TrainOptionsJson, EveryFieldReadsBack) {
   o.grasp_epochs = 11;
   o.pretrain_learning_rate = 3e-4;
   o.normalise_reconstruction = false;
+  o.match_decoder_scale = true;
   o.grasp_learning_rate = 0.1 + 0.2;  // not exactly 0.3: must survive bit for bit
   o.lr_schedule = LrSchedule::parse("step:5:0.3");
   o.batch_size = 5;
@@ -66,6 +68,11 @@ TEST(TrainOptionsJson, EveryFieldReadsBack) {
   EXPECT_EQ(back.sample.input, data::InputKind::kRgbd);
   EXPECT_EQ(back.lr_schedule.to_string(), "step:5:0.3");
   EXPECT_EQ(back.pretrained, o.pretrained);
+  EXPECT_TRUE(back.match_decoder_scale);
+  // A run folder written before the option existed had the plain re-initialisation.
+  nlohmann::json older = nlohmann::json::parse(text);
+  older.erase("match_decoder_scale");
+  EXPECT_FALSE(options_from_json(older.dump(), "x").match_decoder_scale);
   try {
     options_from_json(R"({"model": "ggcnn2"})", "runs/x/last.safetensors");
     ADD_FAILURE() << "incomplete options were read";

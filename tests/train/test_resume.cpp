@@ -105,6 +105,25 @@ TEST_F(Resume, AStoppedRunResumesToTheWeightsOfAnUninterruptedOne) {
   }
 }
 
+// The decoder's scale is matched once, on phase 2's first batch: a run resumed in phase 2 must
+// not match it again (its decoder is already trained), and the option must change the weights.
+TEST_F(Resume, TheDecoderScaleIsMatchedOnceAndAResumedRunKeepsIt) {
+  const data::CornellDataset& dataset = small_dataset();
+  TrainOptions options = resumable_options();
+  options.match_decoder_scale = true;
+  const TrainingRun whole = train_two_phase(dataset, eight(), options, into(fresh_dir("matched")));
+  const fs::path dir = fresh_dir("matched_stopped");
+  train_two_phase(dataset, eight(), options, into(dir, 3));
+  const TrainingRun resumed = resume_two_phase(dataset, eight(), into(dir));
+  EXPECT_TRUE(resumed.finished);
+  EXPECT_EQ(values_of(*resumed.model), values_of(*whole.model));
+  EXPECT_EQ(losses(resumed), losses(whole));
+  const TrainingRun plain =
+      train_two_phase(dataset, eight(), resumable_options(), into(fresh_dir("plain")));
+  EXPECT_NE(values_of(*plain.model), values_of(*whole.model));
+  EXPECT_EQ(losses(plain)[1], losses(whole)[1]) << "phase 1 does not depend on the option";
+}
+
 TEST_F(Resume, RefusesAFolderWithoutARunAndOtherTrainingImages) {
   const data::CornellDataset& dataset = small_dataset();
   const fs::path empty = fresh_dir("empty");

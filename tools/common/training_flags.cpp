@@ -22,6 +22,9 @@ std::vector<CLI::Option*> add_training_flags(CLI::App& app, train::TrainOptions&
       app.add_option("--lr", options.grasp_learning_rate, "phase 2 learning rate (Adam)"),
       app.add_option("--pretrain-lr", options.pretrain_learning_rate,
                      "phase 1 learning rate (Adam)"),
+      app.add_flag("--match-decoder-scale", options.match_decoder_scale,
+                   "cascades: scale the re-initialised decoder's output to the input's spread on "
+                   "the first phase-2 batch (default: the paper's plain re-initialisation)"),
       app.add_option("--lr-schedule", flags.lr_schedule,
                      "constant, cosine or step:E:G (times G every E epochs), over each phase's "
                      "epochs"),

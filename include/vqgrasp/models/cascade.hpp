@@ -27,6 +27,11 @@ class Cascade : public GraspModel {
   void freeze_representation();
   /// Phase 2: draws fresh decoder weights.
   void reinitialise_decoder(Generator& gen);
+  /// Phase 2, optional: scales the decoder's last layer so that its output on `input` has the
+  /// standard deviation of `input` itself. A freshly drawn decoder gives the grasp network an
+  /// input about 1/6 of an image's spread (docs/accuracy.md §9); GGCNN2 alone sees the image.
+  /// Returns the gain applied. ValueError when `input` or the decoder's output is constant.
+  double match_decoder_output_scale(const Tensor& input);
 
   VQVAE& vqvae() { return *vqvae_; }
   GraspModel& grasp() { return *grasp_; }

@@ -48,6 +48,8 @@ class VQVAEDecoder : public nn::Layer {
   VQVAEDecoder(const VQVAEOptions& options, Generator& gen);
   /// [N, D, H, W] -> [N, C, 4H, 4W].
   Tensor forward(const Tensor& z) override;
+  /// Multiplies the last layer's weight and bias by `gain`, so every output scales by it.
+  void scale_output(float gain);
 
  private:
   std::shared_ptr<nn::Conv2d> conv1_;

@@ -35,6 +35,10 @@ struct TrainOptions {
   /// Phase 1 weighs the reconstruction by 1 / the batch's variance (see inverse_variance).
   bool normalise_reconstruction = true;
   double grasp_learning_rate = 1e-3;
+  /// Phase 2 of a cascade: on the first batch, scale the re-initialised decoder's last layer so
+  /// its output spreads like the input image (Cascade::match_decoder_output_scale). Off: the
+  /// paper's plain re-initialisation.
+  bool match_decoder_scale = false;
   /// The learning rate over each phase's epochs (both phases, each over its own epoch count).
   LrSchedule lr_schedule;
   int batch_size = 8;
