@@ -3,9 +3,13 @@ add_library(vqgrasp_tool_common STATIC common/tool_app.cpp)
 target_link_libraries(vqgrasp_tool_common PUBLIC vqgrasp_support CLI11::CLI11)
 target_include_directories(vqgrasp_tool_common PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/common")
 vqg_configure_executable(vqgrasp_tool_common)
+# The dataset options every tool that reads a dataset folder shares.
+add_library(vqgrasp_tool_dataset STATIC common/dataset_cli.cpp)
+target_link_libraries(vqgrasp_tool_dataset PUBLIC vqgrasp_tool_common vqgrasp::vqgrasp)
+vqg_configure_executable(vqgrasp_tool_dataset)
 # The training options train_rggcnn2 and sweep_ratios share.
 add_library(vqgrasp_training_flags STATIC common/training_flags.cpp)
-target_link_libraries(vqgrasp_training_flags PUBLIC vqgrasp_tool_common vqgrasp::vqgrasp)
+target_link_libraries(vqgrasp_training_flags PUBLIC vqgrasp_tool_dataset vqgrasp::vqgrasp)
 vqg_configure_executable(vqgrasp_training_flags)
 
 # vqg_add_tool(NAME LIBS lib...): tools/NAME.cpp linked with the tool helpers and LIBS.
@@ -20,9 +24,9 @@ endfunction()
 vqg_add_tool(vqgrasp_build_info LIBS vqgrasp::support)
 vqg_add_tool(train_rggcnn2 LIBS vqgrasp_training_flags nlohmann_json::nlohmann_json)
 vqg_add_tool(sweep_ratios LIBS vqgrasp_training_flags)
-vqg_add_tool(cornell_info LIBS vqgrasp::vqgrasp opencv_imgcodecs)
+vqg_add_tool(cornell_info LIBS vqgrasp_tool_dataset opencv_imgcodecs)
 vqg_add_tool(make_synthetic_cornell LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json)
-vqg_add_tool(evaluate_iou LIBS vqgrasp::vqgrasp opencv_imgcodecs)
+vqg_add_tool(evaluate_iou LIBS vqgrasp_tool_dataset opencv_imgcodecs)
 vqg_add_tool(baxter_kinematics LIBS vqgrasp::kinematics)
 vqg_add_tool(calibrate_mapping LIBS vqgrasp::kinematics)
 

@@ -1,12 +1,14 @@
-// cornell_info: what a Cornell-format dataset holds, per folder and in total (images, valid
-// positive and negative rectangles, NaN drops, incomplete samples, image sizes, spread of grasp
-// openings and angles), as text or one JSON object; optionally a PNG contact sheet. It never
-// writes into the dataset folder. Without DIR it reads the built-in synthetic dataset.
+// cornell_info: what a Cornell or Jacquard dataset holds, per folder and in total (images, valid
+// positive and negative rectangles, NaN drops, incomplete samples, objects, image sizes, spread
+// of grasp openings and angles), as text or one JSON object ({images, grasps, objects, dropped}
+// first); optionally a PNG contact sheet. It never writes into the dataset folder. Without DIR it
+// reads the built-in synthetic dataset.
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "dataset_cli.hpp"
 #include "tool_app.hpp"
 #include "vqgrasp/data/contact_sheet.hpp"
 #include "vqgrasp/data/summary.hpp"
@@ -28,13 +30,16 @@ bool inside(const fs::path& path, const fs::path& dir) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "Count the images and grasp rectangles of a Cornell-format dataset (DIR and its "
-      "two-digit subfolders); without DIR, the built-in synthetic dataset.",
+      "Count the images and grasp rectangles of a Cornell dataset (DIR and its two-digit "
+      "subfolders) or a Jacquard one (DIR/<object>/); without DIR, the built-in synthetic "
+      "dataset.",
       "cornell_info"};
   std::string dir, sheet;
   bool json = false;
   int sheet_count = 20;
   app.add_option("DIR", dir, "dataset folder (default: the built-in synthetic dataset)");
+  vqgrasp::tools::DatasetArgs dataset_args;
+  vqgrasp::tools::add_dataset_options(app, dataset_args);
   app.add_flag("--json", json, "print one JSON object on stdout");
   app.add_option("--sheet", sheet, "write a PNG contact sheet (positives green, negatives red)");
   app.add_option("--sheet-count", sheet_count, "samples on the contact sheet")
@@ -47,7 +52,7 @@ int main(int argc, char** argv) {
                                 root.string() + "; cornell_info never writes there");
     if (!sheet.empty() && fs::path(sheet).extension() != ".png")
       throw vqgrasp::UsageError("--sheet " + sheet + ": the contact sheet is a .png file");
-    const data::CornellDataset dataset(root);
+    const data::GraspDataset dataset(root, vqgrasp::tools::dataset_options(dataset_args));
     const data::DatasetSummary s = data::summarise(dataset);
     if (!sheet.empty()) {
       data::ContactSheetOptions options;

@@ -7,8 +7,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
 
+#include "dataset_cli.hpp"
 #include "tool_app.hpp"
-#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
 #include "vqgrasp/data/split_spec.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
@@ -24,7 +25,7 @@ using namespace vqgrasp;
 
 namespace {
 // The images a --split names ("all" when empty); a malformed spelling is the caller's error.
-std::vector<std::size_t> select(const data::CornellDataset& dataset, const std::string& split) {
+std::vector<std::size_t> select(const data::GraspDataset& dataset, const std::string& split) {
   try {
     return data::select_images(dataset, split.empty() ? "all" : split);
   } catch (const ValueError& e) {
@@ -35,14 +36,16 @@ std::vector<std::size_t> select(const data::CornellDataset& dataset, const std::
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Score grasp predictions on a Cornell folder with the rectangle metric",
+  CLI::App app{"Score grasp predictions on a Cornell or Jacquard folder with the rectangle metric",
                "evaluate_iou"};
   std::string data_dir, checkpoint, predictions_dir, split, out_dir, iou_name = "exact";
   int top_n = 1, overlays = 10;
   bool json = false;
   app.add_option("--data", data_dir,
-                 "Cornell folder (pcdNNNNr.png, pcdNNNNcpos.txt, ...); default: the built-in "
-                 "synthetic dataset");
+                 "Cornell folder (pcdNNNNr.png, pcdNNNNcpos.txt, ...) or Jacquard folder (one "
+                 "folder an object); default: the built-in synthetic dataset");
+  tools::DatasetArgs dataset_args;
+  tools::add_dataset_options(app, dataset_args);
   auto* source = app.add_option_group("source", "what to score (one of them)");
   source->add_option("--checkpoint", checkpoint,
                      "a grasp model checkpoint (.safetensors), or a train_rggcnn2 run folder "
@@ -70,8 +73,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(32, 4096));
   app.add_flag("--json", json, "print one JSON object on stdout");
   return tools::run_tool(app, argc, argv, [&] {
-    const data::CornellDataset dataset(data_dir.empty() ? data::default_dataset()
-                                                        : fs::path(data_dir));
+    const data::GraspDataset dataset(
+        data_dir.empty() ? data::default_dataset() : fs::path(data_dir),
+        tools::dataset_options(dataset_args));
     grasp::MetricOptions options;
     options.top_n = top_n;
     options.iou_method =
@@ -91,14 +95,23 @@ int main(int argc, char** argv) {
       }
       const detect::DetectorOptions& used = detector->options();
       std::cerr << "evaluate_iou: " << detector->info().model << " from " << file.string() << ": "
-                << data::to_string(detector->input()) << " input, " << used.crop_size
-                << "-pixel window resized to " << used.input_size << ", width scale "
+                << data::to_string(detector->input()) << " input, "
+                << (dataset.kind() == data::DatasetKind::kJacquard
+                        ? std::string("the whole image")
+                        : std::to_string(used.crop_size) + "-pixel window")
+                << " resized to " << used.input_size << ", width scale "
                 << used.post_process.width_scale << "\n";
       const std::vector<std::string>& held_out = detector->info().held_out;
+      const bool other_dataset = !held_out.empty() && !data::holds_any_id(dataset, held_out);
       if (split.empty() && held_out.empty())
         std::cerr << "evaluate_iou: the checkpoint lists no held-out images; scoring all\n";
-      images = split.empty() && !held_out.empty() ? data::select_ids(dataset, held_out)
-                                                  : select(dataset, split);
+      else if (split.empty() && other_dataset)
+        std::cerr << "evaluate_iou: none of the checkpoint's " << held_out.size()
+                  << " held-out images is in " << dataset.root().string()
+                  << " (it was trained on another dataset); scoring all\n";
+      images = split.empty() && !held_out.empty() && !other_dataset
+                   ? data::select_ids(dataset, held_out)
+                   : select(dataset, split);
       predict = [&](const data::Sample& s) { return detect::detect_sample(*detector, s); };
     } else {
       images = select(dataset, split);

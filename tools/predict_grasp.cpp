@@ -1,10 +1,14 @@
 // predict_grasp: the best grasps a checkpoint finds in one image, as text or JSON (centre, angle,
 // opening, jaw, quality, corners) and as an overlay PNG; a thin main over detect::GraspDetector.
+// A Jacquard image (--dataset jacquard, or a file named <n>_<object>_RGB.png) is seen whole,
+// resized to the network side, as Jacquard is framed; any other image through the window of
+// --roi / --center, else the crop about its centre.
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "detection_cli.hpp"
 #include "tool_app.hpp"
+#include "vqgrasp/data/jacquard.hpp"
 #include "vqgrasp/detect/detection_window.hpp"
 #include "vqgrasp/grasp/grasp_report.hpp"
 
@@ -16,20 +20,31 @@ int main(int argc, char** argv) {
   tools::DetectionArgs args;
   int count = 1;
   bool json = false;
-  app.add_option("image", image_path, "the image (pcdNNNNr.png or any colour image)")
+  app.add_option("image", image_path,
+                 "the image (pcdNNNNr.png, <n>_<object>_RGB.png or any colour image)")
       ->required()
       ->check(CLI::ExistingFile);
   tools::add_detection_options(app, args, "depth image (float32 TIFF, metres) for depth models");
   app.add_option("--grasps", count, "how many grasps (best first)")->check(CLI::PositiveNumber);
   app.add_option("--overlay", overlay, "write the image with the grasps and the maps here (PNG)");
+  std::string dataset;
+  app.add_option("--dataset", dataset,
+                 "jacquard: look at the whole image; cornell: the crop about its centre "
+                 "(default: jacquard for a file named <n>_<object>_RGB.png)")
+      ->check(CLI::IsMember({"cornell", "jacquard"}));
   app.add_flag("--json", json, "print one JSON object on stdout");
   return tools::run_tool(app, argc, argv, [&] {
     detect::DetectorOptions options;
     options.peaks.max_peaks = count;
     const detect::GraspDetector detector(args.checkpoint, options);
     const cv::Mat image = tools::read_colour_image(image_path);
-    const detect::Detection detection = detect::detect_in_window(
-        detector, image, tools::read_depth_image(args), tools::detection_window(args));
+    detect::DetectionWindow window = tools::detection_window(args);
+    const bool jacquard =
+        dataset.empty() ? data::is_jacquard_image_name(image_path) : dataset == "jacquard";
+    if (jacquard && !window.roi && !window.centre)
+      window.roi = cv::Rect2d(0, 0, image.cols, image.rows);
+    const detect::Detection detection =
+        detect::detect_in_window(detector, image, tools::read_depth_image(args), window);
     if (!overlay.empty())
       tools::write_overlay(overlay, image, grasp::rectangles_of(detection.grasps), detection.maps);
     if (json)

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "dataset_cli.hpp"
 #include "tool_app.hpp"
 #include "training_flags.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
@@ -35,13 +36,16 @@ int main(int argc, char** argv) {
                "sweep_ratios"};
   train::SweepOptions sweep;
   tools::TrainingFlags flags;
-  std::string data_dir, split = "image", models = "ggcnn2,rggcnn,rggcnn2",
-                        ratios = "0.1,0.3,0.5,0.7,0.9", out_dir = "runs/sweep";
+  std::string data_dir, split, models = "ggcnn2,rggcnn,rggcnn2", ratios = "0.1,0.3,0.5,0.7,0.9",
+                               out_dir = "runs/sweep";
   tools::add_training_flags(app, sweep.train, flags);
-  app.add_option("--data", data_dir, "Cornell-format folder (default: the built-in synthetic set)");
+  app.add_option("--data", data_dir,
+                 "Cornell or Jacquard folder (default: the built-in synthetic set)");
+  tools::DatasetArgs dataset_args;
+  tools::add_dataset_options(app, dataset_args);
   app.add_option("--split", split,
                  "image, object (by folder without z.txt) or kfold:K:I: trains on its training "
-                 "part, scores its test part");
+                 "part, scores its test part (default: image for Cornell, object for Jacquard)");
   app.add_option("--models", models, "comma-separated models");
   app.add_option("--ratios", ratios, "comma-separated labelled ratios in (0, 1]");
   app.add_option("--seeds", sweep.seeds, "seeds 1..N per cell (mean ± sd when N > 1)")
@@ -63,8 +67,8 @@ int main(int argc, char** argv) {
     if (sweep.models.empty() || sweep.ratios.empty())
       throw UsageError("--models and --ratios need at least one value each");
     const fs::path data_path = data_dir.empty() ? data::default_dataset() : fs::path(data_dir);
-    const data::CornellDataset dataset(data_path);
-    if (dataset.size() == 0) throw FileError(data_path.string(), "no Cornell samples found");
+    const data::GraspDataset dataset = tools::open_dataset(data_path, dataset_args);
+    if (split.empty()) split = data::default_split(dataset.kind());
     const data::Split parts = tools::split_for_flag(dataset, split);
     if (split == "all")
       throw UsageError("--split all trains on the test images; use image, object or kfold:K:I");

@@ -9,9 +9,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "dataset_cli.hpp"
 #include "tool_app.hpp"
 #include "training_flags.hpp"
-#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/split_spec.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
@@ -43,18 +44,20 @@ int describe(const std::string& name, const std::string& options, bool json) {
 // The dataset and training images a run's checkpoint names (its split's "data" and "spec").
 struct RunData {
   fs::path path;
-  std::string spec;
+  std::string spec;  ///< "" until the dataset's kind gives its default split
+  tools::DatasetArgs dataset;
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Train RGGCNN2 and its baselines on Cornell-format data", "train_rggcnn2"};
-  std::string describe_name, data_dir, out_dir = "runs/rggcnn2", split = "image", phase = "both",
-                                       resume_dir, pretrained;
+  CLI::App app{"Train RGGCNN2 and its baselines on Cornell or Jacquard data", "train_rggcnn2"};
+  std::string describe_name, data_dir, out_dir = "runs/rggcnn2", split, phase = "both", resume_dir,
+                                       pretrained;
   bool json = false;
   train::TrainOptions options;
   tools::TrainingFlags flags;
+  tools::DatasetArgs dataset_args;
   train::RunOutput output;
   app.add_option(
       "--describe", describe_name,
@@ -65,9 +68,10 @@ int main(int argc, char** argv) {
            app.add_option("--model", options.model, "the model to train")
                ->check(CLI::IsMember(models::model_names(true))),
            app.add_option("--data", data_dir,
-                          "Cornell-format folder (default: the built-in synthetic set)"),
+                          "Cornell or Jacquard folder (default: the built-in synthetic set)"),
            app.add_option("--split", split,
-                          "all, image, object or kfold:K:I (training part is used)"),
+                          "all, image, object or kfold:K:I (training part is used; default: "
+                          "image for Cornell, object for Jacquard)"),
            app.add_option("--labelled-ratio", options.labelled_ratio,
                           "share of the training images whose labels phase 2 uses, in (0, 1]")
                ->check(CLI::Range(1e-9, 1.0)),
@@ -82,6 +86,7 @@ int main(int argc, char** argv) {
                           "seed of the partition, initialisation and order"),
            app.add_option("--out", out_dir, "folder for the checkpoints, history and pictures")})
     defining.push_back(o);
+  for (CLI::Option* o : tools::add_dataset_options(app, dataset_args)) defining.push_back(o);
   app.add_option("--resume", resume_dir,
                  "continue the interrupted run in this folder from its last.safetensors, with "
                  "the options it was started with");
@@ -106,25 +111,32 @@ int main(int argc, char** argv) {
       if (!recorded.is_object() || !recorded.contains("data") || !recorded.contains("spec"))
         throw FileError((fs::path(resume_dir) / train::kLastCheckpoint).string(),
                         "metadata 'split' names no data folder and split");
-      source = {recorded["data"].get<std::string>(), recorded["spec"].get<std::string>()};
+      source = {recorded["data"].get<std::string>(),
+                recorded["spec"].get<std::string>(),
+                {recorded.value("dataset", std::string()),
+                 recorded.value("jacquard_depth", std::string("perfect"))}};
       out_dir = resume_dir;
     } else {
       tools::apply_training_flags(flags, options);
       options.pretrain_only = phase == "pretrain";
       options.pretrained = pretrained;
-      source = {data_dir.empty() ? data::default_dataset() : fs::path(data_dir), split};
+      source = {data_dir.empty() ? data::default_dataset() : fs::path(data_dir), split,
+                dataset_args};
     }
-    const data::CornellDataset dataset(source.path);
-    if (dataset.size() == 0) throw FileError(source.path.string(), "no Cornell samples found");
+    const data::GraspDataset dataset = tools::open_dataset(source.path, source.dataset);
+    if (source.spec.empty()) source.spec = data::default_split(dataset.kind());
     const data::Split parts = tools::split_for_flag(dataset, source.spec);
     std::cerr << "train_rggcnn2: " << options.model << " on " << parts.train.size()
               << " training images (" << dataset.incomplete().size()
               << " incomplete samples skipped), labelled ratio " << options.labelled_ratio
               << (resume_dir.empty() ? "" : ", resumed from " + resume_dir) << "\n";
     output.dir = out_dir;
-    output.info.split =
-        Json{{"spec", source.spec}, {"data", fs::absolute(source.path).string()}}.dump();
-    for (std::size_t i : parts.test) output.info.held_out.push_back("pcd" + dataset[i].id);
+    output.info.split = Json{{"spec", source.spec},
+                             {"data", fs::absolute(source.path).string()},
+                             {"dataset", data::to_string(dataset.kind())},
+                             {"jacquard_depth", source.dataset.depth}}
+                            .dump();
+    for (std::size_t i : parts.test) output.info.held_out.push_back(dataset[i].name);
     try {
       run = resume_dir.empty() ? train::train_two_phase(dataset, parts.train, options, output)
                                : train::resume_two_phase(dataset, parts.train, output);

@@ -23,7 +23,7 @@ void draw_rectangles(cv::Mat& image, const std::vector<grasp::GraspRectangle>& r
 }
 }  // namespace
 
-cv::Mat contact_sheet(const CornellDataset& dataset, const ContactSheetOptions& options) {
+cv::Mat contact_sheet(const GraspDataset& dataset, const ContactSheetOptions& options) {
   if (options.max_samples < 1 || options.columns < 1 || !(options.scale > 0))
     throw ValueError("contact_sheet: max_samples, columns and scale must be positive");
   const int n = std::min(options.max_samples, static_cast<int>(dataset.size()));
@@ -36,7 +36,7 @@ cv::Mat contact_sheet(const CornellDataset& dataset, const ContactSheetOptions& 
     cv::resize(load_image(s), thumb, cv::Size(), options.scale, options.scale, cv::INTER_AREA);
     draw_rectangles(thumb, s.negatives, options.scale, cv::Scalar(0, 0, 255));
     draw_rectangles(thumb, s.positives, options.scale, cv::Scalar(0, 200, 0));
-    const std::string label = (s.folder.empty() ? "" : s.folder + "/") + "pcd" + s.id;
+    const std::string label = (s.folder.empty() ? "" : s.folder + "/") + s.name;
     cv::putText(thumb, label, {6, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar::all(0), 3,
                 cv::LINE_AA);
     cv::putText(thumb, label, {6, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar::all(255), 1,

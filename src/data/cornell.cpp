@@ -1,13 +1,11 @@
-// Discovery of Cornell samples in the dataset's own folder layout, and loading of their images.
+// Discovery of Cornell samples in the dataset's own folder layout.
 #include "vqgrasp/data/cornell.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <map>
-#include <opencv2/imgcodecs.hpp>
 #include <regex>
 
-#include "vqgrasp/data/depth.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -62,9 +60,10 @@ void scan_folder(const fs::path& dir, const std::string& folder,
 }
 }  // namespace
 
-CornellDataset::CornellDataset(const fs::path& dir) : root_(dir) {
+DatasetContents read_cornell_folder(const fs::path& dir) {
   if (!fs::is_directory(dir)) throw FileError(dir.string(), "not a folder");
   std::map<std::string, Found> ids;
+  DatasetContents contents;
   try {
     scan_folder(dir, "", ids);
     std::vector<fs::path> folders;
@@ -86,10 +85,10 @@ CornellDataset::CornellDataset(const fs::path& dir) : root_(dir) {
                                       ? "r.png, cpos.txt"
                                   : found.files.rgb.empty() ? "r.png"
                                                             : "cpos.txt";
-      incomplete_.push_back({id, found.folder, missing});
+      contents.incomplete.push_back({id, found.folder, missing});
       continue;
     }
-    Sample s{id, found.folder, found.files, {}, {}, 0, 0};
+    Sample s{id, found.folder, "pcd" + id, found.files, {}, {}, 0, 0, Framing::kAboutGrasps};
     RectangleFile pos = read_rectangle_file(s.files.positive);
     s.positives = std::move(pos.rectangles);
     s.dropped_nan_positive = pos.dropped_nan;
@@ -98,23 +97,23 @@ CornellDataset::CornellDataset(const fs::path& dir) : root_(dir) {
       s.negatives = std::move(neg.rectangles);
       s.dropped_nan_negative = neg.dropped_nan;
     }
-    samples_.push_back(std::move(s));
+    contents.samples.push_back(std::move(s));
   }
+  return contents;
 }
 
-cv::Mat load_image(const Sample& sample) {
-  cv::Mat image = cv::imread(sample.files.rgb.string(), cv::IMREAD_COLOR);
-  if (image.empty()) throw FileError(sample.files.rgb.string(), "cannot read image");
-  return image;
-}
-
-cv::Mat load_depth(const Sample& sample) {
-  if (!sample.files.depth.empty()) return inpaint_depth(read_depth_tiff(sample.files.depth));
-  if (!sample.files.point_cloud.empty())
-    return inpaint_depth(
-        read_point_cloud_depth(sample.files.point_cloud, load_image(sample).size()));
-  throw FileError(sample.files.rgb.string(),
-                  "sample " + sample.id + " has neither a d.tiff depth image nor a point cloud");
+bool looks_like_cornell(const fs::path& dir) {
+  static const std::regex pattern(R"(pcd\d+.*)");
+  const auto has_pcd_file = [&](const fs::path& folder) {
+    for (const fs::directory_entry& e : fs::directory_iterator(folder))
+      if (e.is_regular_file() && std::regex_match(e.path().filename().string(), pattern))
+        return true;
+    return false;
+  };
+  if (has_pcd_file(dir)) return true;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir))
+    if (e.is_directory() && is_sample_folder(e.path()) && has_pcd_file(e.path())) return true;
+  return false;
 }
 
 }  // namespace vqgrasp::data

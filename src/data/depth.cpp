@@ -45,7 +45,7 @@ cv::Mat read_point_cloud_depth(const std::filesystem::path& path, const cv::Size
 
 namespace {
 bool is_hole(float d) {
-  return d == 0.0f || !std::isfinite(d);
+  return !(d > 0.0f) || !std::isfinite(d);  // 0, negative (Jacquard's -1), NaN, infinity
 }
 }  // namespace
 

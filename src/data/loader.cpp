@@ -21,7 +21,7 @@ std::size_t count_batches(std::size_t n, const LoaderOptions& o) {
 }
 }  // namespace
 
-BatchLoader::BatchLoader(const CornellDataset& dataset, std::vector<std::size_t> indices,
+BatchLoader::BatchLoader(const GraspDataset& dataset, std::vector<std::size_t> indices,
                          bool labelled, const LoaderOptions& options)
     : dataset_(dataset),
       indices_(std::move(indices)),

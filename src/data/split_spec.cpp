@@ -22,7 +22,7 @@ int parse_int(const std::string& text, const std::string& spec) {
 }
 }  // namespace
 
-Split make_split(const CornellDataset& dataset, const std::string& spec) {
+Split make_split(const GraspDataset& dataset, const std::string& spec) {
   const std::size_t n = dataset.size();
   if (spec == "all") {
     Split s;
@@ -33,8 +33,7 @@ Split make_split(const CornellDataset& dataset, const std::string& spec) {
   }
   if (spec == "image") return split_image_wise(n);
   if (spec == "object") {
-    const std::filesystem::path list = dataset.root() / "z.txt";
-    return split_object_wise(object_ids(dataset, std::filesystem::exists(list) ? list : ""));
+    return split_object_wise(dataset_objects(dataset));
   }
   if (spec.rfind("kfold:", 0) == 0) {
     const std::string rest = spec.substr(6);
@@ -50,23 +49,38 @@ Split make_split(const CornellDataset& dataset, const std::string& spec) {
   bad(spec, "unknown split");
 }
 
-std::vector<std::size_t> select_images(const CornellDataset& dataset, const std::string& split) {
+std::vector<std::size_t> select_images(const GraspDataset& dataset, const std::string& split) {
   return make_split(dataset, split).test;
 }
 
-std::vector<std::size_t> select_ids(const CornellDataset& dataset,
-                                    const std::vector<std::string>& ids) {
+namespace {
+// Every sample's position under its id and under its name.
+std::map<std::string, std::size_t> positions_by_id(const GraspDataset& dataset) {
   std::map<std::string, std::size_t> position;
-  for (std::size_t i = 0; i < dataset.size(); ++i) position[dataset[i].id] = i;
+  for (std::size_t i = 0; i < dataset.size(); ++i)
+    position[dataset[i].id] = position[dataset[i].name] = i;
+  return position;
+}
+}  // namespace
+
+std::vector<std::size_t> select_ids(const GraspDataset& dataset,
+                                    const std::vector<std::string>& ids) {
+  const std::map<std::string, std::size_t> position = positions_by_id(dataset);
   std::vector<std::size_t> out;
   for (const std::string& id : ids) {
-    const std::string digits = id.rfind("pcd", 0) == 0 ? id.substr(3) : id;
-    const auto it = position.find(digits);
+    const auto it = position.find(id);
     if (it == position.end())
       throw ValueError("sample '" + id + "' is not in the dataset at " + dataset.root().string());
     out.push_back(it->second);
   }
   return out;
+}
+
+bool holds_any_id(const GraspDataset& dataset, const std::vector<std::string>& ids) {
+  const std::map<std::string, std::size_t> position = positions_by_id(dataset);
+  for (const std::string& id : ids)
+    if (position.count(id) > 0) return true;
+  return false;
 }
 
 }  // namespace vqgrasp::data

@@ -72,7 +72,7 @@ Split split_object_wise(const std::vector<std::string>& object_of_sample, double
   return split;
 }
 
-std::vector<std::string> object_ids(const CornellDataset& dataset,
+std::vector<std::string> object_ids(const GraspDataset& dataset,
                                     const std::filesystem::path& object_list) {
   std::vector<std::string> ids;
   if (object_list.empty()) {
@@ -97,6 +97,11 @@ std::vector<std::string> object_ids(const CornellDataset& dataset,
     ids.push_back(it->second);
   }
   return ids;
+}
+
+std::vector<std::string> dataset_objects(const GraspDataset& dataset) {
+  const std::filesystem::path list = dataset.root() / "z.txt";
+  return object_ids(dataset, std::filesystem::exists(list) ? list : "");
 }
 
 std::vector<Split> k_fold(std::size_t n, int k, std::optional<std::uint64_t> shuffle_seed) {

@@ -1,4 +1,5 @@
-// Counting and statistics over a Cornell dataset, and their text and JSON reports.
+// Counting and statistics over a grasping dataset (Cornell or Jacquard), and their text and JSON
+// reports.
 #include "vqgrasp/data/summary.hpp"
 
 #include <algorithm>
@@ -6,8 +7,10 @@
 #include <fstream>
 #include <iomanip>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
+#include "vqgrasp/data/splits.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/support/units.hpp"
 
@@ -78,8 +81,9 @@ cv::Size png_size(const std::filesystem::path& path) {
   return {be32(16), be32(20)};
 }
 
-DatasetSummary summarise(const CornellDataset& dataset) {
+DatasetSummary summarise(const GraspDataset& dataset) {
   DatasetSummary s;
+  const std::vector<std::string> objects = dataset_objects(dataset);
   s.angle_histogram.assign(6, 0);
   std::vector<double> openings, jaws, angles;
   for (const Sample& sample : dataset.samples()) {
@@ -106,19 +110,25 @@ DatasetSummary summarise(const CornellDataset& dataset) {
     s.folders[folder_key(inc.folder, dataset.root())].incomplete += 1;
     s.total.incomplete += 1;
   }
+  s.objects = static_cast<int>(std::set<std::string>(objects.begin(), objects.end()).size());
   s.opening = spread(openings);
   s.jaw = spread(jaws);
   s.angle_degrees = spread(angles);
   return s;
 }
 
-std::string summary_json(const CornellDataset& dataset, const DatasetSummary& s) {
+std::string summary_json(const GraspDataset& dataset, const DatasetSummary& s) {
   nlohmann::json folders = nlohmann::json::object();
   for (const auto& [name, counts] : s.folders) folders[name] = to_json(counts);
   std::vector<nlohmann::json> incomplete;
   for (const IncompleteSample& i : dataset.incomplete())
     incomplete.push_back({{"id", i.id}, {"folder", i.folder}, {"missing", i.missing}});
   return nlohmann::json{{"path", dataset.root().string()},
+                        {"dataset", to_string(dataset.kind())},
+                        {"images", s.total.images},
+                        {"grasps", s.total.positive},
+                        {"objects", s.objects},
+                        {"dropped", s.total.dropped_nan_positive + s.total.dropped_nan_negative},
                         {"total", to_json(s.total)},
                         {"folders", folders},
                         {"image_sizes", s.image_sizes},
@@ -130,12 +140,14 @@ std::string summary_json(const CornellDataset& dataset, const DatasetSummary& s)
       .dump();
 }
 
-std::string summary_text(const CornellDataset& dataset, const DatasetSummary& s) {
+std::string summary_text(const GraspDataset& dataset, const DatasetSummary& s) {
   std::ostringstream out;
   out << dataset.root().string() << "\n"
       << "folder   images  positive  negative  nan_pos  nan_neg  incomplete\n";
   for (const auto& [name, counts] : s.folders) print_counts(out, name, counts);
   print_counts(out, "total", s.total);
+  out << "dataset: " << to_string(dataset.kind()) << ", " << s.objects
+      << (s.objects == 1 ? " object" : " objects") << "\n";
   out << "image sizes:";
   for (const auto& [size, n] : s.image_sizes) out << " " << size << " x" << n;
   out << "\n";
@@ -146,8 +158,9 @@ std::string summary_text(const CornellDataset& dataset, const DatasetSummary& s)
   for (int n : s.angle_histogram) out << " " << n;
   out << "\n";
   for (const IncompleteSample& i : dataset.incomplete())
-    out << "incomplete: " << (i.folder.empty() ? "" : i.folder + "/") << "pcd" << i.id << " lacks "
-        << i.missing << "\n";
+    out << "incomplete: " << (i.folder.empty() ? "" : i.folder + "/")
+        << (dataset.kind() == DatasetKind::kCornell ? "pcd" : "") << i.id << " lacks " << i.missing
+        << "\n";
   return out.str();
 }
 

@@ -155,7 +155,9 @@ Detection GraspDetector::run(const cv::Mat& bgr, const cv::Mat& depth,
 ImagePrediction detect_sample(const GraspDetector& detector, const data::Sample& sample) {
   const cv::Mat image = data::load_image(sample);
   const cv::Mat depth = data::needs_depth(detector.input()) ? data::load_depth(sample) : cv::Mat();
-  const Detection d = sample.positives.empty()
+  const Detection d = sample.framing == data::Framing::kWholeImage
+                          ? detector.detect(image, depth, cv::Rect2d(0, 0, image.cols, image.rows))
+                      : sample.positives.empty()
                           ? detector.detect(image, depth)
                           : detector.detect_at(image, depth, grasp::mean_centre(sample.positives));
   return {grasp::rectangles_of(d.grasps), d.maps};

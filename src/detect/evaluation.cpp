@@ -54,7 +54,7 @@ Predictor file_predictor(const PredictionFolder& folder) {
   };
 }
 
-Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::size_t>& indices,
+Evaluation evaluate(const data::GraspDataset& dataset, const std::vector<std::size_t>& indices,
                     const Predictor& predict, const grasp::MetricOptions& options,
                     const ImageCallback& on_image) {
   Evaluation out;
@@ -66,7 +66,7 @@ Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::
     const data::Sample& sample = dataset[indices[k]];
     const std::optional<ImagePrediction> prediction = predict(sample);
     ImageResult result;
-    result.id = "pcd" + sample.id;
+    result.id = sample.name;
     result.folder = sample.folder;
     result.missing = !prediction.has_value();
     result.score =

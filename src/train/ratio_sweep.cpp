@@ -66,7 +66,7 @@ SweepCell read_cell(const fs::path& path) {
 }
 
 // Trains into `dir`, or resumes the run cut off there.
-TrainingRun train_or_resume(const data::CornellDataset& dataset,
+TrainingRun train_or_resume(const data::GraspDataset& dataset,
                             const std::vector<std::size_t>& train, const TrainOptions& options,
                             const fs::path& dir) {
   RunOutput output;
@@ -91,7 +91,7 @@ fs::path pretrain_folder(const fs::path& out, std::uint64_t seed) {
   return out / ("pretrain-seed" + std::to_string(seed));
 }
 
-SweepResult run_sweep(const data::CornellDataset& dataset, const data::Split& split,
+SweepResult run_sweep(const data::GraspDataset& dataset, const data::Split& split,
                       const SweepOptions& options, const fs::path& out,
                       const SweepCallback& on_cell) {
   bool any_cascade = false;

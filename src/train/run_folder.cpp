@@ -31,7 +31,7 @@ RunRecord read_run(const fs::path& dir) {
   return record;
 }
 
-std::string training_images_stamp(const data::CornellDataset& dataset,
+std::string training_images_stamp(const data::GraspDataset& dataset,
                                   const std::vector<std::size_t>& train) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;  // FNV-1a over the ids, each ended by a 0 byte
   for (std::size_t i : train) {

@@ -154,7 +154,7 @@ std::string with_input_channels(const models::ModelEntry& entry, const std::stri
 
 // Scores `images` with the detector evaluate_iou uses (the training crop and size, top-1,
 // exact IoU), then puts the model back in training mode.
-detect::Evaluation validate(const data::CornellDataset& dataset,
+detect::Evaluation validate(const data::GraspDataset& dataset,
                             const std::vector<std::size_t>& images,
                             const std::shared_ptr<models::Model>& model,
                             const TrainOptions& options) {
@@ -245,7 +245,7 @@ void load_pretrained(models::Cascade& cascade, const std::filesystem::path& path
   }
 }
 
-TrainingRun run_training(const data::CornellDataset& dataset, const std::vector<std::size_t>& train,
+TrainingRun run_training(const data::GraspDataset& dataset, const std::vector<std::size_t>& train,
                          const TrainOptions& options, const RunOutput& output,
                          const EpochCallback& on_epoch, const ResumePoint* resume) {
   const models::ModelEntry* entry = models::find_model(options.model);
@@ -362,13 +362,13 @@ TrainingRun run_training(const data::CornellDataset& dataset, const std::vector<
 }
 }  // namespace
 
-TrainingRun train_two_phase(const data::CornellDataset& dataset,
+TrainingRun train_two_phase(const data::GraspDataset& dataset,
                             const std::vector<std::size_t>& train, const TrainOptions& options,
                             const RunOutput& output, const EpochCallback& on_epoch) {
   return run_training(dataset, train, options, output, on_epoch, nullptr);
 }
 
-TrainingRun resume_two_phase(const data::CornellDataset& dataset,
+TrainingRun resume_two_phase(const data::GraspDataset& dataset,
                              const std::vector<std::size_t>& train, const RunOutput& output,
                              const EpochCallback& on_epoch) {
   const RunRecord record = read_run(output.dir);

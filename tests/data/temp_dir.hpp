@@ -42,4 +42,10 @@ inline std::filesystem::path shared_cornell_dir() {
   return std::filesystem::is_directory(dir / "01") ? dir : std::filesystem::path();
 }
 
+/// The shared real Jacquard samples, or "" when the configured folder is absent.
+inline std::filesystem::path shared_jacquard_dir() {
+  const std::filesystem::path dir = std::filesystem::path(VQG_SHARED_DATA_DIR) / "jacquard_samples";
+  return std::filesystem::is_directory(dir) ? dir : std::filesystem::path();
+}
+
 }  // namespace vqgrasp::data::testing

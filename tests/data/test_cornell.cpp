@@ -7,7 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "temp_dir.hpp"
-#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/depth.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
 #include "vqgrasp/support/error.hpp"
@@ -30,14 +30,13 @@ void write_sample(const TempDir& dir, const std::string& folder, const std::stri
   dir.write(prefix + "cpos.txt", kRectangle);
 }
 
-int total(const CornellDataset& d, int Sample::*count) {
+int total(const GraspDataset& d, int Sample::*count) {
   int n = 0;
   for (const Sample& s : d.samples()) n += s.*count;
   return n;
 }
 
-std::size_t total_rectangles(const CornellDataset& d,
-                             std::vector<grasp::GraspRectangle> Sample::*r) {
+std::size_t total_rectangles(const GraspDataset& d, std::vector<grasp::GraspRectangle> Sample::*r) {
   std::size_t n = 0;
   for (const Sample& s : d.samples()) n += (s.*r).size();
   return n;
@@ -53,7 +52,7 @@ TEST(CornellDataset, FindsSamplesInTheFolderAndTwoDigitSubfoldersSortedById) {
   write_sample(dir, "backgrounds", "0500");  // not a two-digit folder: ignored
   write_sample(dir, "1", "0600");
   dir.write("01/pcd0100cneg.txt", kRectangle + kRectangle);
-  const CornellDataset d(dir.path());
+  const GraspDataset d(dir.path());
   ASSERT_EQ(d.size(), 4u);
   EXPECT_EQ(d[0].id, "0003");
   EXPECT_EQ(d[0].folder, "");
@@ -73,7 +72,7 @@ TEST(CornellDataset, IncompleteSamplesAreCountedNotLoaded) {
   dir.write("01/pcd0101cpos.txt", kRectangle);    // no image
   write_png(dir.path() / "01" / "pcd0102r.png");  // no rectangles
   dir.write("01/pcd0103cneg.txt", kRectangle);    // neither
-  const CornellDataset d(dir.path());
+  const GraspDataset d(dir.path());
   EXPECT_EQ(d.size(), 1u);
   ASSERT_EQ(d.incomplete().size(), 3u);
   EXPECT_EQ(d.incomplete()[0].id, "0101");
@@ -88,7 +87,7 @@ TEST(CornellDataset, DuplicateIdIsAnErrorNamingBothFiles) {
   write_sample(dir, "01", "0100");
   write_sample(dir, "02", "0100");
   try {
-    CornellDataset d(dir.path());
+    GraspDataset d(dir.path());
     FAIL() << "expected FileError";
   } catch (const FileError& e) {
     const std::string what = e.what();
@@ -102,8 +101,8 @@ TEST(CornellDataset, MalformedRectangleFileAndMissingFolderAreErrors) {
   TempDir dir;
   write_sample(dir, "01", "0100");
   dir.write("01/pcd0100cneg.txt", "1 1\n2 2\n");
-  EXPECT_THROW(CornellDataset{dir.path()}, FileError);
-  EXPECT_THROW(CornellDataset{dir.path() / "nothing"}, FileError);
+  EXPECT_THROW(GraspDataset{dir.path()}, FileError);
+  EXPECT_THROW(GraspDataset{dir.path() / "nothing"}, FileError);
 }
 
 TEST(Depth, PointCloudGivesRangeInMetresAtTheIndexedPixel) {
@@ -147,7 +146,7 @@ TEST(Depth, SampleDepthFromPointCloudWhenNoTiffAndErrorWithNeither) {
   write_sample(dir, "01", "0100");
   write_sample(dir, "01", "0101");
   dir.write("01/pcd0100.txt", "DATA ascii\n0 0 500 0 0\n0 0 500 0 47\n");
-  const CornellDataset d(dir.path());
+  const GraspDataset d(dir.path());
   const cv::Mat depth = load_depth(d[0]);
   ASSERT_EQ(depth.size(), cv::Size(8, 6));
   EXPECT_NEAR(depth.at<float>(3, 4), 0.5, 1e-3);  // an inpainted hole between the two points
@@ -158,7 +157,7 @@ TEST(Depth, SampleDepthFromPointCloudWhenNoTiffAndErrorWithNeither) {
 TEST(RealCornell, FolderOneCountsMatchSources) {
   const fs::path root = testing::shared_cornell_dir();
   if (root.empty()) GTEST_SKIP() << "shared Cornell samples not found under " VQG_SHARED_DATA_DIR;
-  const CornellDataset d(root / "01");
+  const GraspDataset d(root / "01");
   EXPECT_EQ(d.size(), 20u);
   EXPECT_EQ(total_rectangles(d, &Sample::positives), 92u);
   EXPECT_EQ(total_rectangles(d, &Sample::negatives), 55u);
@@ -171,7 +170,7 @@ TEST(RealCornell, FolderOneCountsMatchSources) {
     EXPECT_EQ(s.negatives.empty(), s.id == "0154") << s.id;
   }
   // The whole folder (01 plus the ignored backgrounds/ and variants/) gives the same samples.
-  const CornellDataset whole(root);
+  const GraspDataset whole(root);
   EXPECT_EQ(whole.size(), 20u);
   EXPECT_EQ(whole[0].folder, "01");
 }
@@ -192,7 +191,7 @@ TEST(RealCornell, NanRowsDroppedEqualTheCleanedVariant) {
 TEST(RealCornell, ImagesAndDepthLoad) {
   const fs::path root = testing::shared_cornell_dir();
   if (root.empty()) GTEST_SKIP() << "shared Cornell samples not found under " VQG_SHARED_DATA_DIR;
-  const CornellDataset d(root / "01");
+  const GraspDataset d(root / "01");
   const cv::Mat image = load_image(d[0]);
   const cv::Mat depth = load_depth(d[0]);
   EXPECT_EQ(image.size(), cv::Size(640, 480));

@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "temp_dir.hpp"
+#include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
 #include "vqgrasp/data/sample_prep.hpp"
 #include "vqgrasp/support/error.hpp"
@@ -70,7 +71,7 @@ TEST(SamplePrep, LabelledSampleHasTargetsOnTheGraspsAndUnlabelledOnlyTheImage) {
   ASSERT_TRUE(cv::imwrite((dir.path() / "pcd0100d.tiff").string(), depth));
   write_rectangle_file(dir.path() / "pcd0100cpos.txt",
                        {grasp::Grasp{{430, 320}, 0.0, 60, 20}.as_rectangle()});
-  const CornellDataset d(dir.path());
+  const GraspDataset d(dir.path());
   SampleOptions options;
   options.input = InputKind::kRgbd;
   options.crop.crop_size = 200;
@@ -103,7 +104,7 @@ namespace vqgrasp::data {
 TEST(SamplePrep, RealSampleAugmentedKeepsItsGraspsOnTheCrop) {
   const std::filesystem::path root = testing::shared_cornell_dir();
   if (root.empty()) GTEST_SKIP() << "shared Cornell samples not found under " VQG_SHARED_DATA_DIR;
-  const CornellDataset d(root / "01");
+  const GraspDataset d(root / "01");
   SampleOptions options;
   options.crop.random_rotate = true;
   options.crop.random_zoom = true;

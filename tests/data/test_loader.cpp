@@ -19,7 +19,7 @@ class Loader : public ::testing::Test {
   // folder in the build tree, which also exercises the cache's atomic publication.
   static void SetUpTestSuite() {
     setenv("XDG_CACHE_HOME", VQG_BINARY_DIR "/tests/cache", 1);
-    dataset_ = new CornellDataset(synthetic_dataset({5, 12}));
+    dataset_ = new GraspDataset(synthetic_dataset({5, 12}));
   }
   static void TearDownTestSuite() { delete dataset_; }
   static LoaderOptions small(int workers) {
@@ -45,9 +45,9 @@ class Loader : public ::testing::Test {
     while (auto b = loader.next()) out.push_back(std::move(*b));
     return out;
   }
-  static CornellDataset* dataset_;
+  static GraspDataset* dataset_;
 };
-CornellDataset* Loader::dataset_ = nullptr;
+GraspDataset* Loader::dataset_ = nullptr;
 
 bool same(const Tensor& a, const Tensor& b) {
   return a.shape() == b.shape() && a.to_vector() == b.to_vector();

@@ -21,7 +21,7 @@ class ImageSelection : public ::testing::Test {
 }  // namespace
 
 TEST_F(ImageSelection, SplitSpellings) {
-  const CornellDataset dataset(kCornell / "01");
+  const GraspDataset dataset(kCornell / "01");
   const std::vector<std::size_t> all = select_images(dataset, "all");
   ASSERT_EQ(all.size(), 20u);
   for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(all[i], i);
@@ -34,14 +34,14 @@ TEST_F(ImageSelection, SplitSpellings) {
 }
 
 TEST_F(ImageSelection, BadSpellingsAreValueErrors) {
-  const CornellDataset dataset(kCornell / "01");
+  const GraspDataset dataset(kCornell / "01");
   for (const char* bad :
        {"images", "kfold:4", "kfold:x:1", "kfold:4:4", "kfold:1:0", "kfold:30:0", "kfold:4:-1", ""})
     EXPECT_THROW(select_images(dataset, bad), ValueError) << bad;
 }
 
 TEST_F(ImageSelection, HeldOutIdsWithOrWithoutPrefix) {
-  const CornellDataset dataset(kCornell / "01");
+  const GraspDataset dataset(kCornell / "01");
   const std::vector<std::size_t> picked = select_ids(dataset, {"pcd0199", "0100", "0120"});
   ASSERT_EQ(picked.size(), 3u);
   EXPECT_EQ(dataset[picked[0]].id, "0199");

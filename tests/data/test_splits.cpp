@@ -61,7 +61,7 @@ TEST(Splits, ObjectIdsFromZListOrFolders) {
     const cv::Mat black(4, 4, CV_8UC3, cv::Scalar::all(0));
     ASSERT_TRUE(cv::imwrite((dir.path() / (p + "r.png")).string(), black));
   }
-  const CornellDataset d(dir.path());
+  const GraspDataset d(dir.path());
   EXPECT_EQ(object_ids(d), (std::vector<std::string>{"01", "01", "02"}));
   const auto z = dir.write("z.txt", "100 7 mug\r\n0101 7 mug\npcd0200 9 shoe \n");
   EXPECT_EQ(object_ids(d, z), (std::vector<std::string>{"7", "7", "9"}));

@@ -27,7 +27,7 @@ class SummaryReport : public ::testing::Test {
 };
 
 TEST_F(SummaryReport, JsonHasTheCountsSpreadsAndIncompleteSamples) {
-  const CornellDataset dataset(dir_.path());
+  const GraspDataset dataset(dir_.path());
   const nlohmann::json j = nlohmann::json::parse(summary_json(dataset, summarise(dataset)));
   EXPECT_EQ(j["path"], dir_.path().string());
   EXPECT_EQ(j["total"]["images"], 2);
@@ -45,7 +45,7 @@ TEST_F(SummaryReport, JsonHasTheCountsSpreadsAndIncompleteSamples) {
 }
 
 TEST_F(SummaryReport, TextHasATableAndOneLinePerSpread) {
-  const CornellDataset dataset(dir_.path());
+  const GraspDataset dataset(dir_.path());
   const std::string text = summary_text(dataset, summarise(dataset));
   EXPECT_EQ(text.rfind(dir_.path().string() + "\nfolder   images  positive", 0), 0u) << text;
   EXPECT_NE(text.find("\n01            2         2         0"), std::string::npos) << text;

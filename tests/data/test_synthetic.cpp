@@ -6,7 +6,7 @@
 #include <thread>
 
 #include "temp_dir.hpp"
-#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/sample_prep.hpp"
 #include "vqgrasp/data/splits.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
@@ -83,7 +83,7 @@ TEST(SyntheticDataset, PassesThroughTheReaderSplitsAndSamplePreparation) {
   int last = 0;
   write_synthetic_dataset(root, {7, 12}, [&](int done) { last = std::max(last, done); });
   EXPECT_EQ(last, 12);
-  const CornellDataset d(root);
+  const GraspDataset d(root);
   ASSERT_EQ(d.size(), 12u);
   EXPECT_TRUE(d.incomplete().empty());
   EXPECT_EQ(d[0].id, "0100");
@@ -120,7 +120,7 @@ TEST(SyntheticDataset, CacheIsFilledOnceAtomicallyEvenByRacingThreads) {
   b.join();
   EXPECT_EQ(paths[0], paths[1]);
   EXPECT_EQ(paths[0], dir.path() / "vqgrasp" / "synthetic-cornell-v1-seed21-n6");
-  EXPECT_EQ(CornellDataset(paths[0]).size(), 6u);
+  EXPECT_EQ(GraspDataset(paths[0]).size(), 6u);
   int entries = 0;
   for (const auto& e : fs::directory_iterator(dir.path() / "vqgrasp")) {
     ++entries;

@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "temp_dir.hpp"
-#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/summary.hpp"
 
 namespace vqgrasp::data {
@@ -118,7 +118,7 @@ TEST(MakeSyntheticCornellTool, WritesANewFolderOnceAndReportsJson) {
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("path"), set.string());
   EXPECT_EQ(j.at("count"), 4);
-  EXPECT_EQ(CornellDataset(set).size(), 4u);
+  EXPECT_EQ(GraspDataset(set).size(), 4u);
   const ToolRun again = run(dir, "make_synthetic_cornell", "--count 4 --out " + set.string());
   EXPECT_EQ(again.code, 1);
   EXPECT_NE(again.err.find("already exists"), std::string::npos) << again.err;

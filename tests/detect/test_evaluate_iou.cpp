@@ -14,7 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "tool_runner.hpp"
-#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
 #include "vqgrasp/detect/evaluation.hpp"
 #include "vqgrasp/support/units.hpp"
@@ -36,7 +36,7 @@ class EvaluateIou : public testing::CornellToolTest {
 
   // Writes every sample's positives, each changed by `change`, as its prediction file.
   template <typename Change>
-  void write_predictions(const data::CornellDataset& dataset, Change change) {
+  void write_predictions(const data::GraspDataset& dataset, Change change) {
     for (const data::Sample& s : dataset.samples()) {
       std::vector<GraspRectangle> out;
       for (const GraspRectangle& r : s.positives) out.push_back(change(r));
@@ -68,7 +68,7 @@ double angle_gap_degrees(const GraspRectangle& a, const GraspRectangle& b) {
 }
 
 TEST_F(EvaluateIou, GroundTruthAsPredictionsScoresEverything) {
-  const data::CornellDataset dataset(kCornell);
+  const data::GraspDataset dataset(kCornell);
   write_predictions(dataset, [](const GraspRectangle& r) { return r; });
   const testing::ToolRun run = evaluate();
   ASSERT_EQ(run.status, 0) << run.err;
@@ -87,7 +87,7 @@ TEST_F(EvaluateIou, GroundTruthAsPredictionsScoresEverything) {
 }
 
 TEST_F(EvaluateIou, EveryPredictionTurnedBy45DegreesScoresNothing) {
-  const data::CornellDataset dataset(kCornell);
+  const data::GraspDataset dataset(kCornell);
   for (const double sense : {1.0, -1.0}) {
     write_predictions(
         dataset, [&](const GraspRectangle& r) { return r.rotated(sense * kPi / 4, r.centre()); });
@@ -99,7 +99,7 @@ TEST_F(EvaluateIou, EveryPredictionTurnedBy45DegreesScoresNothing) {
 }
 
 TEST_F(EvaluateIou, ShiftAlongTheGraspAxisMatchesAnIndependentComputation) {
-  const data::CornellDataset dataset(kCornell);
+  const data::GraspDataset dataset(kCornell);
   auto shift = [](const GraspRectangle& r) {
     const cv::Point2d axis = r.corner(1) - r.corner(0);
     return r.translated(axis * 0.5);  // half the opening along the axis
@@ -134,7 +134,7 @@ TEST_F(EvaluateIou, ShiftAlongTheGraspAxisMatchesAnIndependentComputation) {
 }
 
 TEST_F(EvaluateIou, MissingPredictionFileIsAListedFailure) {
-  const data::CornellDataset dataset(kCornell);
+  const data::GraspDataset dataset(kCornell);
   write_predictions(dataset, [](const GraspRectangle& r) { return r; });
   fs::remove(dir_ / "predictions" / "pcd0103grasps.txt");
   const testing::ToolRun run = evaluate();
@@ -149,7 +149,7 @@ TEST_F(EvaluateIou, MissingPredictionFileIsAListedFailure) {
 }
 
 TEST_F(EvaluateIou, NanRowsAreDroppedAsTheReaderDropsThem) {
-  const data::CornellDataset dataset(kCornell);
+  const data::GraspDataset dataset(kCornell);
   write_predictions(dataset, [](const GraspRectangle& r) { return r; });
   // pcd0100: a NaN rectangle first, then a far-away one, then the ground truth.
   const fs::path file = dir_ / "predictions" / "pcd0100grasps.txt";
@@ -169,7 +169,7 @@ TEST_F(EvaluateIou, NanRowsAreDroppedAsTheReaderDropsThem) {
 
 TEST_F(EvaluateIou, PredictionsMayMirrorTheDatasetFolders) {
   // The positives as predictions under predictions/01/, the dataset read from its parent.
-  const data::CornellDataset dataset(kCornell.parent_path());
+  const data::GraspDataset dataset(kCornell.parent_path());
   fs::create_directories(dir_ / "predictions" / "01");
   for (const data::Sample& s : dataset.samples())
     data::write_rectangle_file(dir_ / "predictions" / "01" / ("pcd" + s.id + "grasps.txt"),
@@ -184,7 +184,7 @@ TEST_F(EvaluateIou, PredictionsMayMirrorTheDatasetFolders) {
 // A predictor with Q maps whose peaks are 0.1, 0.3, 0.5, 0.7 on the first four images and a grasp
 // only on the two above 0.4: two images undetected, peaks min 0.1, median 0.4, max 0.7.
 TEST_F(EvaluateIou, CountsUndetectedImagesAndSpreadsTheQPeaks) {
-  const data::CornellDataset dataset(kCornell);
+  const data::GraspDataset dataset(kCornell);
   std::map<std::string, double> peak;
   const std::vector<std::size_t> first_four{0, 1, 2, 3};
   for (std::size_t i : first_four) peak[dataset[i].id] = 0.1 + 0.2 * static_cast<double>(i);
@@ -215,7 +215,7 @@ TEST_F(EvaluateIou, CountsUndetectedImagesAndSpreadsTheQPeaks) {
 }
 
 TEST_F(EvaluateIou, PredictionFilesHaveNoQPeaks) {
-  const data::CornellDataset dataset(kCornell);
+  const data::GraspDataset dataset(kCornell);
   write_predictions(dataset, [](const GraspRectangle& r) { return r; });
   const Json j = Json::parse(evaluate().out);
   EXPECT_EQ(j["undetected"], 0);
@@ -226,7 +226,7 @@ TEST_F(EvaluateIou, PredictionFilesHaveNoQPeaks) {
 }
 
 TEST_F(EvaluateIou, OutWritesCsvJsonAndOverlays) {
-  const data::CornellDataset dataset(kCornell);
+  const data::GraspDataset dataset(kCornell);
   write_predictions(dataset, [](const GraspRectangle& r) { return r.translated({15, 0}); });
   const testing::ToolRun run =
       evaluate("--json --out '" + (dir_ / "out").string() + "' --overlays 3 --split kfold:5:0");

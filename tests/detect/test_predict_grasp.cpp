@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "tool_runner.hpp"
-#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
 
@@ -38,7 +38,7 @@ TEST_F(CheckpointTools, PredictGraspReturnsWhatEvaluateIouDetects) {
   const cv::Mat overlay = cv::imread((dir_ / "out" / "overlays" / "pcd0100.png").string());
   EXPECT_EQ(overlay.size(), cv::Size(640 + 3 * 480, 480));
 
-  const data::CornellDataset dataset(kCornell);
+  const data::GraspDataset dataset(kCornell);
   int compared = 0;
   for (std::size_t i = 0; i < 2; ++i) {
     const data::Sample& s = dataset[i];

@@ -1,11 +1,12 @@
-// Running a built tool from a test (its exit status, stdout and stderr), and a fixture that
-// needs the real Cornell samples and gives each test a fresh temporary folder.
+// Running a built tool from a test (its exit status, stdout and stderr), and fixtures that need
+// the real Cornell (or Jacquard) samples and give each test a fresh temporary folder.
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include "support/tool_run.hpp"
 
@@ -26,19 +27,32 @@ inline std::filesystem::path cornell_dir() {
   return std::filesystem::path(VQG_SHARED_DATA_DIR) / "cornell" / "01";
 }
 
-/// Skips (saying why) without the real samples; dir_ is an empty folder named after the test.
-class CornellToolTest : public ::testing::Test {
+/// ../shared/data/jacquard_samples: 33 real Jacquard images of 7 objects.
+inline std::filesystem::path jacquard_dir() {
+  return std::filesystem::path(VQG_SHARED_DATA_DIR) / "jacquard_samples";
+}
+
+/// Skips (saying why) without `data`; dir_ is an empty folder named after the test.
+class SharedDataToolTest : public ::testing::Test {
  protected:
+  explicit SharedDataToolTest(std::filesystem::path data) : data_(std::move(data)) {}
   void SetUp() override {
-    if (!std::filesystem::is_directory(cornell_dir()))
-      GTEST_SKIP() << "the real Cornell samples are not at " << cornell_dir();
+    if (!std::filesystem::is_directory(data_))
+      GTEST_SKIP() << "the real samples are not at " << data_;
     dir_ = std::filesystem::temp_directory_path() /
            ("vqg_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path data_;
   std::filesystem::path dir_;
+};
+
+/// Needs the real Cornell samples.
+class CornellToolTest : public SharedDataToolTest {
+ protected:
+  CornellToolTest() : SharedDataToolTest(cornell_dir()) {}
 };
 
 }  // namespace vqgrasp::testing

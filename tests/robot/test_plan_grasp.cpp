@@ -12,7 +12,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
-#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
 #include "vqgrasp/kinematics/gripper.hpp"
 #include "vqgrasp/robot/grasp_depth.hpp"
@@ -225,7 +225,7 @@ TEST_F(PlanGrasp, DetectorToPlanWithACheckpointTrainedInTheTest) {
       std::filesystem::temp_directory_path() / ("vqg_robot_train_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   data::write_synthetic_dataset(dir, {5, 6});
-  const data::CornellDataset dataset(dir);
+  const data::GraspDataset dataset(dir);
   train::TrainOptions t;
   t.model = "ggcnn2";
   t.grasp_epochs = 3;

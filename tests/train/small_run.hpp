@@ -14,7 +14,7 @@
 
 namespace vqgrasp::train {
 
-inline const data::CornellDataset& small_dataset() {
+inline const data::GraspDataset& small_dataset() {
   namespace fs = std::filesystem;
   static const fs::path dir = [] {
     const fs::path d = fs::temp_directory_path() / ("vqg_train_test_" + std::to_string(getpid()));
@@ -22,7 +22,7 @@ inline const data::CornellDataset& small_dataset() {
     data::write_synthetic_dataset(d, {5, 10});
     return d;
   }();
-  static const data::CornellDataset dataset(dir);
+  static const data::GraspDataset dataset(dir);
   return dataset;
 }
 

@@ -76,7 +76,7 @@ class Resume : public ::testing::Test {
 };
 
 TEST_F(Resume, AStoppedRunResumesToTheWeightsOfAnUninterruptedOne) {
-  const data::CornellDataset& dataset = small_dataset();
+  const data::GraspDataset& dataset = small_dataset();
   const TrainOptions options = resumable_options();
   const fs::path whole = fresh_dir("whole");
   const TrainingRun uninterrupted = train_two_phase(dataset, eight(), options, into(whole));
@@ -106,7 +106,7 @@ TEST_F(Resume, AStoppedRunResumesToTheWeightsOfAnUninterruptedOne) {
 }
 
 TEST_F(Resume, RefusesAFolderWithoutARunAndOtherTrainingImages) {
-  const data::CornellDataset& dataset = small_dataset();
+  const data::GraspDataset& dataset = small_dataset();
   const fs::path empty = fresh_dir("empty");
   fs::create_directories(empty);
   EXPECT_THROW(resume_two_phase(dataset, eight(), into(empty)), FileError);
@@ -127,7 +127,7 @@ TEST_F(Resume, RefusesAFolderWithoutARunAndOtherTrainingImages) {
 // The paper pretrains once, whatever the labelled ratio: phase 1 alone, then phase 2 from its
 // vqvae.safetensors, ends where the run with both phases ends.
 TEST_F(Resume, APretrainedVqvaeGivesTheSamePhaseTwo) {
-  const data::CornellDataset& dataset = small_dataset();
+  const data::GraspDataset& dataset = small_dataset();
   const TrainOptions options = resumable_options();
   const TrainingRun both = train_two_phase(dataset, eight(), options, into(fresh_dir("both")));
   TrainOptions first = options;
@@ -150,7 +150,7 @@ TEST_F(Resume, APretrainedVqvaeGivesTheSamePhaseTwo) {
 }
 
 TEST_F(Resume, APretrainedCheckpointThatDoesNotFitIsRefusedNamingTheFile) {
-  const data::CornellDataset& dataset = small_dataset();
+  const data::GraspDataset& dataset = small_dataset();
   const fs::path dir = fresh_dir("misfits");
   fs::create_directories(dir);
   const auto refused = [&](const fs::path& path, const TrainOptions& o) {

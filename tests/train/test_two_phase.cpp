@@ -17,7 +17,7 @@
 namespace vqgrasp::train {
 
 TEST(TwoPhase, FreezesTheRepresentationAndTrainsOnTheLabelledShare) {
-  const data::CornellDataset& dataset = small_dataset();
+  const data::GraspDataset& dataset = small_dataset();
   ASSERT_EQ(dataset.size(), 10u);
   std::vector<std::size_t> train(8);
   for (std::size_t i = 0; i < train.size(); ++i) train[i] = i;

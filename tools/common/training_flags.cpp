@@ -41,7 +41,7 @@ std::vector<CLI::Option*> add_training_flags(CLI::App& app, train::TrainOptions&
   };
 }
 
-data::Split split_for_flag(const data::CornellDataset& dataset, const std::string& spec) {
+data::Split split_for_flag(const data::GraspDataset& dataset, const std::string& spec) {
   try {
     return data::make_split(dataset, spec);
   } catch (const ValueError& e) {

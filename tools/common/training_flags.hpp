@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/splits.hpp"
 #include "vqgrasp/train/two_phase.hpp"
 
@@ -27,7 +27,7 @@ std::vector<CLI::Option*> add_training_flags(CLI::App& app, train::TrainOptions&
                                              TrainingFlags& flags);
 
 /// The split a --split names over `dataset`; UsageError when it is malformed.
-data::Split split_for_flag(const data::CornellDataset& dataset, const std::string& spec);
+data::Split split_for_flag(const data::GraspDataset& dataset, const std::string& spec);
 
 /// Moves the text-valued flags into `options`; UsageError for a bad --lr-schedule.
 void apply_training_flags(const TrainingFlags& flags, train::TrainOptions& options);

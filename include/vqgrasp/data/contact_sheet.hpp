@@ -4,7 +4,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/dataset.hpp"
 
 namespace vqgrasp::data {
 
@@ -15,6 +15,6 @@ struct ContactSheetOptions {
 };
 
 /// A CV_8UC3 (B, G, R) image; an empty dataset gives a small blank sheet.
-cv::Mat contact_sheet(const CornellDataset& dataset, const ContactSheetOptions& options = {});
+cv::Mat contact_sheet(const GraspDataset& dataset, const ContactSheetOptions& options = {});
 
 }  // namespace vqgrasp::data

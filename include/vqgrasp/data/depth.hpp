@@ -1,6 +1,7 @@
 // Depth images of a Cornell sample, CV_32FC1 in metres: from pcdNNNNd.tiff (float32), or from the
 // pcdNNNN.txt point cloud (PCD text, x y z in millimetres, the index field gives the pixel, depth =
-// range), with holes (0, NaN, infinity) filled by OpenCV's Navier-Stokes inpainting as GGCNN does.
+// range), with holes (0, negative as Jacquard's stereo -1, NaN, infinity) filled by OpenCV's
+// Navier-Stokes inpainting as GGCNN does.
 #pragma once
 
 #include <filesystem>
@@ -16,7 +17,8 @@ cv::Mat read_depth_tiff(const std::filesystem::path& path);
 /// FileError naming the file and line.
 cv::Mat read_point_cloud_depth(const std::filesystem::path& path, const cv::Size& size);
 
-/// A copy of `depth` with every pixel that is 0 or not finite filled from its neighbours.
+/// A copy of `depth` with every pixel that is not a positive finite depth (0, Jacquard's -1, NaN,
+/// infinity) filled from its neighbours.
 cv::Mat inpaint_depth(const cv::Mat& depth);
 
 }  // namespace vqgrasp::data

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "vqgrasp/core/tensor.hpp"
-#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/sample_prep.hpp"
 #include "vqgrasp/grasp/network_maps.hpp"
 
@@ -48,7 +48,7 @@ class BatchLoader {
  public:
   /// `dataset` must outlive the loader. `labelled` false gives images only (for unlabelled
   /// samples). Throws ValueError for an empty index list or bad options.
-  BatchLoader(const CornellDataset& dataset, std::vector<std::size_t> indices, bool labelled,
+  BatchLoader(const GraspDataset& dataset, std::vector<std::size_t> indices, bool labelled,
               const LoaderOptions& options);
   ~BatchLoader();
   BatchLoader(const BatchLoader&) = delete;
@@ -66,7 +66,7 @@ class BatchLoader {
   Batch make_batch(std::uint64_t epoch_seed, std::size_t first_position,
                    const std::vector<std::size_t>& members) const;
 
-  const CornellDataset& dataset_;
+  const GraspDataset& dataset_;
   const std::vector<std::size_t> indices_;
   const bool labelled_;
   const LoaderOptions options_;

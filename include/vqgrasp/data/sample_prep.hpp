@@ -1,15 +1,17 @@
-// One training example from a Cornell sample: the crop (with random rotation and zoom when
-// asked), the normalised input planes and, for a labelled sample, the network targets drawn from
-// the transformed positive rectangles. An unlabelled sample exposes its image only: its crop is
-// centred on the image, not on grasps it is not supposed to have.
+// One training example from a sample: the crop (with random rotation and zoom when asked), the
+// normalised input planes and, for a labelled sample, the network targets drawn from the
+// transformed positive rectangles. The window follows the sample's framing: a Cornell sample's
+// crop_size window about its grasps (an unlabelled one's about the image centre: it has no grasps
+// it is supposed to have), a Jacquard sample's whole image about its centre, resized to the crop
+// options' output side (output_size, else crop_size), as dougsm/ggcnn frames Jacquard.
 #pragma once
 
 #include <vector>
 
 #include "vqgrasp/core/random.hpp"
-#include "vqgrasp/data/cornell.hpp"
 #include "vqgrasp/data/crop.hpp"
 #include "vqgrasp/data/inputs.hpp"
+#include "vqgrasp/data/sample.hpp"
 #include "vqgrasp/grasp/target_maps.hpp"
 
 namespace vqgrasp::data {

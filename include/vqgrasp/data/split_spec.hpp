@@ -8,23 +8,27 @@
 #include <string>
 #include <vector>
 
-#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/splits.hpp"
 
 namespace vqgrasp::data {
 
 /// The split `spec` names over `dataset`; "all" puts every sample in both train and test.
 /// Throws ValueError naming the spec, what is wrong and the accepted forms when it is malformed.
-Split make_split(const CornellDataset& dataset, const std::string& spec);
+Split make_split(const GraspDataset& dataset, const std::string& spec);
 
 /// The test part of make_split(dataset, split): "all" is every image; "image" and "object" the
 /// test part of split_image_wise / split_object_wise with their default 0.9 training fraction,
 /// unshuffled; "kfold:K:I" fold I of k_fold(n, K). Positions in dataset.samples(), sorted.
-std::vector<std::size_t> select_images(const CornellDataset& dataset, const std::string& split);
+std::vector<std::size_t> select_images(const GraspDataset& dataset, const std::string& split);
 
-/// The positions of the samples with these ids ("0100" or "pcd0100"), in the given order.
-/// ValueError naming the first id the dataset lacks.
-std::vector<std::size_t> select_ids(const CornellDataset& dataset,
+/// The positions of the samples with these ids (Cornell "0100" or its name "pcd0100"; Jacquard
+/// "0_<object>"), in the given order. ValueError naming the first id the dataset lacks.
+std::vector<std::size_t> select_ids(const GraspDataset& dataset,
                                     const std::vector<std::string>& ids);
+
+/// True when the dataset has a sample with one of these ids (or names): a checkpoint's held-out
+/// list from another dataset has none.
+bool holds_any_id(const GraspDataset& dataset, const std::vector<std::string>& ids);
 
 }  // namespace vqgrasp::data

@@ -1,6 +1,6 @@
 // Train/test splits of a dataset's sorted samples (image-wise, object-wise, k-fold) and the
 // labelled/unlabelled partition of a training set by the labelled ratio n1 / (n1 + n2).
-// Indices refer to CornellDataset::samples(); every returned list is sorted.
+// Indices refer to GraspDataset::samples(); every returned list is sorted.
 #pragma once
 
 #include <cstdint>
@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/dataset.hpp"
 
 namespace vqgrasp::data {
 
@@ -34,8 +34,12 @@ Split split_object_wise(const std::vector<std::string>& object_of_sample,
 /// The object of each sample: from a Cornell z.txt style list (lines "<image id> <object id> ...";
 /// the image id as digits, with or without "pcd") when `object_list` is given, else the folder.
 /// FileError naming the list when a sample is missing from it or a line is malformed.
-std::vector<std::string> object_ids(const CornellDataset& dataset,
+std::vector<std::string> object_ids(const GraspDataset& dataset,
                                     const std::filesystem::path& object_list = {});
+
+/// The object of each sample as the "object" split takes it: from the dataset's own z.txt when
+/// it has one, else the folder (Cornell's two-digit folders, Jacquard's object folders).
+std::vector<std::string> dataset_objects(const GraspDataset& dataset);
 
 /// k folds of contiguous (or, with a seed, shuffled) samples, sizes differing by at most one;
 /// split i tests on fold i and trains on the rest. Requires 2 <= k <= n.

@@ -85,8 +85,9 @@ class GraspDetector {
   models::CheckpointInfo info_;
 };
 
-/// The detector's prediction for a Cornell sample as GGCNN evaluates it: the window about the
-/// mean centre of the sample's positive rectangles (the image centre when it has none).
+/// The detector's prediction for a sample as GGCNN evaluates it: a Cornell sample's window about
+/// the mean centre of its positive rectangles (the image centre when it has none), a Jacquard
+/// sample's whole image resized to the network side (Framing::kWholeImage).
 ImagePrediction detect_sample(const GraspDetector& detector, const data::Sample& sample);
 
 }  // namespace vqgrasp::detect

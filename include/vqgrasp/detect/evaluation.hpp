@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/detect/prediction_files.hpp"
 #include "vqgrasp/grasp/metric.hpp"
 #include "vqgrasp/grasp/post_process.hpp"
@@ -25,7 +25,7 @@ struct ImagePrediction {
 };
 
 struct ImageResult {
-  std::string id;         ///< "pcd0100"
+  std::string id;         ///< the sample's name: "pcd0100", "0_1a9fa4c2..."
   std::string folder;     ///< the dataset subfolder ("01"), or ""
   bool missing = false;   ///< no prediction for this image (scored as a failure)
   bool detected = false;  ///< the prediction holds at least one grasp
@@ -61,7 +61,7 @@ using ImageCallback = std::function<void(const data::Sample&, const ImagePredict
 
 /// Scores the samples at `indices` (positions in dataset.samples()) against their positive
 /// rectangles, in order, with a progress line on stderr.
-Evaluation evaluate(const data::CornellDataset& dataset, const std::vector<std::size_t>& indices,
+Evaluation evaluate(const data::GraspDataset& dataset, const std::vector<std::size_t>& indices,
                     const Predictor& predict, const grasp::MetricOptions& options = {},
                     const ImageCallback& on_image = {});
 

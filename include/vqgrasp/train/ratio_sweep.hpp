@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/train/two_phase.hpp"
 
 namespace vqgrasp::train {
@@ -60,7 +60,7 @@ using SweepCallback = std::function<void(const SweepResult&)>;
 
 /// Runs (or resumes) the sweep into `out`. ValueError for an unknown model, a ratio outside
 /// (0, 1], fewer than one seed, or no test images.
-SweepResult run_sweep(const data::CornellDataset& dataset, const data::Split& split,
+SweepResult run_sweep(const data::GraspDataset& dataset, const data::Split& split,
                       const SweepOptions& options, const std::filesystem::path& out,
                       const SweepCallback& on_cell = {});
 

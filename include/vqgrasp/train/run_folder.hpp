@@ -35,7 +35,7 @@ RunRecord read_run(const std::filesystem::path& dir);
 
 /// A stamp of the training images (their count and ids), stored to check that a resumed run
 /// trains on the same images.
-std::string training_images_stamp(const data::CornellDataset& dataset,
+std::string training_images_stamp(const data::GraspDataset& dataset,
                                   const std::vector<std::size_t>& train);
 
 class RunFolder {

@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/sample_prep.hpp"
 #include "vqgrasp/data/splits.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
@@ -112,7 +112,7 @@ using EpochCallback = std::function<void(const EpochRecord&, models::Model&)>;
 /// epoch goes to stderr, with the validation accuracy in phase 2.
 /// Throws ValueError for an unknown model name, a ratio outside (0, 1] or options that do not
 /// fit the model (pretrained or pretrain_only for a model without phase 1).
-TrainingRun train_two_phase(const data::CornellDataset& dataset,
+TrainingRun train_two_phase(const data::GraspDataset& dataset,
                             const std::vector<std::size_t>& train, const TrainOptions& options,
                             const RunOutput& output = {}, const EpochCallback& on_epoch = {});
 
@@ -121,7 +121,7 @@ TrainingRun train_two_phase(const data::CornellDataset& dataset,
 /// history), on the same dataset and training images (read_run tells which). A run resumed
 /// after any epoch ends with the weights of an uninterrupted one. FileError naming the file when
 /// the folder holds no resumable checkpoint; ValueError when `train` is not the run's.
-TrainingRun resume_two_phase(const data::CornellDataset& dataset,
+TrainingRun resume_two_phase(const data::GraspDataset& dataset,
                              const std::vector<std::size_t>& train, const RunOutput& output,
                              const EpochCallback& on_epoch = {});
 
