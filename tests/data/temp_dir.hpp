@@ -1,9 +1,12 @@
-// A fresh temporary folder for one test, removed with everything in it at the end of the scope.
+// A fresh temporary folder for one test, removed with everything in it at the end of the scope;
+// the shared data folders; a small image writer for fake datasets.
 #pragma once
 
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 namespace vqgrasp::data::testing {
@@ -35,6 +38,13 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+/// Writes a flat-colour 8-bit BGR PNG of `size` to `path`, creating its folders.
+inline void write_flat_png(const std::filesystem::path& path, cv::Size size) {
+  std::filesystem::create_directories(path.parent_path());
+  if (!cv::imwrite(path.string(), cv::Mat(size, CV_8UC3, cv::Scalar(10, 20, 30))))
+    throw std::runtime_error("cannot write " + path.string());
+}
 
 /// The shared real samples, or "" when the configured folder is absent.
 inline std::filesystem::path shared_cornell_dir() {

@@ -19,9 +19,8 @@ namespace fs = std::filesystem;
 
 const std::string kRectangle = "1 1 \r\n5 1 \r\n5 3 \r\n1 3\r\n";
 
-void write_png(const fs::path& path, cv::Size size = {8, 6}) {
-  fs::create_directories(path.parent_path());
-  ASSERT_TRUE(cv::imwrite(path.string(), cv::Mat(size, CV_8UC3, cv::Scalar(10, 20, 30))));
+void write_png(const fs::path& path) {
+  testing::write_flat_png(path, {8, 6});
 }
 
 void write_sample(const TempDir& dir, const std::string& folder, const std::string& id) {

@@ -27,9 +27,8 @@ namespace fs = std::filesystem;
 
 const std::string kObject = "1a2b3c";
 
-void write_png(const fs::path& path, cv::Size size = {16, 16}) {
-  fs::create_directories(path.parent_path());
-  ASSERT_TRUE(cv::imwrite(path.string(), cv::Mat(size, CV_8UC3, cv::Scalar(10, 20, 30))));
+void write_png(const fs::path& path) {
+  testing::write_flat_png(path, {16, 16});
 }
 
 // "<n>_<object>_" inside the object's folder.
