@@ -7,6 +7,7 @@ option(VQG_BUILD_BENCHMARKS "Build the benchmark executables" ${PROJECT_IS_TOP_L
 option(VQG_BUILD_TOOLS "Build the command-line tools" ON)
 option(VQG_NATIVE "Compile for the building machine's processor (-march=native)" ON)
 option(VQG_WITH_SPQR "Use SuiteSparseQR (GPL-2+) for sparse least squares" ON)
+option(VQG_WITH_MPI "Data-parallel training and distributed sweeps over MPI (Open MPI)" OFF)
 set(VQG_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data"
     CACHE PATH "Folder with the real Cornell samples and the Baxter URDF, read by some tests")
 
@@ -31,6 +32,9 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3.10 REQUIRED)
 if(VQG_WITH_SPQR)
   find_package(SuiteSparse REQUIRED COMPONENTS SPQR CHOLMOD)
+endif()
+if(VQG_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
 
 include(VqgraspTargets)

@@ -2,7 +2,8 @@
 // of one Cornell-format folder (the built-in synthetic set by default); phase 1 once per seed,
 // reused by every cascade at every ratio; every cell scored on the split's test images from its
 // best-on-validation checkpoint. Writes table1.md, table1.json and table1.png into --out, after
-// every cell; run it again with the same --out to resume an interrupted sweep.
+// every cell; run it again with the same --out to resume an interrupted sweep. Under `mpirun -np
+// N` (a build with VQG_WITH_MPI) the runs are spread over the ranks and rank 0 writes the table.
 #include <filesystem>
 #include <iostream>
 
@@ -10,6 +11,7 @@
 #include "training_flags.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
 #include "vqgrasp/models/registry.hpp"
+#include "vqgrasp/support/communicator.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/train/ratio_sweep.hpp"
 #include "vqgrasp/train/sweep_report.hpp"
@@ -73,10 +75,14 @@ int main(int argc, char** argv) {
     std::cerr << "sweep_ratios: " << sweep.models.size() << " models x " << sweep.ratios.size()
               << " ratios x " << sweep.seeds << " seeds on " << parts.train.size()
               << " training and " << parts.test.size() << " test images into " << out_dir << "\n";
-    const train::SweepResult result =
-        train::run_sweep(dataset, parts, sweep, out_dir, [&](const train::SweepResult& so_far) {
+    const Communicator& ranks = Communicator::world();
+    const train::SweepResult result = train::run_sweep(
+        dataset, parts, sweep, out_dir,
+        [&](const train::SweepResult& so_far) {
           train::write_sweep_report(out_dir, so_far, sweep, context);
-        });
+        },
+        ranks);
+    if (!ranks.is_root()) return 0;  // the root reports every rank's cells
     std::cout << "table: " << (fs::path(out_dir) / "table1.md").string()
               << "\nplot: " << (fs::path(out_dir) / "table1.png").string() << "\n";
     for (const train::SweepSummary& s : train::summarise_sweep(result))

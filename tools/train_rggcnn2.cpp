@@ -4,7 +4,8 @@
 // folder of train/run_folder.hpp into --out after every epoch (last and best checkpoints with the
 // split, held-out ids and preprocessing, for evaluate_iou; history.json; loss.png); --resume
 // continues an interrupted run, --phase pretrain / --pretrained split the phases between runs.
-// `--describe NAME` prints a model's summary instead.
+// `--describe NAME` prints a model's summary instead. Under `mpirun -np N` (a build with
+// VQG_WITH_MPI) the ranks train data-parallel: each its shard of every batch, rank 0 writes.
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -17,6 +18,7 @@
 #include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/models/summary.hpp"
+#include "vqgrasp/support/communicator.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/support/version.hpp"
 #include "vqgrasp/train/report.hpp"
@@ -117,20 +119,28 @@ int main(int argc, char** argv) {
     const data::CornellDataset dataset(source.path);
     if (dataset.size() == 0) throw FileError(source.path.string(), "no Cornell samples found");
     const data::Split parts = tools::split_for_flag(dataset, source.spec);
-    std::cerr << "train_rggcnn2: " << options.model << " on " << parts.train.size()
-              << " training images (" << dataset.incomplete().size()
-              << " incomplete samples skipped), labelled ratio " << options.labelled_ratio
-              << (resume_dir.empty() ? "" : ", resumed from " + resume_dir) << "\n";
+    const Communicator& ranks = Communicator::world();
+    if (ranks.is_root())
+      std::cerr << "train_rggcnn2: " << options.model << " on " << parts.train.size()
+                << " training images (" << dataset.incomplete().size()
+                << " incomplete samples skipped), labelled ratio " << options.labelled_ratio
+                << (resume_dir.empty() ? "" : ", resumed from " + resume_dir)
+                << (ranks.size() > 1
+                        ? ", data-parallel over " + std::to_string(ranks.size()) + " ranks"
+                        : "")
+                << "\n";
     output.dir = out_dir;
     output.info.split =
         Json{{"spec", source.spec}, {"data", fs::absolute(source.path).string()}}.dump();
     for (std::size_t i : parts.test) output.info.held_out.push_back("pcd" + dataset[i].id);
     try {
-      run = resume_dir.empty() ? train::train_two_phase(dataset, parts.train, options, output)
-                               : train::resume_two_phase(dataset, parts.train, output);
+      run = resume_dir.empty()
+                ? train::train_two_phase(dataset, parts.train, options, output, {}, ranks)
+                : train::resume_two_phase(dataset, parts.train, output, {}, ranks);
     } catch (const ValueError& e) {
       throw UsageError(e.what());  // options that do not fit the model or the data
     }
+    if (!ranks.is_root()) return 0;  // the root reports for all
     const fs::path checkpoint = fs::path(out_dir) / train::kLastCheckpoint;
     if (!run.finished)
       std::cerr << "train_rggcnn2: stopped after " << run.history.size()

@@ -15,8 +15,17 @@ std::size_t count_batches(std::size_t n, const LoaderOptions& o) {
     throw ValueError("BatchLoader: batch_size " + std::to_string(o.batch_size) + ", workers " +
                      std::to_string(o.workers) + " and prefetch " + std::to_string(o.prefetch) +
                      " must be at least 1");
-  if (o.batches_per_epoch > 0) return o.batches_per_epoch;
+  if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
+    throw ValueError("BatchLoader: shard " + std::to_string(o.shard_index) + " of " +
+                     std::to_string(o.shard_count) + " does not exist");
   const auto b = static_cast<std::size_t>(o.batch_size);
+  const std::size_t last = o.batches_per_epoch > 0 || o.drop_last || n % b == 0 ? b : n % b;
+  if (std::min(b, last) < static_cast<std::size_t>(o.shard_count))
+    throw ValueError("BatchLoader: a batch of " + std::to_string(std::min(b, last)) +
+                     " samples cannot be shared by " + std::to_string(o.shard_count) +
+                     " processes (each needs one at least): choose a batch size and sample "
+                     "count that leave no smaller last batch, or fewer processes");
+  if (o.batches_per_epoch > 0) return o.batches_per_epoch;
   return o.drop_last ? n / b : (n + b - 1) / b;
 }
 }  // namespace
@@ -97,9 +106,15 @@ void BatchLoader::work() {
     if (stopping_) return;
     const std::size_t number = next_to_prepare_++;
     const std::uint64_t generation = generation_, seed = epoch_seed_;
-    const std::size_t begin = number * static_cast<std::size_t>(options_.batch_size);
-    const std::size_t end =
-        std::min(order_.size(), begin + static_cast<std::size_t>(options_.batch_size));
+    const std::size_t first = number * static_cast<std::size_t>(options_.batch_size);
+    const std::size_t whole =
+        std::min(order_.size(), first + static_cast<std::size_t>(options_.batch_size)) - first;
+    const auto shard_row = [&](int shard) {
+      return first + whole * static_cast<std::size_t>(shard) /
+                         static_cast<std::size_t>(options_.shard_count);
+    };
+    const std::size_t begin = shard_row(options_.shard_index);
+    const std::size_t end = shard_row(options_.shard_index + 1);
     const std::vector<std::size_t> members(order_.begin() + static_cast<std::ptrdiff_t>(begin),
                                            order_.begin() + static_cast<std::ptrdiff_t>(end));
     lock.unlock();
@@ -107,6 +122,7 @@ void BatchLoader::work() {
     std::exception_ptr failure;
     try {
       batch = make_batch(seed, begin, members);
+      batch->whole_size = whole;
     } catch (...) {
       failure = std::current_exception();
     }

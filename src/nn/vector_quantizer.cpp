@@ -48,6 +48,10 @@ void VectorQuantizer::set_restart_state(const VectorQuantizerRestartState& state
   restart_rng_.set_state(state.generator);
 }
 
+void VectorQuantizer::share_batches_with(const Communicator& ranks) {
+  communicator_ = &ranks;
+}
+
 void VectorQuantizer::reset_own_parameters(Generator& gen) {
   if (options_.ema) {
     init::normal(codebook_, 0.0f, 1.0f, gen);
@@ -93,38 +97,44 @@ VectorQuantizerOutput VectorQuantizer::forward(const Tensor& z) {
   out.loss = loss;
   out.indices = reshape(indices, {n, h, w});
 
+  // Per code, how many vectors chose it and (for an EMA update) their sum, over the whole batch:
+  // every rank sharing it adds its shard's.
   const std::int64_t m = indices.numel(), k = options_.num_codes;
-  std::vector<std::int64_t> counts(static_cast<std::size_t>(k), 0);
-  for (std::int64_t i = 0; i < m; ++i) ++counts[static_cast<std::size_t>(indices.data()[i])];
+  const bool ema_update = options_.ema && updates_buffers();
+  std::vector<float> usage(static_cast<std::size_t>(ema_update ? k + k * d : k), 0.0f);
+  const float* x = flat.data();
+  for (std::int64_t i = 0; i < m; ++i) {
+    const auto code = static_cast<std::int64_t>(indices.data()[i]);
+    usage[static_cast<std::size_t>(code)] += 1.0f;
+    if (ema_update)
+      for (std::int64_t j = 0; j < d; ++j) usage[k + code * d + j] += x[i * d + j];
+  }
+  communicator_->sum(usage.data(), usage.size());
+  double batch_vectors = 0.0;
+  for (std::int64_t c = 0; c < k; ++c) batch_vectors += usage[c];
   double entropy = 0.0;
   std::int64_t used = 0;
-  for (std::int64_t c : counts) {
-    const double p = static_cast<double>(c) / static_cast<double>(m);
+  for (std::int64_t c = 0; c < k; ++c) {
+    const double p = usage[c] / batch_vectors;
     entropy -= p * std::log(p + 1e-10);
-    used += c > 0;
+    used += usage[c] > 0;
   }
   out.perplexity = static_cast<float>(std::exp(entropy));
   out.codes_used = static_cast<float>(used) / static_cast<float>(k);
 
   if (updates_buffers()) {
-    if (options_.ema) update_ema(flat, indices);
-    if (options_.restart_after > 0) out.restarted = restart_idle_codes(flat, counts);
+    if (options_.ema) update_ema(usage);
+    if (options_.restart_after > 0) out.restarted = restart_idle_codes(flat, usage);
   }
   trace_output(*this, out.quantized);
   return out;
 }
 
-void VectorQuantizer::update_ema(const Tensor& flat, const Tensor& indices) {
-  const std::int64_t k = options_.num_codes, d = options_.code_dim, m = indices.numel();
+void VectorQuantizer::update_ema(const std::vector<float>& usage) {
+  const std::int64_t k = options_.num_codes, d = options_.code_dim;
   const float decay = options_.decay, keep = 1.0f - options_.decay;
-  std::vector<float> counts(static_cast<std::size_t>(k), 0.0f);
-  std::vector<float> sums(static_cast<std::size_t>(k * d), 0.0f);
-  const float* x = flat.data();
-  for (std::int64_t i = 0; i < m; ++i) {
-    const auto code = static_cast<std::int64_t>(indices.data()[i]);
-    counts[code] += 1.0f;
-    for (std::int64_t j = 0; j < d; ++j) sums[code * d + j] += x[i * d + j];
-  }
+  const float* counts = usage.data();
+  const float* sums = usage.data() + k;
   float* size = ema_cluster_size_.data();
   float total = 0.0f;
   for (std::int64_t c = 0; c < k; ++c) {
@@ -145,23 +155,28 @@ void VectorQuantizer::update_ema(const Tensor& flat, const Tensor& indices) {
 }
 
 std::int64_t VectorQuantizer::restart_idle_codes(const Tensor& flat,
-                                                 const std::vector<std::int64_t>& counts) {
-  const std::int64_t k = options_.num_codes, d = options_.code_dim, m = flat.size(0);
-  std::int64_t restarted = 0;
+                                                 const std::vector<float>& usage) {
+  const std::int64_t k = options_.num_codes, d = options_.code_dim;
+  // The idle counts come first, so every rank knows before gathering whether any code restarts.
+  std::vector<std::int64_t> due;
   for (std::int64_t c = 0; c < k; ++c) {
     std::int64_t& idle = idle_batches_[static_cast<std::size_t>(c)];
-    idle = counts[static_cast<std::size_t>(c)] > 0 ? 0 : idle + 1;
-    if (idle < options_.restart_after) continue;
-    const float* x = flat.data() + static_cast<std::int64_t>(restart_rng_.uniform_int(m)) * d;
+    idle = usage[static_cast<std::size_t>(c)] > 0 ? 0 : idle + 1;
+    if (idle >= options_.restart_after) due.push_back(c);
+  }
+  if (due.empty()) return 0;
+  const std::vector<float> batch = communicator_->gather_all(flat.to_vector());  // rank order
+  const auto m = static_cast<std::int64_t>(batch.size()) / d;
+  for (const std::int64_t c : due) {
+    const float* x = batch.data() + static_cast<std::int64_t>(restart_rng_.uniform_int(m)) * d;
     std::copy(x, x + d, codebook_.data() + c * d);
     if (options_.ema) {  // as if the code had been chosen once, by that vector
       std::copy(x, x + d, ema_weight_.data() + c * d);
       ema_cluster_size_.data()[c] = 1.0f;
     }
-    idle = 0;
-    ++restarted;
+    idle_batches_[static_cast<std::size_t>(c)] = 0;
   }
-  return restarted;
+  return static_cast<std::int64_t>(due.size());
 }
 
 }  // namespace vqgrasp::nn

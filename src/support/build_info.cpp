@@ -29,6 +29,11 @@ BuildInfo build_info() {
 #else
   info.with_spqr = false;
 #endif
+#if VQG_WITH_MPI
+  info.with_mpi = true;
+#else
+  info.with_mpi = false;
+#endif
 #if defined(__clang__)
   info.compiler = "clang " __clang_version__;
 #elif defined(__GNUC__)
@@ -48,6 +53,7 @@ std::string describe_build() {
     << "threads: " << info.threads << "\n"
     << "suitesparseqr: " << (info.with_spqr ? "yes (this build is covered by the GPL)" : "no")
     << "\n"
+    << "mpi: " << (info.with_mpi ? "yes (mpirun -np N runs data-parallel)" : "no") << "\n"
     << "compiler: " << info.compiler << "\n";
   if (!info.optimised) s << "warning: this is a Debug build; kernels run many times slower\n";
   return s.str();

@@ -34,17 +34,18 @@ VQVAELoss vqvae_loss(const models::VQVAEOutput& output, const Tensor& image,
   return loss;
 }
 
-float inverse_variance(const Tensor& images) {
-  const std::int64_t n = images.numel();
-  if (n == 0) throw ValueError("inverse_variance: no values");
+float inverse_variance(const Tensor& images, const Communicator& ranks) {
   const float* x = images.data();
-  double sum = 0.0, squares = 0.0;
-  for (std::int64_t i = 0; i < n; ++i) {
-    sum += x[i];
-    squares += static_cast<double>(x[i]) * x[i];
+  double moments[3] = {static_cast<double>(images.numel()), 0.0, 0.0};  // count, sum, squares
+  for (std::int64_t i = 0; i < images.numel(); ++i) {
+    moments[1] += x[i];
+    moments[2] += static_cast<double>(x[i]) * x[i];
   }
-  const double mean = sum / static_cast<double>(n);
-  const double variance = std::max(squares / static_cast<double>(n) - mean * mean, 0.0);
+  ranks.sum(moments, 3);
+  const double n = moments[0];
+  if (n == 0) throw ValueError("inverse_variance: no values");
+  const double mean = moments[1] / n;
+  const double variance = std::max(moments[2] / n - mean * mean, 0.0);
   return static_cast<float>(1.0 / std::max(variance, 1e-6));
 }
 

@@ -22,6 +22,7 @@ nlohmann::json history_array(const std::vector<EpochRecord>& history) {
                    {"images", r.images},
                    {"seconds", r.seconds},
                    {"train_seconds", r.train_seconds},
+                   {"allreduce_seconds", r.allreduce_seconds},
                    {"metrics", metrics}});
   }
   return out;
@@ -60,6 +61,7 @@ std::vector<EpochRecord> history_from_json(const std::string& text, const std::s
       r.images = e.at("images").get<std::size_t>();
       r.seconds = e.at("seconds").get<double>();
       r.train_seconds = e.at("train_seconds").get<double>();
+      r.allreduce_seconds = e.value("allreduce_seconds", 0.0);  // absent before data parallelism
       for (const auto& [name, value] : e.at("metrics").items())
         r.metrics.emplace_back(name, value.get<double>());
       history.push_back(std::move(r));

@@ -1,4 +1,5 @@
-// Phase 1 and phase 2 training loops over the batch loader, with Adam.
+// Phase 1 and phase 2 training loops over the batch loader, with Adam; data-parallel over the
+// ranks of a communicator (each a shard of every batch, one gradient sum per step).
 #include "vqgrasp/train/two_phase.hpp"
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "vqgrasp/core/elementwise.hpp"
 #include "vqgrasp/data/inputs.hpp"
 #include "vqgrasp/data/loader.hpp"
 #include "vqgrasp/detect/detector.hpp"
@@ -20,6 +22,7 @@
 #include "vqgrasp/optim/adam.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/support/progress.hpp"
+#include "vqgrasp/train/gradient_sum.hpp"
 #include "vqgrasp/train/losses.hpp"
 #include "vqgrasp/train/report.hpp"
 #include "vqgrasp/train/run_folder.hpp"
@@ -35,8 +38,12 @@ nn::NamedTensors trainable(const nn::Module& module) {
   return out;
 }
 
-data::LoaderOptions loader_options(const TrainOptions& options, std::uint64_t seed) {
+// This rank's shard of every batch of `seed`'s order.
+data::LoaderOptions loader_options(const TrainOptions& options, std::uint64_t seed,
+                                   const Communicator& ranks) {
   data::LoaderOptions l;
+  l.shard_index = ranks.rank();
+  l.shard_count = ranks.size();
   l.batch_size = options.batch_size;
   l.seed = seed;
   l.workers = options.workers;
@@ -54,7 +61,27 @@ std::string format_metric(double value) {
 struct StepResult {
   double loss = 0.0;
   Metrics metrics;
+  double allreduce_seconds = 0.0;
 };
+
+// The end of a step on this rank's shard of the batch: backpropagates `loss` weighted by the
+// shard's share of the batch, sums the gradients and the (equally weighted) loss and `parts` over
+// the ranks, and steps `optimizer` with the whole batch's gradient.
+StepResult finish_step(const Tensor& loss, const Metrics& parts, const data::Batch& batch,
+                       optim::Optimizer& optimizer, const Communicator& ranks) {
+  const float share =
+      static_cast<float>(batch.indices.size()) / static_cast<float>(batch.whole_size);
+  mul(loss, share).backward();
+  std::vector<float> figures{loss.item() * share};
+  for (const auto& part : parts) figures.push_back(static_cast<float>(part.second) * share);
+  StepResult result;
+  result.allreduce_seconds = sum_gradients(optimizer.parameters(), figures, ranks);
+  optimizer.step();
+  result.loss = figures[0];
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    result.metrics.emplace_back(parts[i].first, figures[i + 1]);
+  return result;
+}
 
 // Metrics added to an epoch's record after its last batch (validation), or none.
 using EpochMetrics = std::function<Metrics()>;
@@ -63,7 +90,8 @@ using EpochMetrics = std::function<Metrics()>;
 // the files to write after each epoch and when to stop.
 struct PhaseContext {
   const TrainOptions& options;
-  RunFolder* folder;  // null: no files
+  const Communicator& ranks;  // the root alone prints progress and calls on_epoch
+  RunFolder* folder;          // null: no files (every rank but the root)
   int stop_after_epochs;
   const EpochCallback& on_epoch;
   // The JSON object resuming needs besides the model and optimiser state.
@@ -80,9 +108,11 @@ bool run_phase(const std::string& phase, int first_epoch, int epochs, double lea
     const auto start = Clock::now();
     optimizer.set_learning_rate(learning_rate * context.options.lr_schedule.factor(epoch, epochs));
     loader.start_epoch(epoch);
-    ProgressLine progress(phase + " epoch " + std::to_string(epoch) + "/" + std::to_string(epochs),
-                          static_cast<std::int64_t>(loader.batches_per_epoch()));
-    double total = 0.0;
+    std::optional<ProgressLine> progress;
+    if (context.ranks.is_root())
+      progress.emplace(phase + " epoch " + std::to_string(epoch) + "/" + std::to_string(epochs),
+                       static_cast<std::int64_t>(loader.batches_per_epoch()));
+    double total = 0.0, allreduce_seconds = 0.0;
     Metrics sums;
     std::size_t images = 0, batches = 0;
     while (auto batch = loader.next()) {
@@ -92,15 +122,16 @@ bool run_phase(const std::string& phase, int first_epoch, int epochs, double lea
                     std::to_string(batches + 1) + ": the loss is " + std::to_string(result.loss) +
                     "; training stopped (the checkpoints of the last finished epoch are kept)");
       total += result.loss;
+      allreduce_seconds += result.allreduce_seconds;
       if (sums.empty()) sums.assign(result.metrics.size(), {"", 0.0});
       for (std::size_t i = 0; i < result.metrics.size(); ++i) {
         sums[i].first = result.metrics[i].first;
         sums[i].second += result.metrics[i].second;
       }
-      images += batch->indices.size();
+      images += batch->whole_size;
       char extra[48];
       std::snprintf(extra, sizeof extra, "loss %.4f", total / static_cast<double>(++batches));
-      progress.update(static_cast<std::int64_t>(batches), extra);
+      if (progress) progress->update(static_cast<std::int64_t>(batches), extra);
     }
     const double train_seconds = std::chrono::duration<double>(Clock::now() - start).count();
     const double count = static_cast<double>(std::max<std::size_t>(batches, 1));
@@ -109,13 +140,13 @@ bool run_phase(const std::string& phase, int first_epoch, int epochs, double lea
     if (after_epoch)
       for (auto& entry : after_epoch()) sums.push_back(std::move(entry));
     for (const auto& entry : sums) summary += " " + entry.first + " " + format_metric(entry.second);
-    progress.finish(summary);
+    if (progress) progress->finish(summary);
     run.history.push_back({phase, epoch, total / count, images,
                            std::chrono::duration<double>(Clock::now() - start).count(),
-                           std::move(sums), train_seconds});
+                           std::move(sums), train_seconds, allreduce_seconds});
     if (context.folder)
       context.folder->save_epoch(model, optimizer, run.history, context.resume_state());
-    if (context.on_epoch) context.on_epoch(run.history.back(), model);
+    if (context.on_epoch && context.ranks.is_root()) context.on_epoch(run.history.back(), model);
     if (context.stop_after_epochs > 0 &&
         run.history.size() >= static_cast<std::size_t>(context.stop_after_epochs))
       return false;
@@ -246,7 +277,8 @@ void load_pretrained(models::Cascade& cascade, const std::filesystem::path& path
 
 TrainingRun run_training(const data::CornellDataset& dataset, const std::vector<std::size_t>& train,
                          const TrainOptions& options, const RunOutput& output,
-                         const EpochCallback& on_epoch, const ResumePoint* resume) {
+                         const EpochCallback& on_epoch, const Communicator& ranks,
+                         const ResumePoint* resume) {
   const models::ModelEntry* entry = models::find_model(options.model);
   if (!entry || !entry->is_grasp_model)
     throw ValueError("train: model '" + options.model + "' is not a grasp model (" +
@@ -272,10 +304,13 @@ TrainingRun run_training(const data::CornellDataset& dataset, const std::vector<
   run.model->train();
   Generator gen(options.seed + 1);
   std::optional<RunFolder> folder;
-  if (!output.dir.empty()) folder.emplace(output, options, training_images_stamp(dataset, train));
+  if (!output.dir.empty() && ranks.is_root())
+    folder.emplace(output, options, training_images_stamp(dataset, train));
   if (resume) run.history = resume->history;
-  PhaseContext context{options, folder ? &*folder : nullptr, output.stop_after_epochs, on_epoch,
-                       [&] { return resume_state(*run.model); }};
+  PhaseContext context{
+      options, ranks, folder ? &*folder : nullptr, output.stop_after_epochs, on_epoch, [&] {
+        return resume_state(*run.model);
+      }};
   const bool resume_in_grasp = resume && resume->phase == "grasp";
   const auto finish = [&](bool finished) {
     run.finished = finished;
@@ -286,7 +321,8 @@ TrainingRun run_training(const data::CornellDataset& dataset, const std::vector<
   if (entry->has_pretraining() && options.pretrained.empty() && !resume_in_grasp) {
     auto& cascade = dynamic_cast<models::Cascade&>(*run.model);
     // Phase 1: every training image, its labels unused.
-    data::BatchLoader images(dataset, rest, false, loader_options(options, options.seed + 2));
+    data::BatchLoader images(dataset, rest, false,
+                             loader_options(options, options.seed + 2, ranks));
     optim::Adam adam(trainable(cascade.vqvae()), {options.pretrain_learning_rate});
     int first = 1;
     if (resume) {
@@ -294,25 +330,29 @@ TrainingRun run_training(const data::CornellDataset& dataset, const std::vector<
       restore_state(*run.model, *resume);
       first = resume->epoch + 1;
     }
+    nn::VectorQuantizer& quantizer = cascade.vqvae().quantizer();
+    quantizer.share_batches_with(ranks);  // the codebook follows the whole batch on every rank
     const bool go_on = run_phase(
         "pretrain", first, options.pretrain_epochs, options.pretrain_learning_rate, images,
         *run.model, adam,
         [&](const data::Batch& batch) {
           adam.zero_grad();
           const models::VQVAEOutput output = cascade.vqvae().forward(batch.input);
-          const VQVAELoss loss =
-              vqvae_loss(output, batch.input,
-                         options.normalise_reconstruction ? inverse_variance(batch.input) : 1.0f);
-          loss.total.backward();
-          adam.step();
-          return StepResult{loss.total.item(),
-                            {{"reconstruction", loss.reconstruction},
-                             {"quantizer", loss.quantizer},
-                             {"perplexity", output.vq.perplexity},
-                             {"codes_used", output.vq.codes_used},
-                             {"restarted", static_cast<double>(output.vq.restarted)}}};
+          const float weight =
+              options.normalise_reconstruction ? inverse_variance(batch.input, ranks) : 1.0f;
+          const VQVAELoss loss = vqvae_loss(output, batch.input, weight);
+          StepResult result = finish_step(
+              loss.total, {{"reconstruction", loss.reconstruction}, {"quantizer", loss.quantizer}},
+              batch, adam, ranks);
+          for (const auto& whole_batch :
+               Metrics{{"perplexity", output.vq.perplexity},
+                       {"codes_used", output.vq.codes_used},
+                       {"restarted", static_cast<double>(output.vq.restarted)}})
+            result.metrics.push_back(whole_batch);
+          return result;
         },
         {}, run, context);
+    quantizer.share_batches_with(Communicator::self());  // phase 2 freezes it
     if (!go_on) return finish(false);
     if (folder && !run.history.empty()) folder->save_pretrained(cascade.vqvae(), run.history);
   }
@@ -327,7 +367,7 @@ TrainingRun run_training(const data::CornellDataset& dataset, const std::vector<
 
   // Phase 2: the labelled images only.
   auto& model = dynamic_cast<models::GraspModel&>(*run.model);
-  data::LoaderOptions grasp_loader = loader_options(options, options.seed + 3);
+  data::LoaderOptions grasp_loader = loader_options(options, options.seed + 3, ranks);
   grasp_loader.batches_per_epoch = options.grasp_batches_per_epoch;
   data::BatchLoader labelled(dataset, run.partition.labelled, true, grasp_loader);
   optim::Adam adam(trainable(model), {options.grasp_learning_rate});
@@ -341,20 +381,23 @@ TrainingRun run_training(const data::CornellDataset& dataset, const std::vector<
       [&](const data::Batch& batch) {
         adam.zero_grad();
         const GraspLoss loss = grasp_loss(model.forward(batch.input), batch.targets);
-        loss.total.backward();
-        adam.step();
-        return StepResult{loss.total.item(),
-                          {{"quality", loss.quality},
-                           {"cos2", loss.cos2},
-                           {"sin2", loss.sin2},
-                           {"width", loss.width}}};
+        return finish_step(loss.total,
+                           {{"quality", loss.quality},
+                            {"cos2", loss.cos2},
+                            {"sin2", loss.sin2},
+                            {"width", loss.width}},
+                           batch, adam, ranks);
       },
       [&]() -> Metrics {
         if (run.validation.empty()) return {};
-        const detect::Evaluation e = validate(dataset, run.validation, run.model, options);
-        return {{"val_accuracy", e.summary.accuracy},
-                {"val_ci_low", e.summary.ci95.low},
-                {"val_ci_high", e.summary.ci95.high}};
+        // The root scores the validation images and tells the other ranks (same weights).
+        std::vector<double> scores(3, 0.0);
+        if (ranks.is_root()) {
+          const detect::Evaluation e = validate(dataset, run.validation, run.model, options);
+          scores = {e.summary.accuracy, e.summary.ci95.low, e.summary.ci95.high};
+        }
+        ranks.broadcast(scores);
+        return {{"val_accuracy", scores[0]}, {"val_ci_low", scores[1]}, {"val_ci_high", scores[2]}};
       },
       run, context);
   return finish(go_on);
@@ -363,13 +406,14 @@ TrainingRun run_training(const data::CornellDataset& dataset, const std::vector<
 
 TrainingRun train_two_phase(const data::CornellDataset& dataset,
                             const std::vector<std::size_t>& train, const TrainOptions& options,
-                            const RunOutput& output, const EpochCallback& on_epoch) {
-  return run_training(dataset, train, options, output, on_epoch, nullptr);
+                            const RunOutput& output, const EpochCallback& on_epoch,
+                            const Communicator& ranks) {
+  return run_training(dataset, train, options, output, on_epoch, ranks, nullptr);
 }
 
 TrainingRun resume_two_phase(const data::CornellDataset& dataset,
                              const std::vector<std::size_t>& train, const RunOutput& output,
-                             const EpochCallback& on_epoch) {
+                             const EpochCallback& on_epoch, const Communicator& ranks) {
   const RunRecord record = read_run(output.dir);
   ResumePoint resume;
   resume.path = output.dir / kLastCheckpoint;
@@ -399,7 +443,7 @@ TrainingRun resume_two_phase(const data::CornellDataset& dataset,
   RunOutput continued = output;
   continued.info = record.info;
   for (const char* key : {"history", "resume", "val_accuracy"}) continued.info.extra.erase(key);
-  return run_training(dataset, train, record.options, continued, on_epoch, &resume);
+  return run_training(dataset, train, record.options, continued, on_epoch, ranks, &resume);
 }
 
 }  // namespace vqgrasp::train

@@ -1,6 +1,6 @@
 // The batch loader on a small synthetic set: tensor shapes, epochs covering every sample once,
 // the same batches whatever the number of workers, new orders per epoch, fixed-length epochs,
-// image-only batches.
+// image-only batches, and the shards of every batch for data-parallel training.
 #include <gtest/gtest.h>
 
 #include <set>
@@ -160,4 +160,45 @@ TEST_F(Loader, BadArgumentsAndWorkerErrorsAreReported) {
   EXPECT_THROW(failing.next(), ValueError);
 }
 
+// Three shards of every batch (12 samples in batches of 5: 5, 5, 2 is refused; 4, 4, 4 split
+// 1 + 1 + 2) are, side by side in shard order, the whole batches of one loader: the same samples,
+// inputs and targets; each knows the whole batch's size.
+TEST_F(Loader, ShardsOfEveryBatchMakeUpTheWholeBatch) {
+  LoaderOptions o = small(1);
+  o.shard_count = 3;
+  EXPECT_THROW(BatchLoader(*dataset_, all(), true, o), ValueError);  // a last batch of 2
+  o.batch_size = 4;
+  o.shard_count = 1;
+  BatchLoader whole(*dataset_, all(), true, o);
+  const std::vector<Batch> expected = epoch(whole, 2);
+  o.shard_count = 3;
+  std::vector<std::vector<Batch>> shards;
+  for (o.shard_index = 0; o.shard_index < 3; ++o.shard_index) {
+    BatchLoader shard(*dataset_, all(), true, o);
+    shards.push_back(epoch(shard, 2));
+  }
+  for (std::size_t b = 0; b < expected.size(); ++b) {
+    std::vector<std::size_t> indices;
+    std::vector<float> input, quality, width;
+    for (const auto& shard : shards) {
+      const Batch& part = shard.at(b);
+      EXPECT_EQ(part.whole_size, 4u);
+      indices.insert(indices.end(), part.indices.begin(), part.indices.end());
+      for (const auto& [values, tensor] :
+           {std::pair{&input, part.input}, std::pair{&quality, part.targets.quality},
+            std::pair{&width, part.targets.width}}) {
+        const std::vector<float> v = tensor.to_vector();
+        values->insert(values->end(), v.begin(), v.end());
+      }
+    }
+    EXPECT_EQ(shards[0].at(b).indices.size(), 1u);
+    EXPECT_EQ(shards[2].at(b).indices.size(), 2u);
+    EXPECT_EQ(indices, expected[b].indices);
+    EXPECT_EQ(input, expected[b].input.to_vector());
+    EXPECT_EQ(quality, expected[b].targets.quality.to_vector());
+    EXPECT_EQ(width, expected[b].targets.width.to_vector());
+  }
+  o.shard_index = 3;
+  EXPECT_THROW(BatchLoader(*dataset_, all(), true, o), ValueError);
+}
 }  // namespace vqgrasp::data

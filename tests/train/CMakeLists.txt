@@ -18,3 +18,37 @@ add_test(NAME tools.sweep_ratios_tiny
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_tool
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_sweep_tool.cmake)
 set_tests_properties(tools.sweep_ratios_tiny PROPERTIES TIMEOUT 300)
+
+# Data parallelism and the distributed sweep under mpirun (builds with VQG_WITH_MPI): each test
+# launches its ranks with one thread each, also as root (Open MPI's documented variables).
+if(VQG_WITH_MPI)
+  set(VQG_MPIRUN ${MPIEXEC_EXECUTABLE} --oversubscribe --bind-to none)
+  set(VQG_MPI_ENVIRONMENT OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 VQG_THREADS=1
+                          VQG_DATA_DIR=${PROJECT_SOURCE_DIR}/data)
+  # One process, then two: training over the ranks ends where one process ends.
+  add_executable(test_data_parallel test_data_parallel.cpp)
+  target_link_libraries(test_data_parallel PRIVATE GTest::gtest GTest::gtest_main vqgrasp::vqgrasp)
+  target_include_directories(test_data_parallel PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  set_target_properties(test_data_parallel PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                      "${PROJECT_BINARY_DIR}/tests")
+  vqg_configure_executable(test_data_parallel)
+  foreach(ranks 1 2)
+    add_test(NAME mpi.data_parallel_${ranks}_ranks
+             COMMAND ${VQG_MPIRUN} -np ${ranks} $<TARGET_FILE:test_data_parallel>)
+    set_tests_properties(mpi.data_parallel_${ranks}_ranks PROPERTIES
+                         TIMEOUT 900 PROCESSORS ${ranks} ENVIRONMENT "${VQG_MPI_ENVIRONMENT}")
+  endforeach()
+  # sweep_ratios over two ranks: the cells of a one-process sweep, table1.json, resumption.
+  add_test(NAME mpi.sweep_ratios_2_ranks
+           COMMAND ${CMAKE_COMMAND} "-DMPIRUN=${VQG_MPIRUN}" -DSWEEP=$<TARGET_FILE:sweep_ratios>
+                   -DMAKE_DATA=$<TARGET_FILE:make_synthetic_cornell>
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_mpi
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/run_sweep_mpi.cmake)
+  # A rank killed mid-run: the launch ends with an error in bounded time; --resume finishes.
+  add_test(NAME mpi.rank_failure_and_resume
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rank_failure.sh "${MPIEXEC_EXECUTABLE}"
+                   $<TARGET_FILE:train_rggcnn2> $<TARGET_FILE:make_synthetic_cornell>
+                   ${CMAKE_CURRENT_BINARY_DIR}/rank_failure)
+  set_tests_properties(mpi.sweep_ratios_2_ranks mpi.rank_failure_and_resume PROPERTIES
+                       TIMEOUT 900 PROCESSORS 2 ENVIRONMENT "${VQG_MPI_ENVIRONMENT}")
+endif()

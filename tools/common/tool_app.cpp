@@ -6,11 +6,30 @@
 #include <sstream>
 
 #include "vqgrasp/support/build_info.hpp"
+#include "vqgrasp/support/communicator.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/support/threads.hpp"
 #include "vqgrasp/support/version.hpp"
 
 namespace vqgrasp::tools {
+
+namespace {
+// " (rank r of n)" in an mpirun launch of several ranks, else nothing.
+std::string rank_label() {
+  const Communicator& world = Communicator::world();
+  if (world.size() == 1) return "";
+  return " (rank " + std::to_string(world.rank()) + " of " + std::to_string(world.size()) + ")";
+}
+
+// A rank of an mpirun launch that fails ends the launch: the others would wait for it forever.
+int failed(int exit_code) {
+  if (Communicator::world().size() > 1) {
+    std::cerr.flush();
+    Communicator::world().abort(exit_code);
+  }
+  return exit_code;
+}
+}  // namespace
 
 int run_tool(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
   int threads = 0;
@@ -21,6 +40,7 @@ int run_tool(CLI::App& app, int argc, char** argv, const std::function<int()>& b
   app.add_flag("--build-info", show_build, "print the build configuration and exit");
   const std::string name = app.get_name();
   try {
+    Communicator::world();  // every rank of an mpirun launch joins it before anything can fail
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -36,11 +56,11 @@ int run_tool(CLI::App& app, int argc, char** argv, const std::function<int()>& b
     warn_if_debug_build(std::cerr);
     return body();
   } catch (const UsageError& e) {
-    std::cerr << name << ": usage error: " << e.what() << "\n";
-    return 2;
+    std::cerr << name << rank_label() << ": usage error: " << e.what() << "\n";
+    return failed(2);
   } catch (const std::exception& e) {
-    std::cerr << name << ": error: " << e.what() << "\n";
-    return 1;
+    std::cerr << name << rank_label() << ": error: " << e.what() << "\n";
+    return failed(1);
   }
 }
 

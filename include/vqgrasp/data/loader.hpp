@@ -34,11 +34,17 @@ struct LoaderOptions {
   std::uint64_t seed = 0;
   int workers = 2;   ///< threads preparing batches (>= 1)
   int prefetch = 4;  ///< batches prepared ahead of the one being used (>= 1)
+  /// Processes sharing every batch (data-parallel training): this loader prepares only the
+  /// contiguous rows [B r / N, B (r + 1) / N) of each batch of B, r = shard_index, N =
+  /// shard_count. Order and augmentation stay those of the whole batch.
+  int shard_index = 0;
+  int shard_count = 1;
   SampleOptions sample;
 };
 
 struct Batch {
-  std::vector<std::size_t> indices;  ///< dataset indices of the samples, in batch order
+  std::vector<std::size_t> indices;  ///< dataset indices of the samples (of this shard), in order
+  std::size_t whole_size = 0;        ///< samples in the whole batch, every shard's together
   Tensor input;
   grasp::NetworkMaps<Tensor> targets;                         ///< labelled loaders only
   std::vector<std::vector<grasp::GraspRectangle>> positives;  ///< per sample, output pixels
@@ -47,7 +53,8 @@ struct Batch {
 class BatchLoader {
  public:
   /// `dataset` must outlive the loader. `labelled` false gives images only (for unlabelled
-  /// samples). Throws ValueError for an empty index list or bad options.
+  /// samples). Throws ValueError for an empty index list or bad options, or when a batch would
+  /// have fewer samples than shards.
   BatchLoader(const CornellDataset& dataset, std::vector<std::size_t> indices, bool labelled,
               const LoaderOptions& options);
   ~BatchLoader();

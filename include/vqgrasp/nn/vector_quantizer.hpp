@@ -14,6 +14,7 @@
 
 #include "vqgrasp/core/random.hpp"
 #include "vqgrasp/nn/module.hpp"
+#include "vqgrasp/support/communicator.hpp"
 
 namespace vqgrasp::nn {
 
@@ -58,6 +59,12 @@ class VectorQuantizer : public Module {
   /// [K, D]: a parameter, or in the EMA variant a buffer.
   Tensor codebook() const { return codebook_; }
 
+  /// From now on each batch is one rank's shard of a batch spread over `ranks` (which must outlive
+  /// the module): perplexity, codes in use, the EMA statistics and the idle counts are the whole
+  /// batch's, and a restarted code moves to a vector of the whole batch (gathered in rank order),
+  /// so every rank keeps the same codebook. Every rank must then run the same forward passes.
+  void share_batches_with(const Communicator& ranks);
+
   VectorQuantizerRestartState restart_state() const;
   /// ValueError when `state` does not hold one count per code.
   void set_restart_state(const VectorQuantizerRestartState& state);
@@ -66,10 +73,12 @@ class VectorQuantizer : public Module {
   void reset_own_parameters(Generator& gen) override;
 
  private:
-  void update_ema(const Tensor& flat, const Tensor& indices);
-  /// Counts idle batches per code and moves each code idle for restart_after batches onto a
-  /// random row of `flat`. Returns how many codes were restarted.
-  std::int64_t restart_idle_codes(const Tensor& flat, const std::vector<std::int64_t>& counts);
+  /// `usage`: per code the batch's count of vectors that chose it, then per code their sum [K, D].
+  void update_ema(const std::vector<float>& usage);
+  /// Counts idle batches per code (from the first K values of `usage`) and moves each code idle
+  /// for restart_after batches onto a random vector of the batch. Returns how many codes were
+  /// restarted.
+  std::int64_t restart_idle_codes(const Tensor& flat, const std::vector<float>& usage);
 
   VectorQuantizerOptions options_;
   Tensor codebook_;
@@ -77,6 +86,7 @@ class VectorQuantizer : public Module {
   Tensor ema_weight_;                       ///< [K, D], EMA only
   std::vector<std::int64_t> idle_batches_;  ///< per code, training batches since last chosen
   Generator restart_rng_;                   ///< draws the vectors restarted codes move to
+  const Communicator* communicator_ = &Communicator::self();  ///< the ranks sharing a batch
 };
 
 }  // namespace vqgrasp::nn

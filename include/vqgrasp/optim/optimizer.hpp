@@ -20,6 +20,8 @@ class Optimizer {
   virtual void step() = 0;
   /// Clears the parameters' gradients.
   void zero_grad();
+  /// The parameters it updates, in the order it was given them.
+  const nn::NamedTensors& parameters() const { return parameters_; }
 
   /// "adam" or "sgd".
   virtual std::string name() const = 0;

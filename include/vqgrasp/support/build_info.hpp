@@ -15,6 +15,7 @@ struct BuildInfo {
   int threads;             ///< vqgrasp::num_threads().
   bool optimised;          ///< false in a build without NDEBUG.
   bool with_spqr;          ///< SuiteSparseQR linked (GPL-2+).
+  bool with_mpi;           ///< the communicator spans mpirun's ranks (VQG_WITH_MPI).
   std::string compiler;
 };
 

@@ -5,6 +5,7 @@
 
 #include "vqgrasp/models/model.hpp"
 #include "vqgrasp/models/vqvae.hpp"
+#include "vqgrasp/support/communicator.hpp"
 
 namespace vqgrasp::train {
 
@@ -29,7 +30,8 @@ VQVAELoss vqvae_loss(const models::VQVAEOutput& output, const Tensor& image,
 
 /// 1 / the variance of the values of `images` (at most 1e6): the reconstruction weight that makes
 /// the VQ-VAE's reconstruction term the share of the images' variance it misses (van den Oord et
-/// al.'s normalised MSE), so it is not dwarfed by the quantizer's terms.
-float inverse_variance(const Tensor& images);
+/// al.'s normalised MSE), so it is not dwarfed by the quantizer's terms. With `ranks`, `images` is
+/// this rank's shard of a batch spread over them, and the variance is the whole batch's.
+float inverse_variance(const Tensor& images, const Communicator& ranks = Communicator::self());
 
 }  // namespace vqgrasp::train

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "vqgrasp/data/cornell.hpp"
+#include "vqgrasp/support/communicator.hpp"
 #include "vqgrasp/train/two_phase.hpp"
 
 namespace vqgrasp::train {
@@ -55,13 +56,19 @@ std::filesystem::path cell_folder(const std::filesystem::path& out, const std::s
                                   double ratio, std::uint64_t seed);
 std::filesystem::path pretrain_folder(const std::filesystem::path& out, std::uint64_t seed);
 
-/// Called after each finished cell (read back or trained) with the result so far.
+/// Called after each finished cell (read back or trained) with the result so far; over several
+/// ranks, once on the root with every rank's cells.
 using SweepCallback = std::function<void(const SweepResult&)>;
 
 /// Runs (or resumes) the sweep into `out`. ValueError for an unknown model, a ratio outside
 /// (0, 1], fewer than one seed, or no test images.
+/// Over several `ranks` (every rank calls it alike, `out` on a file system they share), each run
+/// is one rank's alone: seed s's phase 1 on rank (s - 1) % ranks, all of them before any cell,
+/// then cell i (in sweep order) on rank i % ranks. The root gathers every cell and returns the
+/// whole result; another rank returns its own cells (and the phase-1 times).
 SweepResult run_sweep(const data::CornellDataset& dataset, const data::Split& split,
                       const SweepOptions& options, const std::filesystem::path& out,
-                      const SweepCallback& on_cell = {});
+                      const SweepCallback& on_cell = {},
+                      const Communicator& ranks = Communicator::self());
 
 }  // namespace vqgrasp::train

@@ -12,6 +12,7 @@
 namespace vqgrasp::train {
 
 /// {"epochs": [{"phase", "epoch", "mean_loss", "images", "seconds", "train_seconds",
+///   "allreduce_seconds",
 ///   "metrics": {name: mean}}, ...],
 ///  "phases": {phase: {"epochs", "images", "seconds", "train_seconds", "images_per_second"}}}
 /// (images per second of the training steps alone); compact when indent < 0.

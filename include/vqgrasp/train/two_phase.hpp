@@ -21,6 +21,7 @@
 #include "vqgrasp/data/splits.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/model.hpp"
+#include "vqgrasp/support/communicator.hpp"
 #include "vqgrasp/train/lr_schedule.hpp"
 
 namespace vqgrasp::train {
@@ -70,7 +71,8 @@ struct EpochRecord {
   std::size_t images = 0;
   double seconds = 0.0;  ///< the whole epoch, validation included
   Metrics metrics;
-  double train_seconds = 0.0;  ///< the training steps alone (images / train_seconds: images/s)
+  double train_seconds = 0.0;      ///< the training steps alone (images / train_seconds: images/s)
+  double allreduce_seconds = 0.0;  ///< of train_seconds, summing gradients over ranks
 
   /// The value of the metric `name`, or nothing when the epoch did not record it.
   std::optional<double> metric(const std::string& name) const {
@@ -105,24 +107,33 @@ struct RunOutput {
   int stop_after_epochs = 0;
 };
 
-/// Called after each epoch, once its files are written (for logs or plots).
+/// Called after each epoch, once its files are written (for logs or plots); on the root rank only.
 using EpochCallback = std::function<void(const EpochRecord&, models::Model&)>;
 
 /// Trains on the samples `train` of `dataset` (less the validation share). A progress line per
 /// epoch goes to stderr, with the validation accuracy in phase 2.
+/// Data-parallel over `ranks` (every rank calls it alike): each rank prepares its shard of every
+/// batch (the batches and their order are those of one process), the loss is weighted by the
+/// shard's share and the gradients summed over the ranks each step, so every rank takes the same
+/// step; phase 1's reconstruction weight and codebook follow the whole batch. The root alone
+/// writes the run folder, prints progress and scores the validation images (sent to the others).
+/// Each batch must have at least one image per rank (ValueError otherwise).
 /// Throws ValueError for an unknown model name, a ratio outside (0, 1] or options that do not
 /// fit the model (pretrained or pretrain_only for a model without phase 1).
 TrainingRun train_two_phase(const data::CornellDataset& dataset,
                             const std::vector<std::size_t>& train, const TrainOptions& options,
-                            const RunOutput& output = {}, const EpochCallback& on_epoch = {});
+                            const RunOutput& output = {}, const EpochCallback& on_epoch = {},
+                            const Communicator& ranks = Communicator::self());
 
 /// Continues the run whose files are in output.dir from its last.safetensors (the options it was
 /// started with, the model and optimiser state, the epoch, the codebook's restart state and the
 /// history), on the same dataset and training images (read_run tells which). A run resumed
 /// after any epoch ends with the weights of an uninterrupted one. FileError naming the file when
-/// the folder holds no resumable checkpoint; ValueError when `train` is not the run's.
+/// the folder holds no resumable checkpoint; ValueError when `train` is not the run's. Every rank
+/// reads the folder (which the root wrote).
 TrainingRun resume_two_phase(const data::CornellDataset& dataset,
                              const std::vector<std::size_t>& train, const RunOutput& output,
-                             const EpochCallback& on_epoch = {});
+                             const EpochCallback& on_epoch = {},
+                             const Communicator& ranks = Communicator::self());
 
 }  // namespace vqgrasp::train
