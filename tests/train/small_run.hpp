@@ -1,7 +1,9 @@
 // What the training tests share: a small synthetic Cornell-format set (10 images, written once
-// per test process), small fast options, and a module's state as one vector of values.
+// per test process), small fast options, a module's state as one vector of values, and a fixture
+// that runs each test on one thread.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -10,6 +12,7 @@
 
 #include "vqgrasp/data/synthetic_dataset.hpp"
 #include "vqgrasp/nn/module.hpp"
+#include "vqgrasp/support/threads.hpp"
 #include "vqgrasp/train/two_phase.hpp"
 
 namespace vqgrasp::train {
@@ -48,5 +51,16 @@ inline std::vector<float> values_of(const nn::Module& m) {
     for (float v : t.to_vector()) all.push_back(v);
   return all;
 }
+
+/// Runs each test on one thread (so runs compare bit for bit), then restores the thread count.
+class OneThreadTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    threads_ = num_threads();
+    set_num_threads(1);
+  }
+  void TearDown() override { set_num_threads(threads_); }
+  int threads_ = 1;
+};
 
 }  // namespace vqgrasp::train

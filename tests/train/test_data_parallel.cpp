@@ -12,7 +12,6 @@
 
 #include "small_run.hpp"
 #include "vqgrasp/support/communicator.hpp"
-#include "vqgrasp/support/threads.hpp"
 #include "vqgrasp/train/run_folder.hpp"
 
 namespace vqgrasp::train {
@@ -99,15 +98,7 @@ void expect_same_training(const TrainOptions& options) {
   EXPECT_EQ(fs::exists(dir / kHistoryFile), world.is_root());
 }
 
-class DataParallel : public ::testing::Test {
- protected:
-  void SetUp() override {
-    threads_ = num_threads();
-    set_num_threads(1);
-  }
-  void TearDown() override { set_num_threads(threads_); }
-  int threads_ = 1;
-};
+class DataParallel : public OneThreadTest {};
 
 TEST_F(DataParallel, Ggcnn2EndsWhereOneProcessEnds) {
   expect_same_training(parallel_options("ggcnn2"));

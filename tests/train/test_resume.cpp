@@ -14,7 +14,6 @@
 #include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/support/error.hpp"
-#include "vqgrasp/support/threads.hpp"
 #include "vqgrasp/train/options_json.hpp"
 #include "vqgrasp/train/run_folder.hpp"
 
@@ -65,15 +64,7 @@ std::vector<double> losses(const TrainingRun& run) {
   return out;
 }
 
-class Resume : public ::testing::Test {
- protected:
-  void SetUp() override {
-    threads_ = num_threads();
-    set_num_threads(1);
-  }
-  void TearDown() override { set_num_threads(threads_); }
-  int threads_ = 1;
-};
+class Resume : public OneThreadTest {};
 
 TEST_F(Resume, AStoppedRunResumesToTheWeightsOfAnUninterruptedOne) {
   const data::CornellDataset& dataset = small_dataset();
