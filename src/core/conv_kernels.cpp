@@ -1,8 +1,7 @@
 // Fast convolution kernels: im2col / col2im on tiles of a few output rows, so the column buffer
-// stays in cache, with OpenMP over (image, tile) and single-threaded Eigen GEMM inside a tile.
+// stays in cache, with OpenMP over (image, tile) and single-threaded Eigen GEMM inside a tile;
+// the backward sums in a fixed order, so results do not depend on the thread count.
 // (Measured here: 30x faster than one im2col of the whole image followed by one product.)
-#include <omp.h>
-
 #include <algorithm>
 #include <cstring>
 #include <vector>
@@ -104,6 +103,24 @@ void col2im_tile(const ConvGeometry& g, const float* col, const Tile& t, float* 
 const float* column_tile(const ConvGeometry& g, const float* columns, const Tile& t) {
   return columns + t.n * g.column_channels * g.column_plane() + t.row_begin * g.column_width;
 }
+
+// The backward passes sum partial results in a fixed order over a fixed number of lanes (runs
+// of consecutive tiles), never per thread: the sums are then the same whatever the thread count
+// or the size of the team OpenMP actually gives (OMP_DYNAMIC, OMP_THREAD_LIMIT, a call from
+// inside another parallel region), and no buffer is indexed by a thread number.
+constexpr std::size_t kLanes = 4;
+
+struct Lane {
+  std::size_t begin, end;  ///< tiles [begin, end)
+};
+
+std::vector<Lane> make_lanes(std::size_t tiles) {
+  const std::size_t count = std::min(tiles, kLanes);
+  std::vector<Lane> lanes;
+  for (std::size_t l = 0; l < count; ++l)
+    lanes.push_back({l * tiles / count, (l + 1) * tiles / count});
+  return lanes;
+}
 }  // namespace
 
 void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
@@ -131,14 +148,14 @@ void backward_image(const ConvGeometry& g, const float* column_grad, const float
   const std::vector<Tile> tiles = make_tiles(g);
   const std::int64_t K = g.patch_size();
   const ConstMatrix w(weight, g.column_channels, K);
-  const int threads = num_threads();
-  // With at least as many images as threads, each thread owns whole images; otherwise each
-  // thread accumulates into a private image buffer, summed at the end.
-  const bool by_image = g.batch >= threads;
   const std::int64_t total = g.batch * g.image_size();
   std::fill(image_grad, image_grad + total, 0.0f);
-  std::vector<std::vector<float>> privates(by_image ? 0 : static_cast<std::size_t>(threads));
-#pragma omp parallel num_threads(threads)
+  // With at least kLanes images, each image is one task writing its own slice; otherwise the
+  // tiles are split into lanes, each accumulating into a private buffer, summed in lane order.
+  const bool by_image = g.batch >= kLanes;
+  const std::vector<Lane> lanes = make_lanes(by_image ? 0 : tiles.size());
+  std::vector<std::vector<float>> privates(lanes.size(), std::vector<float>());
+#pragma omp parallel num_threads(num_threads())
   {
     std::vector<float> col(static_cast<std::size_t>(K * rows_per_tile(g) * g.column_width));
     auto process = [&](const Tile& t, float* target) {
@@ -153,11 +170,13 @@ void backward_image(const ConvGeometry& g, const float* column_grad, const float
         for (const Tile& t : tiles)
           if (t.n == n) process(t, image_grad + n * g.image_size());
     } else {
-      std::vector<float>& mine = privates[static_cast<std::size_t>(omp_get_thread_num())];
-      mine.assign(static_cast<std::size_t>(total), 0.0f);
 #pragma omp for schedule(dynamic)
-      for (std::size_t k = 0; k < tiles.size(); ++k)
-        process(tiles[k], mine.data() + tiles[k].n * g.image_size());
+      for (std::size_t l = 0; l < lanes.size(); ++l) {
+        std::vector<float>& mine = privates[l];
+        mine.assign(static_cast<std::size_t>(total), 0.0f);
+        for (std::size_t k = lanes[l].begin; k < lanes[l].end; ++k)
+          process(tiles[k], mine.data() + tiles[k].n * g.image_size());
+      }
 #pragma omp for
       for (std::int64_t e = 0; e < total; ++e)
         for (const auto& p : privates) image_grad[e] += p[static_cast<std::size_t>(e)];
@@ -169,21 +188,20 @@ void backward_weight(const ConvGeometry& g, const float* image, const float* col
                      float* weight_grad) {
   const std::vector<Tile> tiles = make_tiles(g);
   const std::int64_t K = g.patch_size();
-  const int threads = num_threads();
-  std::vector<RowMatrixXf> partial(static_cast<std::size_t>(threads),
-                                   RowMatrixXf::Zero(g.column_channels, K));
-#pragma omp parallel num_threads(threads)
+  const std::vector<Lane> lanes = make_lanes(tiles.size());
+  std::vector<RowMatrixXf> partial(lanes.size(), RowMatrixXf::Zero(g.column_channels, K));
+#pragma omp parallel num_threads(num_threads())
   {
     std::vector<float> col(static_cast<std::size_t>(K * rows_per_tile(g) * g.column_width));
-    RowMatrixXf& mine = partial[static_cast<std::size_t>(omp_get_thread_num())];
 #pragma omp for schedule(dynamic)
-    for (std::size_t k = 0; k < tiles.size(); ++k) {
-      const Tile& t = tiles[k];
-      im2col_tile(g, image, t, col.data());
-      ConstStridedMatrix grad(column_tile(g, column_grad, t), g.column_channels, t.size(g),
-                              Eigen::OuterStride<>(g.column_plane()));
-      mine.noalias() += grad * ConstMatrix(col.data(), K, t.size(g)).transpose();
-    }
+    for (std::size_t l = 0; l < lanes.size(); ++l)
+      for (std::size_t k = lanes[l].begin; k < lanes[l].end; ++k) {
+        const Tile& t = tiles[k];
+        im2col_tile(g, image, t, col.data());
+        ConstStridedMatrix grad(column_tile(g, column_grad, t), g.column_channels, t.size(g),
+                                Eigen::OuterStride<>(g.column_plane()));
+        partial[l].noalias() += grad * ConstMatrix(col.data(), K, t.size(g)).transpose();
+      }
   }
   Matrix out(weight_grad, g.column_channels, K);
   out.setZero();

@@ -1,6 +1,10 @@
 vqg_add_test(test_core
   SOURCES test_allocator.cpp test_tensor.cpp test_random.cpp test_autograd.cpp test_gradcheck_ops.cpp
           test_conv_kernels.cpp test_profiler.cpp test_pytorch_parity.cpp
-  LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json)
+  LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 # conv_kernels.hpp is private to the library (src/core); the kernel tests reach it from src/.
 target_include_directories(test_core PRIVATE "${PROJECT_SOURCE_DIR}/src")
+# The kernels again with OpenMP free to give smaller teams than asked for.
+add_test(NAME core.conv_kernels_small_teams COMMAND test_core --gtest_filter=ConvKernels.*)
+set_tests_properties(core.conv_kernels_small_teams PROPERTIES
+                     ENVIRONMENT "OMP_THREAD_LIMIT=1;OMP_DYNAMIC=true")

@@ -1,6 +1,8 @@
 // The fast convolution kernels against the naive references on random geometries, with one
-// thread and with several, batches smaller and larger than the thread count.
+// thread and with several, batches smaller and larger than the thread count; and the same bits
+// whatever the thread count or the team OpenMP really gives.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <vector>
@@ -43,7 +45,72 @@ ConvGeometry random_geometry(Generator& gen) {
   g.column_width = out(g.image_width, g.kernel_width);
   return g;
 }
+
+// The three fast kernels' outputs, concatenated, on data drawn from `gen`.
+std::vector<float> fast_outputs(const ConvGeometry& g, std::uint64_t seed) {
+  Generator gen(seed);
+  const auto image = random_vector(g.batch * g.image_size(), gen);
+  const auto weight = random_vector(g.column_channels * g.patch_size(), gen);
+  const auto column_grad = random_vector(g.batch * g.column_channels * g.column_plane(), gen);
+  std::vector<float> columns(column_grad.size()), image_grad(image.size()),
+      weight_grad(weight.size());
+  forward(g, image.data(), weight.data(), nullptr, columns.data());
+  backward_image(g, column_grad.data(), weight.data(), image_grad.data());
+  backward_weight(g, image.data(), column_grad.data(), weight_grad.data());
+  std::vector<float> all = columns;
+  all.insert(all.end(), image_grad.begin(), image_grad.end());
+  all.insert(all.end(), weight_grad.begin(), weight_grad.end());
+  return all;
+}
+
+// Batch 1 and 3 (fewer images than lanes) and 6, over 11x11 kernels on 120x120: several tiles.
+std::vector<ConvGeometry> tiled_geometries() {
+  std::vector<ConvGeometry> out;
+  for (std::int64_t batch : {1, 3, 6}) {
+    ConvGeometry g;
+    g.batch = batch;
+    g.image_channels = 3;
+    g.image_height = g.image_width = 120;
+    g.column_channels = 4;
+    g.kernel_height = g.kernel_width = 11;
+    g.padding = 5;
+    g.column_height = g.column_width = 120;
+    out.push_back(g);
+  }
+  return out;
+}
 }  // namespace
+
+TEST(ConvKernels, SameBitsWhateverTheThreadCount) {
+  for (const ConvGeometry& g : tiled_geometries()) {
+    set_num_threads(1);
+    const std::vector<float> one = fast_outputs(g, 21);
+    for (int threads : {2, 3, 5}) {
+      set_num_threads(threads);
+      EXPECT_EQ(fast_outputs(g, 21), one) << "batch " << g.batch << ", " << threads << " threads";
+    }
+  }
+  set_num_threads(0);
+}
+
+TEST(ConvKernels, ATeamSmallerThanTheThreadCountIsFine) {
+  // Called from inside another parallel region with nesting off, each call's team has one
+  // thread although num_threads() asks for four: no buffer may be indexed by thread number.
+  const int levels = omp_get_max_active_levels();
+  omp_set_max_active_levels(1);
+  for (const ConvGeometry& g : tiled_geometries()) {
+    set_num_threads(1);
+    const std::vector<float> one = fast_outputs(g, 22);
+    set_num_threads(4);
+    std::vector<std::vector<float>> inner(2);
+#pragma omp parallel for num_threads(2)
+    for (int k = 0; k < 2; ++k) inner[static_cast<std::size_t>(k)] = fast_outputs(g, 22);
+    EXPECT_EQ(inner[0], one) << "batch " << g.batch;
+    EXPECT_EQ(inner[1], one) << "batch " << g.batch;
+  }
+  omp_set_max_active_levels(levels);
+  set_num_threads(0);
+}
 
 TEST(ConvKernels, FastMatchesNaiveOnRandomGeometries) {
   Generator gen(11);
