@@ -6,7 +6,16 @@
 namespace vqgrasp::models {
 namespace {
 using detail::read_option;
+using detail::read_size_option;
 using nlohmann::json;
+
+// Bounds of what an options file may ask for (far above any model of the paper's, far below
+// what would exhaust memory while the weights are drawn).
+constexpr std::int64_t kMaxInputChannels = 64;
+constexpr std::int64_t kMaxChannels = 1024;
+constexpr std::int64_t kMaxDilation = 64;
+constexpr std::int64_t kMaxResidualBlocks = 16;
+constexpr std::int64_t kMaxCodes = 16384;
 
 const char* upsampling_name(GGCNN2Upsampling u) {
   return u == GGCNN2Upsampling::kBilinear ? "bilinear" : "transposed";
@@ -42,17 +51,17 @@ json to_json(const VQVAEOptions& o) {
 GGCNNOptions ggcnn_options(const json& j, const std::string& what) {
   detail::check_keys(j, {"input_channels", "filters"}, what);
   GGCNNOptions o;
-  read_option(j, "input_channels", o.input_channels, what);
-  read_option(j, "filters", o.filters, what);
+  read_size_option(j, "input_channels", o.input_channels, 1, kMaxInputChannels, what);
+  read_size_option(j, "filters", o.filters, 1, kMaxChannels, what);
   return o;
 }
 
 GGCNN2Options ggcnn2_options(const json& j, const std::string& what) {
   detail::check_keys(j, {"input_channels", "filters", "dilations", "upsampling"}, what);
   GGCNN2Options o;
-  read_option(j, "input_channels", o.input_channels, what);
-  read_option(j, "filters", o.filters, what);
-  read_option(j, "dilations", o.dilations, what);
+  read_size_option(j, "input_channels", o.input_channels, 1, kMaxInputChannels, what);
+  read_size_option(j, "filters", o.filters, 1, kMaxChannels, what);
+  read_size_option(j, "dilations", o.dilations, 1, kMaxDilation, what);
   std::string upsampling = upsampling_name(o.upsampling);
   read_option(j, "upsampling", upsampling, what);
   if (upsampling == "bilinear")
@@ -73,12 +82,13 @@ VQVAEOptions vqvae_options(const json& j, const std::string& what) {
       what);
   VQVAEOptions o;
   nn::VectorQuantizerOptions& q = o.quantizer;
-  read_option(j, "input_channels", o.input_channels, what);
-  read_option(j, "hidden_channels", o.hidden_channels, what);
-  read_option(j, "residual_hidden_channels", o.residual_hidden_channels, what);
-  read_option(j, "residual_blocks", o.residual_blocks, what);
-  read_option(j, "num_codes", q.num_codes, what);
-  read_option(j, "code_dim", q.code_dim, what);
+  read_size_option(j, "input_channels", o.input_channels, 1, kMaxInputChannels, what);
+  read_size_option(j, "hidden_channels", o.hidden_channels, 1, kMaxChannels, what);
+  read_size_option(j, "residual_hidden_channels", o.residual_hidden_channels, 1, kMaxChannels,
+                   what);
+  read_size_option(j, "residual_blocks", o.residual_blocks, 0, kMaxResidualBlocks, what);
+  read_size_option(j, "num_codes", q.num_codes, 1, kMaxCodes, what);
+  read_size_option(j, "code_dim", q.code_dim, 1, kMaxChannels, what);
   read_option(j, "commitment_cost", q.commitment_cost, what);
   read_option(j, "ema", q.ema, what);
   read_option(j, "decay", q.decay, what);

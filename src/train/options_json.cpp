@@ -3,10 +3,19 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../nn/json_options.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::train {
 using nlohmann::json;
+
+namespace {
+// j[key], which must be there and hold exactly a T.
+template <typename T>
+T get(const json& j, const char* key) {
+  return detail::get_exactly<T>(j.at(key), std::string("'") + key + "'");
+}
+}  // namespace
 
 std::string options_json(const TrainOptions& o) {
   const data::CropOptions& c = o.sample.crop;
@@ -42,31 +51,31 @@ TrainOptions options_from_json(const std::string& text, const std::string& sourc
   try {
     const json j = json::parse(text);
     TrainOptions o;
-    o.model = j.at("model").get<std::string>();
+    o.model = get<std::string>(j, "model");
     o.model_options = j.at("model_options").dump();
-    o.labelled_ratio = j.at("labelled_ratio").get<double>();
-    o.pretrain_epochs = j.at("pretrain_epochs").get<int>();
-    o.grasp_epochs = j.at("grasp_epochs").get<int>();
-    o.pretrain_learning_rate = j.at("pretrain_learning_rate").get<double>();
-    o.normalise_reconstruction = j.at("normalise_reconstruction").get<bool>();
-    o.grasp_learning_rate = j.at("grasp_learning_rate").get<double>();
-    o.lr_schedule = LrSchedule::parse(j.at("lr_schedule").get<std::string>());
-    o.batch_size = j.at("batch_size").get<int>();
-    o.grasp_batches_per_epoch = j.at("grasp_batches_per_epoch").get<std::size_t>();
-    o.workers = j.at("workers").get<int>();
-    o.sample.input = data::parse_input_kind(j.at("input").get<std::string>());
+    o.labelled_ratio = get<double>(j, "labelled_ratio");
+    o.pretrain_epochs = get<int>(j, "pretrain_epochs");
+    o.grasp_epochs = get<int>(j, "grasp_epochs");
+    o.pretrain_learning_rate = get<double>(j, "pretrain_learning_rate");
+    o.normalise_reconstruction = get<bool>(j, "normalise_reconstruction");
+    o.grasp_learning_rate = get<double>(j, "grasp_learning_rate");
+    o.lr_schedule = LrSchedule::parse(get<std::string>(j, "lr_schedule"));
+    o.batch_size = get<int>(j, "batch_size");
+    o.grasp_batches_per_epoch = get<std::size_t>(j, "grasp_batches_per_epoch");
+    o.workers = get<int>(j, "workers");
+    o.sample.input = data::parse_input_kind(get<std::string>(j, "input"));
     const json& c = j.at("crop");
-    o.sample.crop.crop_size = c.at("crop_size").get<int>();
-    o.sample.crop.output_size = c.at("output_size").get<int>();
-    o.sample.crop.random_rotate = c.at("random_rotate").get<bool>();
-    o.sample.crop.random_zoom = c.at("random_zoom").get<bool>();
-    o.sample.crop.zoom_min = c.at("zoom_min").get<double>();
-    o.sample.crop.zoom_max = c.at("zoom_max").get<double>();
-    o.sample.width_scale = j.at("width_scale").get<double>();
-    o.validation_share = j.at("validation_share").get<double>();
-    o.seed = j.at("seed").get<std::uint64_t>();
-    o.pretrained = j.at("pretrained").get<std::string>();
-    o.pretrain_only = j.at("pretrain_only").get<bool>();
+    o.sample.crop.crop_size = get<int>(c, "crop_size");
+    o.sample.crop.output_size = get<int>(c, "output_size");
+    o.sample.crop.random_rotate = get<bool>(c, "random_rotate");
+    o.sample.crop.random_zoom = get<bool>(c, "random_zoom");
+    o.sample.crop.zoom_min = get<double>(c, "zoom_min");
+    o.sample.crop.zoom_max = get<double>(c, "zoom_max");
+    o.sample.width_scale = get<double>(j, "width_scale");
+    o.validation_share = get<double>(j, "validation_share");
+    o.seed = get<std::uint64_t>(j, "seed");
+    o.pretrained = get<std::string>(j, "pretrained");
+    o.pretrain_only = get<bool>(j, "pretrain_only");
     return o;
   } catch (const json::exception& e) {
     throw ValueError(source + ": the training options are not readable: " + e.what());

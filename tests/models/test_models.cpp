@@ -83,6 +83,35 @@ TEST(Factory, RejectsUnknownNamesAndOptions) {
   EXPECT_THROW(make_model("rggcnn2", R"({"ggcnn2": {"input_channels": 1}})"), ValueError);
 }
 
+// What an options text (from a checkpoint or a command line) may ask for is bounded and of
+// exactly the type asked for: a float 1e300 cast to an integer is undefined behaviour, and a
+// million filters would exhaust memory while the weights are drawn.
+TEST(Factory, SizesAreIntegersWithinBounds) {
+  const auto error = [](const std::string& name, const std::string& options) {
+    try {
+      make_model(name, options);
+    } catch (const ValueError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("ggcnn2", R"({"filters": [16, 16, 1e300, 16]})").find("option 'filters'"),
+            std::string::npos);
+  EXPECT_NE(error("ggcnn", R"({"input_channels": 2.5})").find("has the wrong type"),
+            std::string::npos);
+  EXPECT_NE(error("ggcnn2", R"({"filters": [16, 16, 1000000, 16]})").find("must be in 1..1024"),
+            std::string::npos);
+  EXPECT_NE(error("ggcnn2", R"({"dilations": [0, 4]})").find("option 'dilations'"),
+            std::string::npos);
+  EXPECT_NE(error("vqvae", R"({"num_codes": 100000000})").find("option 'num_codes'"),
+            std::string::npos);
+  EXPECT_NE(error("vqvae", R"({"residual_blocks": 100000})").find("option 'residual_blocks'"),
+            std::string::npos);
+  EXPECT_NE(error("vqvae", R"({"code_dim": 18446744073709551615})").find("option 'code_dim'"),
+            std::string::npos);
+  EXPECT_EQ(error("ggcnn2", R"({"filters": [4, 4, 8, 4], "dilations": [1, 2]})"), "");
+}
+
 TEST(Cascade, Phase2FreezesTheRepresentationAndReinitialisesTheDecoder) {
   auto model = std::dynamic_pointer_cast<Cascade>(
       make_model("rggcnn2", R"({"vqvae": {"hidden_channels": 8, "residual_hidden_channels": 4,

@@ -72,6 +72,24 @@ TEST(TrainOptionsJson, EveryFieldReadsBack) {
   } catch (const ValueError& e) {
     EXPECT_NE(std::string(e.what()).find("runs/x/last.safetensors"), std::string::npos);
   }
+  // An integer field holding a float (1e300 cast to int is undefined behaviour) or a number out
+  // of its type's range is refused, naming the field.
+  const auto refused = [&](const std::string& field, const std::string& bad) {
+    std::string edited = text;
+    const std::size_t at = edited.find("\"" + field + "\":");
+    ASSERT_NE(at, std::string::npos) << text;
+    const std::size_t end = edited.find_first_of(",}", at);
+    edited.replace(at, end - at, "\"" + field + "\":" + bad);
+    try {
+      options_from_json(edited, "x");
+      ADD_FAILURE() << field << " " << bad << " was read";
+    } catch (const ValueError& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + field + "'"), std::string::npos) << e.what();
+    }
+  };
+  for (const char* bad : {"1e300", "2.5", "4294967296", "true"}) refused("batch_size", bad);
+  refused("seed", "-1");
+  refused("grasp_batches_per_epoch", "-3");
 }
 
 }  // namespace vqgrasp::train
