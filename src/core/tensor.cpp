@@ -22,7 +22,8 @@ std::int64_t shape_numel(const Shape& shape) {
   std::int64_t n = 1;
   for (std::int64_t d : shape) {
     if (d < 0) throw ShapeError("shape " + shape_string(shape) + " has a negative size");
-    n *= d;
+    if (__builtin_mul_overflow(n, d, &n))
+      throw ShapeError("shape " + shape_string(shape) + " has more elements than an int64 holds");
   }
   return n;
 }

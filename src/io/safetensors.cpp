@@ -65,6 +65,21 @@ std::size_t dtype_bytes(const std::string& dtype) {
   return 0;
 }
 
+// The integers of a JSON array (shape, data_offsets), refusing any other number: nlohmann would
+// cast a float such as 1e300 to an integer, which is undefined behaviour. (A negative offset or
+// a size above INT64_MAX wraps here and is refused by the range checks that follow.)
+template <typename T>
+std::vector<T> integers(const Json& array, const std::string& where, const std::string& what) {
+  if (!array.is_array()) throw FileError(where, what + " is not an array");
+  std::vector<T> out;
+  for (const Json& v : array) {
+    if (!v.is_number_integer())
+      throw FileError(where, what + " holds " + v.dump() + ", not an integer");
+    out.push_back(v.get<T>());
+  }
+  return out;
+}
+
 void convert(const std::string& dtype, const unsigned char* src, std::int64_t n, float* dst) {
   if (dtype == "F32") {
     std::memcpy(dst, src, static_cast<std::size_t>(n) * 4);
@@ -160,8 +175,10 @@ SafetensorsContents load_safetensors(const fs::path& path,
     }
     try {
       const std::string dtype = entry.at("dtype").get<std::string>();
-      const Shape shape = entry.at("shape").get<Shape>();
-      const auto offsets = entry.at("data_offsets").get<std::vector<std::uint64_t>>();
+      const Shape shape =
+          integers<std::int64_t>(entry.at("shape"), where, "the shape of tensor '" + name + "'");
+      const auto offsets = integers<std::uint64_t>(entry.at("data_offsets"), where,
+                                                   "the data offsets of tensor '" + name + "'");
       const std::size_t element = dtype_bytes(dtype);
       if (element == 0 || std::find(accepted_dtypes.begin(), accepted_dtypes.end(), dtype) ==
                               accepted_dtypes.end()) {

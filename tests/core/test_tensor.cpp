@@ -62,6 +62,13 @@ TEST(Tensor, ShapeErrorsNameOpAndShapes) {
   EXPECT_THROW(reshape(Tensor::zeros({2, 3}), {4, 2}), ShapeError);
 }
 
+TEST(Tensor, AnElementCountBeyondInt64IsAShapeError) {
+  // 2^32 x 2^32 overflows a signed 64-bit product (undefined behaviour before it was checked).
+  EXPECT_THROW(shape_numel({std::int64_t{1} << 32, std::int64_t{1} << 32}), ShapeError);
+  EXPECT_EQ(shape_numel({std::int64_t{1} << 32, 0, std::int64_t{1} << 40}), 0);
+  EXPECT_EQ(shape_numel({std::int64_t{1} << 31, 4}), std::int64_t{1} << 33);
+}
+
 TEST(Tensor, BroadcastingForward) {
   Tensor a = Tensor::from_vector({2, 2, 1, 2}, {1, 2, 3, 4, 5, 6, 7, 8});
   Tensor b = Tensor::from_vector({1, 2, 1, 1}, {10, 20});

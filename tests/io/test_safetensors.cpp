@@ -142,6 +142,32 @@ TEST(Safetensors, StoredDtypesAreReportedAndShapesBoundedByTheFile) {
           "does not fit");
 }
 
+// A float where an integer belongs (1e300 cast to an integer is
+// undefined behaviour inside nlohmann's get) is refused, naming the field.
+TEST(Safetensors, NonIntegerShapesAndOffsetsAreRefused) {
+  const auto error = [&](const std::string& name, const std::string& header) {
+    const fs::path path = temp_path(name);
+    write_bytes(path, safetensors_bytes(header, std::string(16, '\0')));
+    return error_of(path);
+  };
+  EXPECT_NE(error("float_shape.safetensors",
+                  R"({"f":{"dtype":"F32","shape":[1e300],"data_offsets":[0,16]}})")
+                .find("the shape of tensor 'f' holds 1e+300, not an integer"),
+            std::string::npos);
+  EXPECT_NE(error("float_offset.safetensors",
+                  R"({"f":{"dtype":"F32","shape":[4],"data_offsets":[0,-1e300]}})")
+                .find("the data offsets of tensor 'f'"),
+            std::string::npos);
+  EXPECT_NE(error("string_shape.safetensors",
+                  R"({"f":{"dtype":"F32","shape":"4","data_offsets":[0,16]}})")
+                .find("is not an array"),
+            std::string::npos);
+  EXPECT_NE(error("negative_offset.safetensors",
+                  R"({"f":{"dtype":"F32","shape":[4],"data_offsets":[-16,0]}})")
+                .find("data offsets"),
+            std::string::npos);
+}
+
 TEST(Safetensors, FailedWriteKeepsTheOldFile) {
   const fs::path path = temp_path("keep.safetensors");
   save_safetensors(path, {{"w", Tensor::ones({2})}});
