@@ -9,6 +9,9 @@
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::kinematics {
+namespace {
+constexpr int kMaxImageSide = 1 << 16;
+}  // namespace
 
 CameraModel load_camera(const std::string& path) {
   cv::FileStorage fs = detail::open_for_reading(path);
@@ -28,10 +31,8 @@ CameraModel load_camera(const std::string& path) {
       throw FileError(
           path, "distortion_coefficients has " + std::to_string(n) + " values, expected 4, 5 or 8");
   }
-  camera.width = static_cast<int>(detail::required_real(fs, path, "image_width"));
-  camera.height = static_cast<int>(detail::required_real(fs, path, "image_height"));
-  if (camera.width <= 0 || camera.height <= 0)
-    throw FileError(path, "image_width and image_height must be positive");
+  camera.width = detail::required_integer(fs, path, "image_width", 1, kMaxImageSide);
+  camera.height = detail::required_integer(fs, path, "image_height", 1, kMaxImageSide);
   return camera;
 }
 

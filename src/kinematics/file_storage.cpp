@@ -1,12 +1,21 @@
 // OpenCV FileStorage access with vqgrasp's file errors.
 #include "file_storage.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <regex>
+#include <sstream>
 
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::kinematics::detail {
+namespace {
+std::string node_text(double value) {
+  std::ostringstream s;
+  s << value;
+  return s.str();
+}
+}  // namespace
 
 cv::FileStorage open_for_reading(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw FileError(path, "no such file");
@@ -39,7 +48,18 @@ cv::FileNode required(const cv::FileStorage& fs, const std::string& path, const 
 double required_real(const cv::FileStorage& fs, const std::string& path, const std::string& key) {
   const cv::FileNode node = required(fs, path, key);
   if (!node.isReal() && !node.isInt()) throw FileError(path, "key '" + key + "' is not a number");
-  return node.real();
+  const double value = node.real();
+  if (!std::isfinite(value)) throw FileError(path, "key '" + key + "' is not a finite number");
+  return value;
+}
+
+int required_integer(const cv::FileStorage& fs, const std::string& path, const std::string& key,
+                     int low, int high) {
+  const double value = required_real(fs, path, key);
+  if (value != std::floor(value) || value < low || value > high)
+    throw FileError(path, "key '" + key + "' must be an integer in " + std::to_string(low) + ".." +
+                              std::to_string(high) + ", not " + node_text(value));
+  return static_cast<int>(value);
 }
 
 cv::Mat required_matrix(const cv::FileStorage& fs, const std::string& path, const std::string& key,
@@ -51,12 +71,17 @@ cv::Mat required_matrix(const cv::FileStorage& fs, const std::string& path, cons
     throw FileError(path, "key '" + key + "' is not an opencv-matrix: " + e.msg);
   }
   if (m.empty()) throw FileError(path, "key '" + key + "' is not an opencv-matrix");
+  if (m.channels() != 1)
+    throw FileError(
+        path, "key '" + key + "' has " + std::to_string(m.channels()) + " channels, expected 1");
   if ((rows > 0 && m.rows != rows) || (cols > 0 && m.cols != cols))
     throw FileError(path, "key '" + key + "' is " + std::to_string(m.rows) + "x" +
                               std::to_string(m.cols) + ", expected " + std::to_string(rows) + "x" +
                               std::to_string(cols));
   cv::Mat out;
   m.convertTo(out, CV_64F);
+  if (!cv::checkRange(out))
+    throw FileError(path, "key '" + key + "' holds a NaN or infinite value");
   return out;
 }
 

@@ -14,8 +14,13 @@ cv::FileStorage open_for_writing(const std::string& path);
 
 /// The node `key` at the top level; FileError naming path and key when it is absent.
 cv::FileNode required(const cv::FileStorage& fs, const std::string& path, const std::string& key);
+/// A finite number.
 double required_real(const cv::FileStorage& fs, const std::string& path, const std::string& key);
-/// A matrix node of the given size (any size when rows/cols is 0), as doubles.
+/// A whole number in [low, high].
+int required_integer(const cv::FileStorage& fs, const std::string& path, const std::string& key,
+                     int low, int high);
+/// A single-channel matrix node of the given size (any size when rows/cols is 0) of finite
+/// values, as doubles.
 cv::Mat required_matrix(const cv::FileStorage& fs, const std::string& path, const std::string& key,
                         int rows, int cols);
 

@@ -65,7 +65,7 @@ GraspMapping load_mapping(const std::string& path) {
     const cv::Mat t = detail::required_matrix(fs, path, "T_m", 7, 0);
     if (t.cols != 7 && t.cols != 8) throw FileError(path, "T_m must be 7x7 or 7x8");
     m.t = to_eigen(t);
-    m.rank = static_cast<Eigen::Index>(detail::required_real(fs, path, "rank"));
+    m.rank = detail::required_integer(fs, path, "rank", 0, static_cast<int>(m.t.size()));
     m.method = fs["solver"].string() == method_name(LeastSquaresMethod::kSuiteSparseQR)
                    ? LeastSquaresMethod::kSuiteSparseQR
                    : LeastSquaresMethod::kDenseCod;

@@ -99,5 +99,36 @@ TEST(Camera, MissingKeyIsNamed) {
   EXPECT_THROW(load_camera(::testing::TempDir() + "does_not_exist.yaml"), FileError);
 }
 
+// A size cast to int from 1e300 or NaN was undefined behaviour; a NaN focal centre or a
+// three-channel matrix were taken as they were.
+TEST(Camera, SizesAreWholeNumbersAndValuesFinite) {
+  const auto error = [](const std::string& name, const std::string& width,
+                        const std::string& matrix, const std::string& channels) {
+    const std::string path = write_text(
+        name, "%YAML:1.0\n---\nimage_width: " + width +
+                  "\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
+                  "   dt: " +
+                  channels + "\n   data: [" + matrix + "]\n");
+    try {
+      load_camera(path);
+    } catch (const FileError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string k = "600, 0, 320, 0, 600, 240, 0, 0, 1";
+  EXPECT_EQ(error("good.yaml", "640", k, "d"), "");
+  for (const char* width : {"1e300", ".nan", "640.5", "0", "-3"})
+    EXPECT_NE(error("width.yaml", width, k, "d").find("'image_width' must be an integer in"),
+              std::string::npos)
+        << width << ": " << error("width.yaml", width, k, "d");
+  EXPECT_NE(
+      error("nan.yaml", "640", "600, 0, .nan, 0, 600, 240, 0, 0, 1", "d").find("NaN or infinite"),
+      std::string::npos);
+  EXPECT_NE(error("channels.yaml", "640", k + ", " + k + ", " + k, "\"3d\"").find("3 channels"),
+            std::string::npos)
+      << error("channels.yaml", "640", k + ", " + k + ", " + k, "\"3d\"");
+}
+
 }  // namespace
 }  // namespace vqgrasp::kinematics

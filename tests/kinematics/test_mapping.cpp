@@ -168,6 +168,41 @@ TEST_F(Mapping, MalformedMappingFileIsNamed) {
   }
 }
 
+// A NaN rotation passed the rotation check (NaN > 1e-6 is false); a rank of 1e300 was cast to
+// an integer (undefined behaviour).
+TEST_F(Mapping, NonFiniteValuesAndBadRanksAreRefused) {
+  const auto error = [](const std::string& text) {
+    const std::string path = ::testing::TempDir() + "nonfinite_mapping.yaml";
+    std::ofstream(path) << "%YAML:1.0\n---\n" << text;
+    try {
+      load_mapping(path);
+    } catch (const FileError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string matrix = "!!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [";
+  const std::string translation =
+      "translation: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [0, 0, 0]\n";
+  EXPECT_EQ(error("kind: rigid\nrotation: " + matrix + "1, 0, 0, 0, 1, 0, 0, 0, 1]\n" +
+                  translation + "yaw_offset: 0.5\n"),
+            "");
+  EXPECT_NE(error("kind: rigid\nrotation: " + matrix + "1, 0, 0, 0, .nan, 0, 0, 0, 1]\n" +
+                  translation + "yaw_offset: 0.5\n")
+                .find("'rotation' holds a NaN or infinite value"),
+            std::string::npos);
+  EXPECT_NE(error("kind: rigid\nrotation: " + matrix + "1, 0, 0, 0, 1, 0, 0, 0, 1]\n" +
+                  translation + "yaw_offset: .inf\n")
+                .find("'yaw_offset' is not a finite number"),
+            std::string::npos);
+  std::string t_m = "T_m: !!opencv-matrix\n   rows: 7\n   cols: 7\n   dt: d\n   data: [";
+  for (int i = 0; i < 49; ++i) t_m += (i ? ", " : "") + std::to_string(i % 8 == 0 ? 1 : 0);
+  t_m += "]\n";
+  EXPECT_EQ(error("kind: affine\n" + t_m + "rank: 7\n"), "");
+  EXPECT_NE(error("kind: affine\n" + t_m + "rank: 1e300\n").find("'rank' must be an integer"),
+            std::string::npos);
+}
+
 TEST_F(Mapping, RigidNeedsThreeSpreadObservations) {
   EXPECT_THROW(fit_rigid_mapping({fit[0], fit[1]}), ValueError);
   std::vector<Observation> one_place{fit[0], fit[1], fit[2]};
