@@ -142,8 +142,8 @@ TEST(Safetensors, StoredDtypesAreReportedAndShapesBoundedByTheFile) {
           "does not fit");
 }
 
-// A float where an integer belongs (1e300 cast to an integer is
-// undefined behaviour inside nlohmann's get) is refused, naming the field.
+// A float where an integer belongs (1e300 cast to an integer is undefined behaviour inside
+// nlohmann's get) is refused, naming the field.
 TEST(Safetensors, NonIntegerShapesAndOffsetsAreRefused) {
   const auto error = [&](const std::string& name, const std::string& header) {
     const fs::path path = temp_path(name);
