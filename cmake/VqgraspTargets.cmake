@@ -15,6 +15,8 @@
 #   checks it at compile time), so object layouts agree too.
 # The package test builds its consumer with another -march than the library's.
 
+include(VqgraspInstrumentation)
+
 function(vqg_configure_library target)
   target_compile_features(${target} PUBLIC cxx_std_17)
   target_compile_options(${target} PRIVATE
@@ -24,6 +26,7 @@ function(vqg_configure_library target)
     target_compile_options(${target} PRIVATE
       $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native>)
   endif()
+  vqg_instrument(${target})
   target_compile_definitions(${target} PUBLIC EIGEN_MAX_ALIGN_BYTES=64)
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
@@ -38,4 +41,5 @@ function(vqg_configure_executable target)
   if(VQG_NATIVE)
     target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native>)
   endif()
+  vqg_instrument(${target})
 endfunction()

@@ -1,7 +1,21 @@
 #!/usr/bin/env bash
 # The test command of the README: set-up, build, and the whole test suite under ctest.
+# With --sanitize: the libraries, tools and tests built with ASan + UBSan in build-sanitize/ (no
+# benchmarks), every finding fatal, and the suite run there but for the tests labelled
+# sanitize_skip (listed first; see docs/reliability.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh
-cd build
-ctest --output-on-failure -j "${VQG_TEST_JOBS:-$(nproc)}" --timeout 1200
+if [ "${1:-}" != --sanitize ]; then
+  bash scripts/build.sh
+  cd build
+  ctest --output-on-failure -j "${VQG_TEST_JOBS:-$(nproc)}" --timeout 1200
+  exit
+fi
+VQG_BUILD_DIR=build-sanitize bash scripts/build.sh -DVQG_SANITIZE=address,undefined \
+  -DVQG_BUILD_BENCHMARKS=OFF -DCMAKE_CXX_FLAGS_RELEASE=-O2
+cd build-sanitize
+echo "sanitize: skipped (label sanitize_skip):"
+ctest -N -L sanitize_skip | grep 'Test *#' || echo "  none"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --output-on-failure -j "${VQG_TEST_JOBS:-$(nproc)}" --timeout 1200 -LE sanitize_skip
