@@ -2,6 +2,13 @@ vqg_add_test(test_train SOURCES test_losses.cpp test_two_phase.cpp test_report.c
              test_lr_schedule.cpp test_resume.cpp
              LIBS vqgrasp::vqgrasp opencv_imgcodecs nlohmann_json::nlohmann_json)
 
+# Faults: train_rggcnn2 killed at random moments, a full disk, one thread against two. They run
+# the tools, so the tools must be built first.
+vqg_add_test(test_train_faults SOURCES test_kill_resume.cpp test_disk_full.cpp
+             test_thread_counts.cpp
+             LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json)
+add_dependencies(test_train_faults train_rggcnn2 make_synthetic_cornell evaluate_iou)
+
 # train_rggcnn2 as a user runs it: a tiny synthetic set, one epoch per phase, then the files.
 add_test(NAME tools.train_rggcnn2_end_to_end
          COMMAND ${CMAKE_COMMAND} -DTRAIN=$<TARGET_FILE:train_rggcnn2>

@@ -1,6 +1,7 @@
 // Shared start-up and error handling of the command-line tools.
 #include "tool_app.hpp"
 
+#include <csignal>
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
@@ -20,6 +21,9 @@ int run_tool(CLI::App& app, int argc, char** argv, const std::function<int()>& b
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--build-info", show_build, "print the build configuration and exit");
   const std::string name = app.get_name();
+  // A file size limit (ulimit -f) would otherwise kill the tool by SIGXFSZ in the middle of a
+  // write; ignored, the write fails with EFBIG and the tool reports it like a full disk.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     try {
       app.parse(argc, argv);
