@@ -16,7 +16,8 @@ if [ ${#targets[@]} -eq 0 ]; then
   for f in fuzz_*; do targets+=("${f#fuzz_}"); done
 fi
 rm -rf seeds && ./make_seed_corpora seeds
-mkdir -p corpus findings
+mkdir -p corpus findings tmp
+export TMPDIR=$PWD/tmp
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 for t in "${targets[@]}"; do
@@ -28,3 +29,4 @@ for t in "${targets[@]}"; do
   echo "fuzz: $t: $(grep -o 'Done [0-9]* runs' "$t.log" | tail -1 | cut -d' ' -f2) executions in" \
        "$(( $(date +%s) - start )) s, no finding"
 done
+echo "fuzz: ${#targets[@]} passed, 0 failed"

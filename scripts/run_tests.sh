@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The test command of the README: set-up, build, and the whole test suite under ctest.
-# With --sanitize: the libraries, tools and tests built with ASan + UBSan in build-sanitize/ (no
-# benchmarks), every finding fatal, and the suite run there but for the tests labelled
-# sanitize_skip (listed first; see docs/reliability.md).
+# With --sanitize: the libraries, tools and tests built by clang with ASan + UBSan in
+# build-sanitize/ (no benchmarks; the libFuzzer targets of scripts/fuzz.sh too), every finding
+# fatal (-O2 without NDEBUG, so Eigen's bounds assertions are on), and the suite run there but for
+# the tests labelled sanitize_skip (listed first; see docs/reliability.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${1:-}" != --sanitize ]; then
@@ -11,7 +12,8 @@ if [ "${1:-}" != --sanitize ]; then
   ctest --output-on-failure -j "${VQG_TEST_JOBS:-$(nproc)}" --timeout 1200
   exit
 fi
-VQG_BUILD_DIR=build-sanitize bash scripts/build.sh -DVQG_SANITIZE=address,undefined \
+VQG_WITH_CLANG=1 VQG_BUILD_DIR=build-sanitize bash scripts/build.sh \
+  -DCMAKE_CXX_COMPILER=clang++-14 -DVQG_SANITIZE=address,undefined -DVQG_FUZZ=ON \
   -DVQG_BUILD_BENCHMARKS=OFF -DCMAKE_CXX_FLAGS_RELEASE=-O2
 cd build-sanitize
 echo "sanitize: skipped (label sanitize_skip):"

@@ -5,6 +5,9 @@ set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libopencv-dev libsuitesparse-dev
           libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev)
 if [ "${VQG_WITH_PYTORCH:-0}" = 1 ]; then packages+=(python3-torch python3-numpy); fi
+# The sanitizer and fuzzing build (run_tests.sh --sanitize): clang with its sanitizer runtimes,
+# libFuzzer and its OpenMP runtime.
+if [ "${VQG_WITH_CLANG:-0}" = 1 ]; then packages+=(clang-14 libclang-rt-14-dev libomp-14-dev); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

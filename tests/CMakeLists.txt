@@ -40,7 +40,10 @@ add_test(NAME package.find_package_consumer
                  -DVQG_BINARY_DIR=${PROJECT_BINARY_DIR}
                  -DVQG_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
-set_tests_properties(package.find_package_consumer PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+# sanitize_skip: the consumer is built without the sanitizers' runtime, so it cannot link a
+# sanitized library.
+set_tests_properties(package.find_package_consumer PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE
+                     LABELS sanitize_skip)
 
 # docs/architecture.md's dependency table, checked against every #include of the libraries.
 add_test(NAME architecture.dependencies
