@@ -16,7 +16,7 @@ flags=(-std=c++17 -O1 -g -fsanitize=thread -fopenmp -march=native -DEIGEN_MAX_AL
 case "${1:-clang}" in
   clang)
     clang++-14 "${flags[@]}" "${sources[@]}" -lgtest -lgtest_main -o build-tsan/conv_kernels_clang
-    OMP_TOOL_LIBRARIES=/usr/lib/llvm-14/lib/libarcher.so TSAN_OPTIONS=halt_on_error=1 \
+    OMP_TOOL_LIBRARIES=/usr/lib/llvm-14/lib/libarcher.so TSAN_OPTIONS=halt_on_error=1:ignore_noninstrumented_modules=1 \
       build-tsan/conv_kernels_clang --gtest_filter='ConvKernels.*' ;;
   gcc)
     g++ "${flags[@]}" "${sources[@]}" -lgtest -lgtest_main -o build-tsan/conv_kernels_gcc

@@ -63,21 +63,23 @@ std::vector<float> fast_outputs(const ConvGeometry& g, std::uint64_t seed) {
   return all;
 }
 
-// Batch 1 and 3 (fewer images than lanes) and 6, over 11x11 kernels on 120x120: several tiles.
+// 11x11 over a 3-channel 120x120 image into 4 channels: the column buffer holds a few rows, so
+// there are several tiles per image.
+ConvGeometry tiled_geometry(std::int64_t batch) {
+  ConvGeometry g;
+  g.batch = batch;
+  g.image_channels = 3;
+  g.image_height = g.image_width = 120;
+  g.column_channels = 4;
+  g.kernel_height = g.kernel_width = 11;
+  g.padding = 5;
+  g.column_height = g.column_width = 120;
+  return g;
+}
+
+// Batch 1 and 3 (fewer images than lanes) and 6.
 std::vector<ConvGeometry> tiled_geometries() {
-  std::vector<ConvGeometry> out;
-  for (std::int64_t batch : {1, 3, 6}) {
-    ConvGeometry g;
-    g.batch = batch;
-    g.image_channels = 3;
-    g.image_height = g.image_width = 120;
-    g.column_channels = 4;
-    g.kernel_height = g.kernel_width = 11;
-    g.padding = 5;
-    g.column_height = g.column_width = 120;
-    out.push_back(g);
-  }
-  return out;
+  return {tiled_geometry(1), tiled_geometry(3), tiled_geometry(6)};
 }
 }  // namespace
 
@@ -147,14 +149,7 @@ TEST(ConvKernels, LargeImageUsesSeveralTiles) {
   // 11x11 over a 3-channel 120x120 image: the column buffer holds a few rows, so tiling, tile
   // edges and the per-thread weight-gradient sums are all exercised.
   Generator gen(12);
-  ConvGeometry g;
-  g.batch = 2;
-  g.image_channels = 3;
-  g.image_height = g.image_width = 120;
-  g.column_channels = 4;
-  g.kernel_height = g.kernel_width = 11;
-  g.padding = 5;
-  g.column_height = g.column_width = 120;
+  const ConvGeometry g = tiled_geometry(2);
   const auto image = random_vector(g.batch * g.image_size(), gen);
   const auto weight = random_vector(g.column_channels * g.patch_size(), gen);
   const auto column_grad = random_vector(g.batch * g.column_channels * g.column_plane(), gen);

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <utility>
 
 #include <fstream>
 
@@ -145,27 +146,18 @@ TEST(Safetensors, StoredDtypesAreReportedAndShapesBoundedByTheFile) {
 // A float where an integer belongs (1e300 cast to an integer is undefined behaviour inside
 // nlohmann's get) is refused, naming the field.
 TEST(Safetensors, NonIntegerShapesAndOffsetsAreRefused) {
-  const auto error = [&](const std::string& name, const std::string& header) {
-    const fs::path path = temp_path(name);
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"f":{"dtype":"F32","shape":[1e300],"data_offsets":[0,16]}})",
+       "the shape of tensor 'f' holds 1e+300, not an integer"},
+      {R"({"f":{"dtype":"F32","shape":[4],"data_offsets":[0,-1e300]}})",
+       "the data offsets of tensor 'f'"},
+      {R"({"f":{"dtype":"F32","shape":"4","data_offsets":[0,16]}})", "is not an array"},
+      {R"({"f":{"dtype":"F32","shape":[4],"data_offsets":[-16,0]}})", "data offsets"}};
+  const fs::path path = temp_path("non_integer.safetensors");
+  for (const auto& [header, expected] : cases) {
     write_bytes(path, safetensors_bytes(header, std::string(16, '\0')));
-    return error_of(path);
-  };
-  EXPECT_NE(error("float_shape.safetensors",
-                  R"({"f":{"dtype":"F32","shape":[1e300],"data_offsets":[0,16]}})")
-                .find("the shape of tensor 'f' holds 1e+300, not an integer"),
-            std::string::npos);
-  EXPECT_NE(error("float_offset.safetensors",
-                  R"({"f":{"dtype":"F32","shape":[4],"data_offsets":[0,-1e300]}})")
-                .find("the data offsets of tensor 'f'"),
-            std::string::npos);
-  EXPECT_NE(error("string_shape.safetensors",
-                  R"({"f":{"dtype":"F32","shape":"4","data_offsets":[0,16]}})")
-                .find("is not an array"),
-            std::string::npos);
-  EXPECT_NE(error("negative_offset.safetensors",
-                  R"({"f":{"dtype":"F32","shape":[4],"data_offsets":[-16,0]}})")
-                .find("data offsets"),
-            std::string::npos);
+    EXPECT_NE(error_of(path).find(expected), std::string::npos) << header << ": " << error_of(path);
+  }
 }
 
 TEST(Safetensors, FailedWriteKeepsTheOldFile) {

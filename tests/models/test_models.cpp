@@ -2,6 +2,8 @@
 // cascade's phase-2 operations (freezing the representation, re-initialising the decoder).
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include "vqgrasp/core/ops.hpp"
 #include "vqgrasp/core/random.hpp"
 #include "vqgrasp/models/cascade.hpp"
@@ -95,20 +97,18 @@ TEST(Factory, SizesAreIntegersWithinBounds) {
     }
     return std::string();
   };
-  EXPECT_NE(error("ggcnn2", R"({"filters": [16, 16, 1e300, 16]})").find("option 'filters'"),
-            std::string::npos);
-  EXPECT_NE(error("ggcnn", R"({"input_channels": 2.5})").find("has the wrong type"),
-            std::string::npos);
-  EXPECT_NE(error("ggcnn2", R"({"filters": [16, 16, 1000000, 16]})").find("must be in 1..1024"),
-            std::string::npos);
-  EXPECT_NE(error("ggcnn2", R"({"dilations": [0, 4]})").find("option 'dilations'"),
-            std::string::npos);
-  EXPECT_NE(error("vqvae", R"({"num_codes": 100000000})").find("option 'num_codes'"),
-            std::string::npos);
-  EXPECT_NE(error("vqvae", R"({"residual_blocks": 100000})").find("option 'residual_blocks'"),
-            std::string::npos);
-  EXPECT_NE(error("vqvae", R"({"code_dim": 18446744073709551615})").find("option 'code_dim'"),
-            std::string::npos);
+  const std::array<std::array<const char*, 3>, 7> cases = {{
+      {"ggcnn2", R"({"filters": [16, 16, 1e300, 16]})", "option 'filters'"},
+      {"ggcnn", R"({"input_channels": 2.5})", "has the wrong type"},
+      {"ggcnn2", R"({"filters": [16, 16, 1000000, 16]})", "must be in 1..1024"},
+      {"ggcnn2", R"({"dilations": [0, 4]})", "option 'dilations'"},
+      {"vqvae", R"({"num_codes": 100000000})", "option 'num_codes'"},
+      {"vqvae", R"({"residual_blocks": 100000})", "option 'residual_blocks'"},
+      {"vqvae", R"({"code_dim": 18446744073709551615})", "option 'code_dim'"},
+  }};
+  for (const auto& [name, options, expected] : cases)
+    EXPECT_NE(error(name, options).find(expected), std::string::npos)
+        << name << " " << options << ": " << error(name, options);
   EXPECT_EQ(error("ggcnn2", R"({"filters": [4, 4, 8, 4], "dilations": [1, 2]})"), "");
 }
 
