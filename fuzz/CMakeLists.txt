@@ -1,17 +1,27 @@
-# libFuzzer targets, one per parser of outside input (-DVQG_FUZZ=ON with clang), and the program
-# that writes their seed corpora with the library's own writers. scripts/fuzz.sh builds and runs
+# libFuzzer targets, one per parser of outside input (-DVQG_FUZZ=ON with clang), and the programs
+# that write their seed corpora with the libraries' own writers. scripts/fuzz.sh builds and runs
 # them; docs/reliability.md has the commands and the counts.
-set(VQG_FUZZ_TARGETS safetensors rectangle_file point_cloud prediction_file camera mapping
-                     observations options)
-foreach(target IN LISTS VQG_FUZZ_TARGETS)
-  add_executable(fuzz_${target} fuzz_${target}.cpp)
-  target_link_libraries(fuzz_${target} PRIVATE vqgrasp::vqgrasp)
-  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
-  set_target_properties(fuzz_${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/fuzz")
-  vqg_configure_executable(fuzz_${target})
+
+# vqg_add_fuzz_target(NAME LIB): fuzz_NAME.cpp linked with LIB and libFuzzer's main.
+function(vqg_add_fuzz_target name lib)
+  add_executable(fuzz_${name} fuzz_${name}.cpp)
+  target_link_libraries(fuzz_${name} PRIVATE ${lib})
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  set_target_properties(fuzz_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/fuzz")
+  vqg_configure_executable(fuzz_${name})
+endfunction()
+
+foreach(name IN ITEMS safetensors rectangle_file point_cloud prediction_file options)
+  vqg_add_fuzz_target(${name} vqgrasp::vqgrasp)
+endforeach()
+foreach(name IN ITEMS camera mapping observations)
+  vqg_add_fuzz_target(${name} vqgrasp::kinematics)
 endforeach()
 
-add_executable(make_seed_corpora make_seed_corpora.cpp)
+foreach(program IN ITEMS make_seed_corpora make_kinematics_seed_corpora)
+  add_executable(${program} ${program}.cpp)
+  set_target_properties(${program} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/fuzz")
+  vqg_configure_executable(${program})
+endforeach()
 target_link_libraries(make_seed_corpora PRIVATE vqgrasp::vqgrasp)
-set_target_properties(make_seed_corpora PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/fuzz")
-vqg_configure_executable(make_seed_corpora)
+target_link_libraries(make_kinematics_seed_corpora PRIVATE vqgrasp::kinematics)

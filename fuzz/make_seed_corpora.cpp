@@ -1,7 +1,7 @@
-// Writes the fuzz targets' seed corpora with the library's own writers: make_seed_corpora DIR
-// fills DIR/<target>/ for every target of fuzz/CMakeLists.txt. (Cornell's PCD point clouds have
-// no writer in the library, which only reads them; their seeds are written here in the format
-// read_point_cloud_depth documents.)
+// Writes the seed corpora of the fuzz targets on vqgrasp::vqgrasp's parsers with the library's
+// own writers: make_seed_corpora DIR fills DIR/<target>/ (make_kinematics_seed_corpora does the
+// kinematics targets). Cornell's PCD point clouds have no writer in the library, which only reads
+// them; their seeds are written here in the format read_point_cloud_depth documents.
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -13,11 +13,6 @@
 #include "vqgrasp/data/rectangle_file.hpp"
 #include "vqgrasp/detect/prediction_files.hpp"
 #include "vqgrasp/io/safetensors.hpp"
-#include "vqgrasp/kinematics/affine_mapping.hpp"
-#include "vqgrasp/kinematics/camera.hpp"
-#include "vqgrasp/kinematics/mapping_file.hpp"
-#include "vqgrasp/kinematics/observations.hpp"
-#include "vqgrasp/kinematics/synthetic_observations.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/models/registry.hpp"
@@ -68,20 +63,6 @@ void point_cloud_seeds(const fs::path& dir) {
   write_text(dir / "pcd0100.txt", text);
 }
 
-void kinematics_seeds(const fs::path& root) {
-  kinematics::save_camera(kinematics::load_camera(kinematics::default_camera_file()),
-                          (folder(root, "camera") / "d435.yaml").string());
-  const auto observations =
-      kinematics::synthesize_observations(kinematics::SyntheticScene(), 12, 1);
-  kinematics::write_observations(observations,
-                                 (folder(root, "observations") / "twelve.csv").string());
-  const fs::path mapping = folder(root, "mapping");
-  kinematics::save_mapping(kinematics::fit_affine_mapping(observations),
-                           (mapping / "affine.yaml").string());
-  kinematics::save_mapping(kinematics::fit_rigid_mapping(observations),
-                           (mapping / "rigid.yaml").string());
-}
-
 // fuzz_options: a first byte choosing the reader, then the JSON text.
 void options_seeds(const fs::path& dir) {
   const std::vector<std::string> names = models::model_names();
@@ -112,7 +93,6 @@ int main(int argc, char** argv) {
     data::write_rectangle_file(
         folder(root, "prediction_file") / detect::prediction_file_name("0100"), rectangles());
     point_cloud_seeds(folder(root, "point_cloud"));
-    kinematics_seeds(root);
     options_seeds(folder(root, "options"));
   } catch (const std::exception& e) {
     std::cerr << "make_seed_corpora: " << e.what() << "\n";

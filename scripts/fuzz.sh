@@ -15,7 +15,8 @@ targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
   for f in fuzz_*; do targets+=("${f#fuzz_}"); done
 fi
-rm -rf seeds && ./make_seed_corpora seeds
+rm -rf seeds && ./make_kinematics_seed_corpora seeds
+[ -x make_seed_corpora ] && ./make_seed_corpora seeds
 mkdir -p corpus findings tmp
 export TMPDIR=$PWD/tmp
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1

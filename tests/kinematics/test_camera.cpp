@@ -125,6 +125,24 @@ TEST(Camera, SizesAreWholeNumbersAndValuesFinite) {
   EXPECT_NE(
       error("nan.yaml", "640", "600, 0, .nan, 0, 600, 240, 0, 0, 1", "d").find("NaN or infinite"),
       std::string::npos);
+  // Found by fuzz_camera: a matrix declaring more values than it holds made OpenCV allocate what
+  // the header said (a 200-byte file asked for 80 GB) before reading the data.
+  const std::string huge = write_text(
+      "huge.yaml",
+      "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n"
+      "   rows: 3\n   cols: 3\n   dt: d\n   data: [" +
+          k +
+          "]\n"
+          "distortion_coefficients: !!opencv-matrix\n   rows: 2000000000\n   cols: 5\n   dt: d\n"
+          "   data: [ 0., 0., 0., 0., 0. ]\n");
+  try {
+    load_camera(huge);
+    ADD_FAILURE() << "a matrix larger than its data was read";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("declares 2000000000x5 values but holds 5"),
+              std::string::npos)
+        << e.what();
+  }
   EXPECT_NE(error("channels.yaml", "640", k + ", " + k + ", " + k, "\"3d\"").find("3 channels"),
             std::string::npos)
       << error("channels.yaml", "640", k + ", " + k + ", " + k, "\"3d\"");
