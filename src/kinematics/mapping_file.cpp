@@ -70,6 +70,7 @@ GraspMapping load_mapping(const std::string& path) {
                    ? LeastSquaresMethod::kSuiteSparseQR
                    : LeastSquaresMethod::kDenseCod;
     for (const cv::FileNode& node : fs["undetermined"]) {
+      if (!node.isMap()) throw FileError(path, "an entry of 'undetermined' is not a map");
       UndeterminedDirection d;
       node["description"] >> d.description;
       node["weights"] >> d.weights;

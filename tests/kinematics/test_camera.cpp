@@ -97,6 +97,15 @@ TEST(Camera, MissingKeyIsNamed) {
     EXPECT_NE(std::string(e.what()).find("camera_matrix"), std::string::npos) << e.what();
   }
   EXPECT_THROW(load_camera(::testing::TempDir() + "does_not_exist.yaml"), FileError);
+  // Found by fuzz_camera: a top level that is not a map made the key lookup an OpenCV assertion.
+  for (const char* text : {"%YAML:1.0\n---\n- 1\n- 2\n", "%YAML:1.0%Y\n--AML-:"}) {
+    try {
+      load_camera(write_text("not_a_map.yaml", text));
+      ADD_FAILURE() << "read: " << text;
+    } catch (const FileError& e) {
+      EXPECT_NE(std::string(e.what()).find("not_a_map.yaml"), std::string::npos) << e.what();
+    }
+  }
 }
 
 // A size cast to int from 1e300 or NaN was undefined behaviour; a NaN focal centre or a
