@@ -71,9 +71,9 @@ cv::Mat required_matrix(const cv::FileStorage& fs, const std::string& path, cons
   const cv::FileNode node = required(fs, path, key);
   // OpenCV allocates rows x cols as the file says before it reads the data: found by fuzz_camera,
   // a 200-byte file made it ask for 80 GB. The size must not exceed the data values given.
-  const cv::FileNode data = node["data"];
-  if (!node.isMap() || !node["rows"].isInt() || !node["cols"].isInt() || !data.isSeq())
+  if (!node.isMap() || !node["rows"].isInt() || !node["cols"].isInt() || !node["data"].isSeq())
     throw FileError(path, "key '" + key + "' is not an opencv-matrix");
+  const cv::FileNode data = node["data"];
   const int declared_rows = node["rows"], declared_cols = node["cols"];
   if (declared_rows < 0 || declared_cols < 0 ||
       static_cast<long long>(declared_rows) * declared_cols > static_cast<long long>(data.size()))
