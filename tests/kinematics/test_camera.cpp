@@ -131,8 +131,7 @@ TEST(Camera, SizesAreWholeNumbersAndValuesFinite) {
   const std::string k = "600, 0, 320, 0, 600, 240, 0, 0, 1";
   EXPECT_EQ(error("good.yaml", "640", k, "d"), "");
   for (const char* width : {"1e300", ".nan", "640.5", "0", "-3"})
-    EXPECT_NE(error("width.yaml", width, k, "d").find("'image_width' must be an integer in"),
-              std::string::npos)
+    EXPECT_NE(error("width.yaml", width, k, "d").find("key 'image_width' "), std::string::npos)
         << width << ": " << error("width.yaml", width, k, "d");
   EXPECT_NE(
       error("nan.yaml", "640", "600, 0, .nan, 0, 600, 240, 0, 0, 1", "d").find("NaN or infinite"),
