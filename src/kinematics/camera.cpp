@@ -14,26 +14,28 @@ constexpr int kMaxImageSide = 1 << 16;
 }  // namespace
 
 CameraModel load_camera(const std::string& path) {
-  cv::FileStorage fs = detail::open_for_reading(path);
-  const cv::Mat k = detail::required_matrix(fs, path, "camera_matrix", 3, 3);
-  CameraModel camera;
-  camera.fx = k.at<double>(0, 0);
-  camera.fy = k.at<double>(1, 1);
-  camera.cx = k.at<double>(0, 2);
-  camera.cy = k.at<double>(1, 2);
-  if (!(camera.fx > 0.0 && camera.fy > 0.0))
-    throw FileError(path, "camera_matrix has a non-positive focal length");
-  if (!fs["distortion_coefficients"].empty()) {
-    const cv::Mat d = detail::required_matrix(fs, path, "distortion_coefficients", 0, 0);
-    camera.distortion.assign(d.begin<double>(), d.end<double>());
-    const std::size_t n = camera.distortion.size();
-    if (n != 4 && n != 5 && n != 8)
-      throw FileError(
-          path, "distortion_coefficients has " + std::to_string(n) + " values, expected 4, 5 or 8");
-  }
-  camera.width = detail::required_integer(fs, path, "image_width", 1, kMaxImageSide);
-  camera.height = detail::required_integer(fs, path, "image_height", 1, kMaxImageSide);
-  return camera;
+  return detail::with_file_errors(path, [&] {
+    cv::FileStorage fs = detail::open_for_reading(path);
+    const cv::Mat k = detail::required_matrix(fs, path, "camera_matrix", 3, 3);
+    CameraModel camera;
+    camera.fx = k.at<double>(0, 0);
+    camera.fy = k.at<double>(1, 1);
+    camera.cx = k.at<double>(0, 2);
+    camera.cy = k.at<double>(1, 2);
+    if (!(camera.fx > 0.0 && camera.fy > 0.0))
+      throw FileError(path, "camera_matrix has a non-positive focal length");
+    if (!fs["distortion_coefficients"].empty()) {
+      const cv::Mat d = detail::required_matrix(fs, path, "distortion_coefficients", 0, 0);
+      camera.distortion.assign(d.begin<double>(), d.end<double>());
+      const std::size_t n = camera.distortion.size();
+      if (n != 4 && n != 5 && n != 8)
+        throw FileError(path, "distortion_coefficients has " + std::to_string(n) +
+                                  " values, expected 4, 5 or 8");
+    }
+    camera.width = detail::required_integer(fs, path, "image_width", 1, kMaxImageSide);
+    camera.height = detail::required_integer(fs, path, "image_height", 1, kMaxImageSide);
+    return camera;
+  });
 }
 
 void save_camera(const CameraModel& camera, const std::string& path) {

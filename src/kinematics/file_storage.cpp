@@ -22,10 +22,6 @@ cv::FileStorage open_for_reading(const std::string& path) {
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) throw FileError(path, "cannot open for reading");
-    // Found by fuzz_camera: looking a key up in a file whose top level is not a map (a sequence,
-    // a scalar) is an OpenCV assertion (cv::Exception), not a file error.
-    if (!fs.getFirstTopLevelNode().isMap())
-      throw FileError(path, "holds no keys (its top level is not a map)");
     return fs;
   } catch (const cv::Exception& e) {
     // OpenCV names the place in e.func as "file(line): message".

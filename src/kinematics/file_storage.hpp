@@ -5,10 +5,24 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "vqgrasp/support/error.hpp"
+
 namespace vqgrasp::kinematics::detail {
 
 /// Opens `path` for reading; FileError (with the YAML line when OpenCV reports one) on failure.
 cv::FileStorage open_for_reading(const std::string& path);
+/// Runs `read` (which reads `path` through FileStorage), turning OpenCV's own errors into a
+/// FileError naming the file: found by fuzz_camera, looking a key up in a document that is not a
+/// map (a sequence, a scalar, a second document) is an OpenCV assertion, not a file error.
+template <typename Read>
+auto with_file_errors(const std::string& path, Read&& read) {
+  try {
+    return read();
+  } catch (const cv::Exception& e) {
+    throw FileError(path, "not a file of the expected form: " + e.msg);
+  }
+}
+
 /// Opens `path` for writing; FileError on failure.
 cv::FileStorage open_for_writing(const std::string& path);
 

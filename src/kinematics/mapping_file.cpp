@@ -58,37 +58,39 @@ void save_mapping(const GraspMapping& mapping, const std::string& path) {
 }
 
 GraspMapping load_mapping(const std::string& path) {
-  cv::FileStorage fs = detail::open_for_reading(path);
-  const std::string kind = detail::required(fs, path, "kind").string();
-  if (kind == "affine") {
-    AffineMapping m;
-    const cv::Mat t = detail::required_matrix(fs, path, "T_m", 7, 0);
-    if (t.cols != 7 && t.cols != 8) throw FileError(path, "T_m must be 7x7 or 7x8");
-    m.t = to_eigen(t);
-    m.rank = detail::required_integer(fs, path, "rank", 0, static_cast<int>(m.t.size()));
-    m.method = fs["solver"].string() == method_name(LeastSquaresMethod::kSuiteSparseQR)
-                   ? LeastSquaresMethod::kSuiteSparseQR
-                   : LeastSquaresMethod::kDenseCod;
-    for (const cv::FileNode& node : fs["undetermined"]) {
-      if (!node.isMap()) throw FileError(path, "an entry of 'undetermined' is not a map");
-      UndeterminedDirection d;
-      node["description"] >> d.description;
-      node["weights"] >> d.weights;
-      m.undetermined.push_back(d);
+  return detail::with_file_errors(path, [&]() -> GraspMapping {
+    cv::FileStorage fs = detail::open_for_reading(path);
+    const std::string kind = detail::required(fs, path, "kind").string();
+    if (kind == "affine") {
+      AffineMapping m;
+      const cv::Mat t = detail::required_matrix(fs, path, "T_m", 7, 0);
+      if (t.cols != 7 && t.cols != 8) throw FileError(path, "T_m must be 7x7 or 7x8");
+      m.t = to_eigen(t);
+      m.rank = detail::required_integer(fs, path, "rank", 0, static_cast<int>(m.t.size()));
+      m.method = fs["solver"].string() == method_name(LeastSquaresMethod::kSuiteSparseQR)
+                     ? LeastSquaresMethod::kSuiteSparseQR
+                     : LeastSquaresMethod::kDenseCod;
+      for (const cv::FileNode& node : fs["undetermined"]) {
+        if (!node.isMap()) throw FileError(path, "an entry of 'undetermined' is not a map");
+        UndeterminedDirection d;
+        node["description"] >> d.description;
+        node["weights"] >> d.weights;
+        m.undetermined.push_back(d);
+      }
+      return m;
     }
-    return m;
-  }
-  if (kind == "rigid") {
-    RigidMapping m;
-    m.rotation = to_eigen(detail::required_matrix(fs, path, "rotation", 3, 3));
-    m.translation = to_eigen(detail::required_matrix(fs, path, "translation", 3, 1));
-    m.yaw_offset = detail::required_real(fs, path, "yaw_offset");
-    if ((m.rotation.transpose() * m.rotation - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
-        m.rotation.determinant() < 0)
-      throw FileError(path, "rotation is not a rotation matrix");
-    return m;
-  }
-  throw FileError(path, "kind '" + kind + "' is neither 'affine' nor 'rigid'");
+    if (kind == "rigid") {
+      RigidMapping m;
+      m.rotation = to_eigen(detail::required_matrix(fs, path, "rotation", 3, 3));
+      m.translation = to_eigen(detail::required_matrix(fs, path, "translation", 3, 1));
+      m.yaw_offset = detail::required_real(fs, path, "yaw_offset");
+      if ((m.rotation.transpose() * m.rotation - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
+          m.rotation.determinant() < 0)
+        throw FileError(path, "rotation is not a rotation matrix");
+      return m;
+    }
+    throw FileError(path, "kind '" + kind + "' is neither 'affine' nor 'rigid'");
+  });
 }
 
 std::vector<MappingResidual> mapping_residuals(const GraspMapping& mapping,

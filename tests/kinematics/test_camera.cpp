@@ -97,11 +97,12 @@ TEST(Camera, MissingKeyIsNamed) {
     EXPECT_NE(std::string(e.what()).find("camera_matrix"), std::string::npos) << e.what();
   }
   EXPECT_THROW(load_camera(::testing::TempDir() + "does_not_exist.yaml"), FileError);
-  // Found by fuzz_camera: a top level or a matrix that is not a map made a key lookup an OpenCV
-  // assertion.
+  // Found by fuzz_camera: a top level, a second document or a matrix that is not a map made a
+  // key lookup an OpenCV assertion.
   for (const char* text :
        {"%YAML:1.0\n---\n- 1\n- 2\n", "%YAML:1.0%Y\n--AML-:",
-        "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: 3\n"}) {
+        "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: 3\n",
+        "%YAML:1.0\n---\nimage_width: 640\n---\n- 1\n- 2\n"}) {
     try {
       load_camera(write_text("not_a_map.yaml", text));
       ADD_FAILURE() << "read: " << text;
