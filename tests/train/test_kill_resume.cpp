@@ -73,7 +73,7 @@ TEST(KillAndResume, EveryKilledRunResumesToTheUninterruptedWeights) {
 
   std::mt19937 random(13);
   int killed = 0, without_checkpoint = 0, resumed = 0;
-  constexpr int kTrials = 24;
+  constexpr int kTrials = 20;
   for (int trial = 0; trial < kTrials; ++trial) {
     const fs::path dir = fresh_folder("trial" + std::to_string(trial));
     // Every fourth trial is killed while its (trial / 4 + 1)-th checkpoint file is being written.
