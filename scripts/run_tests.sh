@@ -2,8 +2,24 @@
 # The test command of the README: set-up, build, and the whole test suite under ctest. The build
 # has MPI on, so the data-parallel and distributed-sweep tests (mpi.*) run too; the single-process
 # communicator of a build without MPI is tested there as well (test_communicator_serial).
+# With --sanitize: the libraries, tools and tests built by clang with ASan + UBSan in
+# build-sanitize/ (no benchmarks; the libFuzzer targets of scripts/fuzz.sh too), every finding
+# fatal (-O2 without NDEBUG, so Eigen's bounds assertions are on), and the suite run there but for
+# the tests labelled sanitize_skip (listed first; see docs/reliability.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh -DVQG_WITH_MPI=ON
-cd build
-ctest --output-on-failure -j "${VQG_TEST_JOBS:-$(nproc)}" --timeout 1200
+if [ "${1:-}" != --sanitize ]; then
+  bash scripts/build.sh -DVQG_WITH_MPI=ON
+  cd build
+  ctest --output-on-failure -j "${VQG_TEST_JOBS:-$(nproc)}" --timeout 1200
+  exit
+fi
+VQG_WITH_CLANG=1 VQG_BUILD_DIR=build-sanitize bash scripts/build.sh \
+  -DCMAKE_CXX_COMPILER=clang++-14 -DVQG_SANITIZE=address,undefined -DVQG_FUZZ=ON \
+  -DVQG_BUILD_BENCHMARKS=OFF -DCMAKE_CXX_FLAGS_RELEASE=-O2
+cd build-sanitize
+echo "sanitize: skipped (label sanitize_skip):"
+ctest -N -L sanitize_skip | grep 'Test *#' || echo "  none"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --output-on-failure -j "${VQG_TEST_JOBS:-$(nproc)}" --timeout 1200 -LE sanitize_skip

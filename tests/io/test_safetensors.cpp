@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <utility>
 
 #include <fstream>
 
@@ -140,6 +141,23 @@ TEST(Safetensors, StoredDtypesAreReportedAndShapesBoundedByTheFile) {
           "does not fit");
   refused("large.safetensors", R"({"l":{"dtype":"F32","shape":[1000,1000],"data_offsets":[0,16]}})",
           "does not fit");
+}
+
+// A float where an integer belongs (1e300 cast to an integer is undefined behaviour inside
+// nlohmann's get) is refused, naming the field.
+TEST(Safetensors, NonIntegerShapesAndOffsetsAreRefused) {
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"f":{"dtype":"F32","shape":[1e300],"data_offsets":[0,16]}})",
+       "the shape of tensor 'f' holds 1e+300, not an integer"},
+      {R"({"f":{"dtype":"F32","shape":[4],"data_offsets":[0,-1e300]}})",
+       "the data offsets of tensor 'f'"},
+      {R"({"f":{"dtype":"F32","shape":"4","data_offsets":[0,16]}})", "is not an array"},
+      {R"({"f":{"dtype":"F32","shape":[4],"data_offsets":[-16,0]}})", "data offsets"}};
+  const fs::path path = temp_path("non_integer.safetensors");
+  for (const auto& [header, expected] : cases) {
+    write_bytes(path, safetensors_bytes(header, std::string(16, '\0')));
+    EXPECT_NE(error_of(path).find(expected), std::string::npos) << header << ": " << error_of(path);
+  }
 }
 
 TEST(Safetensors, FailedWriteKeepsTheOldFile) {

@@ -97,6 +97,67 @@ TEST(Camera, MissingKeyIsNamed) {
     EXPECT_NE(std::string(e.what()).find("camera_matrix"), std::string::npos) << e.what();
   }
   EXPECT_THROW(load_camera(::testing::TempDir() + "does_not_exist.yaml"), FileError);
+  // Found by fuzz_camera: a top level, a second document or a matrix that is not a map made a
+  // key lookup an OpenCV assertion.
+  for (const char* text :
+       {"%YAML:1.0\n---\n- 1\n- 2\n", "%YAML:1.0%Y\n--AML-:",
+        "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: 3\n",
+        "%YAML:1.0\n---\nimage_width: 640\n---\n- 1\n- 2\n"}) {
+    try {
+      load_camera(write_text("not_a_map.yaml", text));
+      ADD_FAILURE() << "read: " << text;
+    } catch (const FileError& e) {
+      EXPECT_NE(std::string(e.what()).find("not_a_map.yaml"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// A size cast to int from 1e300 or NaN was undefined behaviour; a NaN focal centre or a
+// three-channel matrix were taken as they were.
+TEST(Camera, SizesAreWholeNumbersAndValuesFinite) {
+  const auto error = [](const std::string& name, const std::string& width,
+                        const std::string& matrix, const std::string& channels) {
+    const std::string path = write_text(
+        name, "%YAML:1.0\n---\nimage_width: " + width +
+                  "\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
+                  "   dt: " +
+                  channels + "\n   data: [" + matrix + "]\n");
+    try {
+      load_camera(path);
+    } catch (const FileError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string k = "600, 0, 320, 0, 600, 240, 0, 0, 1";
+  EXPECT_EQ(error("good.yaml", "640", k, "d"), "");
+  for (const char* width : {"1e300", ".nan", "640.5", "0", "-3"})
+    EXPECT_NE(error("width.yaml", width, k, "d").find("key 'image_width' "), std::string::npos)
+        << width << ": " << error("width.yaml", width, k, "d");
+  EXPECT_NE(
+      error("nan.yaml", "640", "600, 0, .nan, 0, 600, 240, 0, 0, 1", "d").find("NaN or infinite"),
+      std::string::npos);
+  // Found by fuzz_camera: a matrix declaring more values than it holds made OpenCV allocate what
+  // the header said (a 200-byte file asked for 80 GB) before reading the data.
+  const std::string huge = write_text(
+      "huge.yaml",
+      "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n"
+      "   rows: 3\n   cols: 3\n   dt: d\n   data: [" +
+          k +
+          "]\n"
+          "distortion_coefficients: !!opencv-matrix\n   rows: 2000000000\n   cols: 5\n   dt: d\n"
+          "   data: [ 0., 0., 0., 0., 0. ]\n");
+  try {
+    load_camera(huge);
+    ADD_FAILURE() << "a matrix larger than its data was read";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("declares 2000000000x5 values but holds 5"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NE(error("channels.yaml", "640", k + ", " + k + ", " + k, "\"3d\"").find("3 channels"),
+            std::string::npos)
+      << error("channels.yaml", "640", k + ", " + k + ", " + k, "\"3d\"");
 }
 
 }  // namespace

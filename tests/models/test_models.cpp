@@ -2,6 +2,7 @@
 // cascade's phase-2 operations (freezing the representation, re-initialising the decoder).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -125,6 +126,33 @@ TEST(Cascade, AMatchedDecoderOutputSpreadsLikeTheInput) {
   EXPECT_GT(gain, 1.0) << "a fresh decoder shrinks its input's spread";
   EXPECT_NEAR(decoded(), spread(x), 1e-5);
   EXPECT_THROW(cascade.match_decoder_output_scale(Tensor::zeros({1, 3, 32, 32})), ValueError);
+}
+
+// What an options text (from a checkpoint or a command line) may ask for is bounded and of
+// exactly the type asked for: a float 1e300 cast to an integer is undefined behaviour, and a
+// million filters would exhaust memory while the weights are drawn.
+TEST(Factory, SizesAreIntegersWithinBounds) {
+  const auto error = [](const std::string& name, const std::string& options) {
+    try {
+      make_model(name, options);
+    } catch (const ValueError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::array<std::array<const char*, 3>, 7> cases = {{
+      {"ggcnn2", R"({"filters": [16, 16, 1e300, 16]})", "option 'filters'"},
+      {"ggcnn", R"({"input_channels": 2.5})", "has the wrong type"},
+      {"ggcnn2", R"({"filters": [16, 16, 1000000, 16]})", "must be in 1..1024"},
+      {"ggcnn2", R"({"dilations": [0, 4]})", "option 'dilations'"},
+      {"vqvae", R"({"num_codes": 100000000})", "option 'num_codes'"},
+      {"vqvae", R"({"residual_blocks": 100000})", "option 'residual_blocks'"},
+      {"vqvae", R"({"code_dim": 18446744073709551615})", "option 'code_dim'"},
+  }};
+  for (const auto& [name, options, expected] : cases)
+    EXPECT_NE(error(name, options).find(expected), std::string::npos)
+        << name << " " << options << ": " << error(name, options);
+  EXPECT_EQ(error("ggcnn2", R"({"filters": [4, 4, 8, 4], "dilations": [1, 2]})"), "");
 }
 
 TEST(Cascade, Phase2FreezesTheRepresentationAndReinitialisesTheDecoder) {
