@@ -24,18 +24,19 @@ endfunction()
 vqg_add_tool(vqgrasp_build_info LIBS vqgrasp::support)
 vqg_add_tool(train_rggcnn2 LIBS vqgrasp_training_flags nlohmann_json::nlohmann_json)
 vqg_add_tool(sweep_ratios LIBS vqgrasp_training_flags)
-vqg_add_tool(cornell_info LIBS vqgrasp_tool_dataset opencv_imgcodecs)
+vqg_add_tool(cornell_info LIBS vqgrasp_tool_dataset)
 vqg_add_tool(make_synthetic_cornell LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json)
-vqg_add_tool(evaluate_iou LIBS vqgrasp_tool_dataset opencv_imgcodecs)
 vqg_add_tool(baxter_kinematics LIBS vqgrasp::kinematics)
 vqg_add_tool(calibrate_mapping LIBS vqgrasp::kinematics)
 
-# The detection options, image files and overlay predict_grasp and plan_grasp share.
+# The detection options, image files and overlay predict_grasp and plan_grasp share (and the
+# checkpoint naming evaluate_iou shares with them).
 add_library(vqgrasp_tool_detection STATIC common/detection_cli.cpp)
 target_link_libraries(vqgrasp_tool_detection PUBLIC vqgrasp_tool_common vqgrasp::vqgrasp
                                              PRIVATE opencv_imgcodecs)
 vqg_configure_executable(vqgrasp_tool_detection)
 
 vqg_add_tool(predict_grasp LIBS vqgrasp_tool_detection nlohmann_json::nlohmann_json)
+vqg_add_tool(evaluate_iou LIBS vqgrasp_tool_dataset vqgrasp_tool_detection)
 vqg_add_tool(plan_grasp LIBS vqgrasp_tool_detection)
 vqg_add_tool(simulate_grasp_chain LIBS vqgrasp::vqgrasp)

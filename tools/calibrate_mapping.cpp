@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
       app.add_subcommand("synthesize", "write synthetic observations of a known camera");
   synth_command->add_option("--output", synth.output, "CSV to write")->required();
   synth_command->add_option("--positions", synth.positions, "grasp positions (10)")
-      ->check(CLI::PositiveNumber);
+      ->check(vqgrasp::tools::at_least(1));
   synth_command->add_option("--seed", synth.seed, "random seed (1)");
   synth_command->add_option("--position-noise", synth.position_noise, "metres (0.002)");
   synth_command->add_option("--angle-noise", synth.angle_noise, "radians (0.01)");

@@ -6,13 +6,13 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
-#include <opencv2/imgcodecs.hpp>
 
 #include "dataset_cli.hpp"
 #include "tool_app.hpp"
 #include "vqgrasp/data/contact_sheet.hpp"
 #include "vqgrasp/data/summary.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
+#include "vqgrasp/io/png_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace {
@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "print one JSON object on stdout");
   app.add_option("--sheet", sheet, "write a PNG contact sheet (positives green, negatives red)");
   app.add_option("--sheet-count", sheet_count, "samples on the contact sheet")
-      ->check(CLI::PositiveNumber);
+      ->check(vqgrasp::tools::at_least(1));
   return vqgrasp::tools::run_tool(app, argc, argv, [&] {
     fs::path root = dir;
     if (root.empty()) root = data::default_dataset();
@@ -52,13 +52,12 @@ int main(int argc, char** argv) {
                                 root.string() + "; cornell_info never writes there");
     if (!sheet.empty() && fs::path(sheet).extension() != ".png")
       throw vqgrasp::UsageError("--sheet " + sheet + ": the contact sheet is a .png file");
-    const data::GraspDataset dataset(root, vqgrasp::tools::dataset_options(dataset_args));
+    const data::GraspDataset dataset = vqgrasp::tools::open_dataset(root, dataset_args);
     const data::DatasetSummary s = data::summarise(dataset);
     if (!sheet.empty()) {
       data::ContactSheetOptions options;
       options.max_samples = sheet_count;
-      if (!cv::imwrite(sheet, data::contact_sheet(dataset, options)))
-        throw vqgrasp::FileError(sheet, "cannot write the contact sheet");
+      vqgrasp::io::write_png(sheet, data::contact_sheet(dataset, options));
     }
     if (json) {
       std::cout << data::summary_json(dataset, s) << "\n";

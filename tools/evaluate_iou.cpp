@@ -4,10 +4,10 @@
 // checkpoint, its grasps as prediction files that --predictions can score again).
 #include <filesystem>
 #include <iostream>
-#include <opencv2/imgcodecs.hpp>
 #include <optional>
 
 #include "dataset_cli.hpp"
+#include "detection_cli.hpp"
 #include "tool_app.hpp"
 #include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
@@ -17,6 +17,7 @@
 #include "vqgrasp/detect/evaluation.hpp"
 #include "vqgrasp/detect/prediction_files.hpp"
 #include "vqgrasp/grasp/overlay.hpp"
+#include "vqgrasp/io/png_file.hpp"
 #include "vqgrasp/support/atomic_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -58,12 +59,12 @@ int main(int argc, char** argv) {
                  "all | image | object | kfold:K:I (default: a checkpoint's held-out images, "
                  "else all)");
   app.add_option("--top-n", top_n, "an image succeeds when any of its first N grasps is correct")
-      ->check(CLI::PositiveNumber);
+      ->check(tools::at_least(1));
   app.add_option("--iou", iou_name, "exact (polygon clipping) or rasterised (GGCNN's pixels)")
       ->check(CLI::IsMember({"exact", "rasterised"}));
   app.add_option("--out", out_dir, "write results.csv, results.json and overlays/ here");
   app.add_option("--overlays", overlays, "overlay PNGs of the first N images with --out")
-      ->check(CLI::NonNegativeNumber);
+      ->check(tools::at_least(0));
   detect::DetectorOptions detector_options;
   app.add_option("--crop", detector_options.crop_size,
                  "window side about the grasps (default: the checkpoint's, else 300)")
@@ -73,9 +74,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(32, 4096));
   app.add_flag("--json", json, "print one JSON object on stdout");
   return tools::run_tool(app, argc, argv, [&] {
-    const data::GraspDataset dataset(
-        data_dir.empty() ? data::default_dataset() : fs::path(data_dir),
-        tools::dataset_options(dataset_args));
+    const data::GraspDataset dataset = tools::open_dataset(
+        data_dir.empty() ? data::default_dataset() : fs::path(data_dir), dataset_args);
     grasp::MetricOptions options;
     options.top_n = top_n;
     options.iou_method =
@@ -86,8 +86,7 @@ int main(int argc, char** argv) {
     std::optional<detect::GraspDetector> detector;
     if (!checkpoint.empty()) {
       detector_options.peaks.max_peaks = top_n;
-      const fs::path file = fs::is_directory(checkpoint) ? fs::path(checkpoint) / "best.safetensors"
-                                                         : fs::path(checkpoint);
+      const fs::path file = tools::checkpoint_file(checkpoint);
       try {
         detector.emplace(file, detector_options);
       } catch (const detect::TrainingMismatch& e) {
@@ -119,7 +118,9 @@ int main(int argc, char** argv) {
     }
 
     detect::ImageCallback on_image;
+    std::optional<tools::NewOutputFolder> guard;
     if (!out_dir.empty()) {
+      guard.emplace(out_dir);
       fs::create_directories(fs::path(out_dir) / "overlays");
       if (detector) fs::create_directories(fs::path(out_dir) / "predictions");
       on_image = [&](const data::Sample& s, const detect::ImagePrediction* p,
@@ -132,12 +133,16 @@ int main(int argc, char** argv) {
             data::load_image(s), s.positives, p ? p->grasps : std::vector<grasp::GraspRectangle>{},
             p ? p->maps : grasp::DetectionMaps{});
         const fs::path png = fs::path(out_dir) / "overlays" / (r.id + ".png");
-        if (!cv::imwrite(png.string(), panel)) throw FileError(png.string(), "cannot write");
+        io::write_png(png, panel);
       };
     }
 
     const detect::Evaluation evaluation =
         detect::evaluate(dataset, images, predict, options, on_image);
+    if (!detector && !images.empty() && evaluation.missing.size() == images.size())
+      throw FileError(predictions_dir, "no prediction file for any of the " +
+                                           std::to_string(images.size()) +
+                                           " images (pcdNNNNgrasps.txt, flat or mirroring --data)");
     if (!out_dir.empty()) {
       write_text_atomically(fs::path(out_dir) / "results.csv", detect::to_csv(evaluation));
       write_text_atomically(fs::path(out_dir) / "results.json",

@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, [&] {
     if (!args.depth.empty() && options.table_distance_m)
       throw UsageError("--table-distance and --object-height are for images without --depth");
-    const detect::GraspDetector detector(args.checkpoint);
+    const detect::GraspDetector detector(tools::checkpoint_file(args.checkpoint));
     const robot::RobotSetup setup =
         robot::load_robot_setup(camera.empty() ? kinematics::default_camera_file() : camera,
                                 mapping, kinematics::parse_arm(arm));

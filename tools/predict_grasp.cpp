@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   tools::add_detection_options(app, args, "depth image (float32 TIFF, metres) for depth models");
-  app.add_option("--grasps", count, "how many grasps (best first)")->check(CLI::PositiveNumber);
+  app.add_option("--grasps", count, "how many grasps (best first)")->check(tools::at_least(1));
   app.add_option("--overlay", overlay, "write the image with the grasps and the maps here (PNG)");
   std::string dataset;
   app.add_option("--dataset", dataset,
@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, [&] {
     detect::DetectorOptions options;
     options.peaks.max_peaks = count;
-    const detect::GraspDetector detector(args.checkpoint, options);
+    const detect::GraspDetector detector(tools::checkpoint_file(args.checkpoint), options);
     const cv::Mat image = tools::read_colour_image(image_path);
     detect::DetectionWindow window = tools::detection_window(args);
     const bool jacquard =

@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   robot::ChainCheckOptions options;
   std::string arm = "left", checkpoint, csv;
   bool known_table = false, json = false;
-  app.add_option("--scenes", options.scenes, "how many scenes (50)")->check(CLI::PositiveNumber);
+  app.add_option("--scenes", options.scenes, "how many scenes (50)")->check(tools::at_least(1));
   app.add_option("--seed", options.seed, "seed of the scenes (1)");
   app.add_option("--calibration-seed", options.calibration_seed,
                  "seed of the simulated calibration observations (1)");

@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   app.add_option("--models", models, "comma-separated models");
   app.add_option("--ratios", ratios, "comma-separated labelled ratios in (0, 1]");
   app.add_option("--seeds", sweep.seeds, "seeds 1..N per cell (mean ± sd when N > 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(tools::at_least(1));
   app.add_option("--out", out_dir, "folder for every run and table1.md/json/png");
   return tools::run_tool(app, argc, argv, [&] {
     tools::apply_training_flags(flags, sweep.train);
@@ -76,10 +76,13 @@ int main(int argc, char** argv) {
       throw UsageError("--split all trains on the test images; use image, object or kfold:K:I");
     const train::SweepContext context{fs::absolute(data_path).string(), split, parts.train.size(),
                                       parts.test.size()};
-    std::cerr << "sweep_ratios: " << sweep.models.size() << " models x " << sweep.ratios.size()
-              << " ratios x " << sweep.seeds << " seeds on " << parts.train.size()
-              << " training and " << parts.test.size() << " test images into " << out_dir << "\n";
     const Communicator& ranks = Communicator::world();
+    const tools::NewOutputFolder guard(out_dir);
+    if (ranks.is_root())
+      std::cerr << "sweep_ratios: " << sweep.models.size() << " models x " << sweep.ratios.size()
+                << " ratios x " << sweep.seeds << " seeds on " << parts.train.size()
+                << " training and " << parts.test.size() << " test images into " << out_dir << " ("
+                << ranks.size() << " ranks)\n";
     const train::SweepResult result = train::run_sweep(
         dataset, parts, sweep, out_dir,
         [&](const train::SweepResult& so_far) {

@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
   app.add_option("--stop-after", output.stop_after_epochs,
                  "stop after this many epochs in all (both phases), as if killed; --resume "
                  "continues")
-      ->check(CLI::NonNegativeNumber);
+      ->check(tools::at_least(0));
   app.add_flag("--json", json, "print one JSON object (or the summary with --describe)");
   return tools::run_tool(app, argc, argv, [&] {
     if (!describe_name.empty()) return describe(describe_name, flags.model_options, json);
@@ -138,6 +138,7 @@ int main(int argc, char** argv) {
                         ? ", data-parallel over " + std::to_string(ranks.size()) + " ranks"
                         : "")
                 << "\n";
+    const tools::NewOutputFolder guard(out_dir);
     output.dir = out_dir;
     output.info.split = Json{{"spec", source.spec},
                              {"data", fs::absolute(source.path).string()},

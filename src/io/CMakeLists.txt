@@ -1,1 +1,1 @@
-target_sources(vqgrasp PRIVATE line_chart.cpp safetensors.cpp)
+target_sources(vqgrasp PRIVATE line_chart.cpp png_file.cpp safetensors.cpp)

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "vqgrasp/io/png_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::io {
@@ -126,14 +126,7 @@ cv::Mat draw_line_chart(const std::vector<Series>& series, const ChartOptions& o
 
 void save_line_chart(const std::filesystem::path& path, const std::vector<Series>& series,
                      const ChartOptions& options) {
-  const cv::Mat image = draw_line_chart(series, options);
-  bool written = false;
-  try {
-    written = cv::imwrite(path.string(), image);
-  } catch (const cv::Exception& e) {
-    throw FileError(path.string(), std::string("cannot write the chart: ") + e.what());
-  }
-  if (!written) throw FileError(path.string(), "cannot write the chart");
+  write_png(path, draw_line_chart(series, options));
 }
 
 }  // namespace vqgrasp::io

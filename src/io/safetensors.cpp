@@ -142,6 +142,7 @@ void save_safetensors(const fs::path& path, const NamedTensors& tensors,
 SafetensorsContents load_safetensors(const fs::path& path,
                                      const std::vector<std::string>& accepted_dtypes) {
   const std::string where = path.string();
+  if (fs::is_directory(path)) throw FileError(where, "is a folder, not a safetensors file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(where, "cannot open the file");
   std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
@@ -154,6 +155,10 @@ SafetensorsContents load_safetensors(const fs::path& path,
   Json header;
   try {
     header = Json::parse(bytes.begin() + 8, bytes.begin() + 8 + static_cast<long>(header_size));
+  } catch (const Json::parse_error& e) {
+    // The parser's own text quotes the bytes it read, which in a corrupt file are not text.
+    throw FileError(
+        where, "header is not valid JSON (at byte " + std::to_string(8 + e.byte) + " of the file)");
   } catch (const Json::exception& e) {
     throw FileError(where, std::string("header is not valid JSON: ") + e.what());
   }

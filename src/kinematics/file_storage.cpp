@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <opencv2/core/utils/logger.hpp>
 #include <regex>
 #include <sstream>
 
@@ -10,6 +11,14 @@
 
 namespace vqgrasp::kinematics::detail {
 namespace {
+// OpenCV's multi-line message as one line, for an error that names the file.
+std::string one_line(std::string text) {
+  for (char& c : text)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
 std::string node_text(double value) {
   std::ostringstream s;
   s << value;
@@ -19,6 +28,7 @@ std::string node_text(double value) {
 
 cv::FileStorage open_for_reading(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw FileError(path, "no such file");
+  if (std::filesystem::file_size(path) == 0) throw FileError(path, "empty file");
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) throw FileError(path, "cannot open for reading");
@@ -29,12 +39,16 @@ cv::FileStorage open_for_reading(const std::string& path) {
     const std::string where = e.func;
     if (std::regex_search(where, match, std::regex(R"(\((\d+)\): (.*)$)")))
       throw FileError(path, "YAML error: " + match[2].str(), std::stol(match[1].str()));
-    throw FileError(path, "YAML error: " + e.msg);
+    throw FileError(path, "YAML error: " + one_line(e.msg));
   }
 }
 
 cv::FileStorage open_for_writing(const std::string& path) {
+  // OpenCV would log its own line about a file it cannot open; the FileError below says it once.
+  const cv::utils::logging::LogLevel level =
+      cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   cv::FileStorage fs(path, cv::FileStorage::WRITE);
+  cv::utils::logging::setLogLevel(level);
   if (!fs.isOpened()) throw FileError(path, "cannot open for writing");
   return fs;
 }

@@ -4,6 +4,8 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 
 #include "vqgrasp/support/error.hpp"
@@ -31,7 +33,7 @@ void write_atomically(const fs::path& path, const std::function<void(std::ostrea
   };
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) fail("cannot create the temporary file " + temp.string());
+    if (!out) fail("cannot create a file in " + folder.string() + ": " + std::strerror(errno));
     try {
       write(out);
     } catch (...) {

@@ -3,10 +3,10 @@
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
-
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/core.hpp>
 
 #include "vqgrasp/io/line_chart.hpp"
+#include "vqgrasp/io/png_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::train {
@@ -106,7 +106,7 @@ void save_loss_chart(const std::filesystem::path& path, const std::vector<EpochR
         {"phase 2: Cornell metric on the validation images", "epoch", "accuracy (%)", 800, 400});
     cv::vconcat(chart, below, chart);
   }
-  if (!cv::imwrite(path.string(), chart)) throw FileError(path.string(), "cannot write");
+  io::write_png(path, chart);
 }
 
 std::string run_summary_json(const TrainingRun& run, const TrainOptions& options,

@@ -48,8 +48,11 @@ TEST_F(JacquardTools, InfoCountsTheSharedSamples) {
   EXPECT_EQ(j["image_sizes"]["1024x1024"], 33);
   const testing::ToolRun as_cornell =
       run_tool("cornell_info", quoted(jacquard_dir()) + " --dataset cornell --json");
-  ASSERT_EQ(as_cornell.status, 0) << as_cornell.err;
-  EXPECT_EQ(Json::parse(as_cornell.out)["images"], 0);
+  // Read as Cornell, the folder holds no sample: an error naming it, as every tool gives.
+  EXPECT_EQ(as_cornell.status, 1) << as_cornell.err;
+  EXPECT_NE(as_cornell.err.find("jacquard_samples: no cornell samples found"), std::string::npos)
+      << as_cornell.err;
+  EXPECT_TRUE(as_cornell.out.empty()) << as_cornell.out;
   EXPECT_EQ(run_tool("cornell_info", quoted(jacquard_dir()) + " --dataset coco").status, 2);
 }
 

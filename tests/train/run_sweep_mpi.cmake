@@ -36,6 +36,12 @@ function(read_cells dir result)
 endfunction()
 
 run_sweep(${distributed})
+string(REGEX MATCHALL "sweep_ratios: 2 models x 1 ratios x 2 seeds[^\n]*\\(2 ranks\\)" opening
+       "${err}")
+list(LENGTH opening openings)
+if(NOT openings EQUAL 1)
+  message(FATAL_ERROR "the opening line came ${openings} times, not once (rank 0): ${err}")
+endif()
 foreach(rank 0 1)
   if(NOT err MATCHES "sweep rank ${rank}: 2/2 cells done")
     message(FATAL_ERROR "rank ${rank} did not run two cells: ${err}")

@@ -6,12 +6,20 @@
 #include "tool_app.hpp"
 #include "vqgrasp/data/depth.hpp"
 #include "vqgrasp/grasp/overlay.hpp"
+#include "vqgrasp/io/png_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::tools {
 
+std::filesystem::path checkpoint_file(const std::string& path) {
+  return std::filesystem::is_directory(path) ? std::filesystem::path(path) / "best.safetensors"
+                                             : std::filesystem::path(path);
+}
+
 void add_detection_options(CLI::App& app, DetectionArgs& args, const std::string& depth_help) {
-  app.add_option("--checkpoint", args.checkpoint, "a grasp model checkpoint (.safetensors)")
+  app.add_option("--checkpoint", args.checkpoint,
+                 "a grasp model checkpoint (.safetensors), or a train_rggcnn2 run folder (its "
+                 "best.safetensors)")
       ->required();
   app.add_option("--depth", args.depth, depth_help);
   auto* roi = app.add_option("--roi", args.roi, "x,y,w,h: crop the square about this region");
@@ -46,7 +54,7 @@ void write_overlay(const std::string& path, const cv::Mat& image,
                    const std::vector<grasp::GraspRectangle>& grasps,
                    const grasp::DetectionMaps& maps) {
   const cv::Mat panel = grasp::overlay_panel(image, {}, grasps, maps);
-  if (!cv::imwrite(path, panel)) throw FileError(path, "cannot write");
+  io::write_png(path, panel);
 }
 
 }  // namespace vqgrasp::tools

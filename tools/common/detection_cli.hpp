@@ -5,6 +5,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -20,6 +21,9 @@ struct DetectionArgs {
   std::string roi;     ///< "x,y,w,h" or empty
   std::string centre;  ///< "x,y" or empty
 };
+
+/// The checkpoint file `path` names: a train_rggcnn2 run folder means its best.safetensors.
+std::filesystem::path checkpoint_file(const std::string& path);
 
 /// Adds --checkpoint (required), --depth (described by `depth_help`), --roi and --center.
 void add_detection_options(CLI::App& app, DetectionArgs& args, const std::string& depth_help);

@@ -1,6 +1,8 @@
 // The shared training options of the tools.
 #include "training_flags.hpp"
 
+#include "tool_app.hpp"
+
 #include "vqgrasp/data/inputs.hpp"
 #include "vqgrasp/data/split_spec.hpp"
 #include "vqgrasp/support/error.hpp"
@@ -12,10 +14,9 @@ std::vector<CLI::Option*> add_training_flags(CLI::App& app, train::TrainOptions&
   return {
       app.add_option("--options", flags.model_options, "model options as a JSON object"),
       app.add_option("--pretrain-epochs", options.pretrain_epochs, "phase 1 epochs (cascades)")
-          ->check(CLI::NonNegativeNumber),
-      app.add_option("--epochs", options.grasp_epochs, "phase 2 epochs")
-          ->check(CLI::PositiveNumber),
-      app.add_option("--batch", options.batch_size, "batch size")->check(CLI::PositiveNumber),
+          ->check(at_least(0)),
+      app.add_option("--epochs", options.grasp_epochs, "phase 2 epochs")->check(at_least(1)),
+      app.add_option("--batch", options.batch_size, "batch size")->check(at_least(1)),
       app.add_option("--batches-per-epoch", options.grasp_batches_per_epoch,
                      "phase 2 batches per epoch, each from fresh shuffles and augmentation "
                      "(default: one pass over the labelled images)"),
@@ -36,7 +37,7 @@ std::vector<CLI::Option*> add_training_flags(CLI::App& app, train::TrainOptions&
       app.add_option("--input", flags.input, "rgb (the paper's), depth or rgbd")
           ->check(CLI::IsMember({"rgb", "depth", "rgbd"})),
       app.add_flag("--augment", flags.augment, "random 90-degree rotations and zoom in [0.5, 1]"),
-      app.add_option("--workers", options.workers, "loader threads")->check(CLI::PositiveNumber),
+      app.add_option("--workers", options.workers, "loader threads")->check(at_least(1)),
       app.add_option("--val-share", options.validation_share,
                      "share of the training images held back and scored after every phase-2 "
                      "epoch (best.safetensors keeps the best); 0: none")
