@@ -6,6 +6,7 @@
 // N` (a build with VQG_WITH_MPI) the runs are spread over the ranks and rank 0 writes the table.
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "dataset_cli.hpp"
 #include "tool_app.hpp"
@@ -78,11 +79,14 @@ int main(int argc, char** argv) {
                                       parts.test.size()};
     const Communicator& ranks = Communicator::world();
     const tools::NewOutputFolder guard(out_dir);
-    if (ranks.is_root())
-      std::cerr << "sweep_ratios: " << sweep.models.size() << " models x " << sweep.ratios.size()
-                << " ratios x " << sweep.seeds << " seeds on " << parts.train.size()
-                << " training and " << parts.test.size() << " test images into " << out_dir << " ("
-                << ranks.size() << " ranks)\n";
+    if (ranks.is_root()) {
+      std::ostringstream opening;  // one write, so that no other rank's line lands inside it
+      opening << "sweep_ratios: " << sweep.models.size() << " models x " << sweep.ratios.size()
+              << " ratios x " << sweep.seeds << " seeds on " << parts.train.size()
+              << " training and " << parts.test.size() << " test images into " << out_dir << " ("
+              << ranks.size() << " ranks)\n";
+      std::cerr << opening.str();
+    }
     const train::SweepResult result = train::run_sweep(
         dataset, parts, sweep, out_dir,
         [&](const train::SweepResult& so_far) {

@@ -204,8 +204,10 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const data::Split& spli
       o.model_options = json{{"vqvae", vqvae_options}}.dump();
       o.seed = seed;
       o.pretrain_only = true;
-      std::cerr << who << ": phase 1 for seed " << seed << " on " << split.train.size()
-                << " training images\n";
+      // Each line in one write: the ranks share stderr, and a line written piecewise can have
+      // another rank's line land inside it.
+      std::cerr << who + ": phase 1 for seed " + std::to_string(seed) + " on " +
+                       std::to_string(split.train.size()) + " training images\n";
       train_or_resume(dataset, split.train, o, dir);
     }
   }
@@ -240,7 +242,8 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const data::Split& spli
     if (fs::exists(dir / kCellResult)) {
       result.cells.push_back(read_cell(dir / kCellResult));
     } else {
-      std::cerr << who << ": cell " << i + 1 << "/" << total << ": " << name << "\n";
+      std::cerr << who + ": cell " + std::to_string(i + 1) + "/" + std::to_string(total) + ": " +
+                       name + "\n";
       const fs::path vqvae = pretrain_folder(out, place.seed) / kPretrainedCheckpoint;
       result.cells.push_back(train_cell(
           dataset, split,
