@@ -152,7 +152,7 @@ void backward_image(const ConvGeometry& g, const float* column_grad, const float
   std::fill(image_grad, image_grad + total, 0.0f);
   // With at least kLanes images, each image is one task writing its own slice; otherwise the
   // tiles are split into lanes, each accumulating into a private buffer, summed in lane order.
-  const bool by_image = g.batch >= kLanes;
+  const bool by_image = g.batch >= static_cast<std::int64_t>(kLanes);
   const std::vector<Lane> lanes = make_lanes(by_image ? 0 : tiles.size());
   std::vector<std::vector<float>> privates(lanes.size(), std::vector<float>());
 #pragma omp parallel num_threads(num_threads())

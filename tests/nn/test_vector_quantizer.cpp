@@ -171,9 +171,10 @@ TEST(VectorQuantizer, RestartsACodeIdleForRestartAfterBatches) {
     const bool on_first = code[4] == 0.9f && code[5] == 0.2f;
     const bool on_second = code[4] == 0.1f && code[5] == -0.1f;
     EXPECT_TRUE(on_first || on_second) << code[4] << ", " << code[5];
-    if (!ema)
+    if (!ema) {
       EXPECT_EQ(std::vector<float>(code.begin(), code.begin() + 4),
                 std::vector<float>(before.begin(), before.begin() + 4));
+    }
     if (ema) {
       EXPECT_EQ(vq.named_buffers()[1].second.to_vector()[2], 1.0f);  // cluster size of one
       EXPECT_EQ(vq.named_buffers()[2].second.to_vector()[4], code[4]);

@@ -87,7 +87,9 @@ void expect_same_training(const TrainOptions& options) {
     for (std::size_t m = 0; m < a.metrics.size(); ++m)
       expect_close(p.metrics[m].second, a.metrics[m].second, kLossBound,
                    epoch + " " + a.metrics[m].first);
-    if (world.size() == 1) EXPECT_EQ(p.mean_loss, a.mean_loss) << epoch;
+    if (world.size() == 1) {
+      EXPECT_EQ(p.mean_loss, a.mean_loss) << epoch;
+    }
   }
   const std::vector<float> weights = values_of(*parallel.model),
                            reference = values_of(*alone.model);
@@ -105,7 +107,9 @@ void expect_same_training(const TrainOptions& options) {
       std::max(options.pretrain_learning_rate, options.grasp_learning_rate) * 2.0 * steps;
   EXPECT_LE(difference, largest_step);
   EXPECT_LE(static_cast<double>(disagreeing), kDisagreeing * static_cast<double>(weights.size()));
-  if (world.size() == 1) EXPECT_EQ(weights, reference);
+  if (world.size() == 1) {
+    EXPECT_EQ(weights, reference);
+  }
   std::cerr << options.model << " over " << world.size() << " ranks: " << disagreeing << " of "
             << weights.size() << " weights differ by more than " << kWeightAgreement
             << ", the largest by " << difference << "\n";
