@@ -20,7 +20,9 @@ endif()
 
 set(VQG_INSTRUMENT_COMPILE "")
 set(VQG_INSTRUMENT_LINK "")
+set(VQG_SANITIZED OFF)  # for config.hpp
 if(NOT VQG_SANITIZE STREQUAL "")
+  set(VQG_SANITIZED ON)
   set(VQG_INSTRUMENT_COMPILE -fsanitize=${VQG_SANITIZE} -fno-sanitize-recover=all
                              -fno-omit-frame-pointer -g1)
   set(VQG_INSTRUMENT_LINK -fsanitize=${VQG_SANITIZE})

@@ -22,4 +22,5 @@ echo "sanitize: skipped (label sanitize_skip):"
 ctest -N -L sanitize_skip | grep 'Test *#' || echo "  none"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export LSAN_OPTIONS=suppressions=$PWD/../scripts/lsan_suppressions.txt
 ctest --output-on-failure -j "${VQG_TEST_JOBS:-$(nproc)}" --timeout 1200 -LE sanitize_skip

@@ -2,6 +2,7 @@
 // within 30 degrees), from a folder of prediction files or a checkpoint, and reports accuracy
 // with a Wilson 95% interval; --out writes per-image CSV/JSON and overlay PNGs (and, for a
 // checkpoint, its grasps as prediction files that --predictions can score again).
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -114,7 +115,16 @@ int main(int argc, char** argv) {
       predict = [&](const data::Sample& s) { return detect::detect_sample(*detector, s); };
     } else {
       images = select(dataset, split);
-      predict = detect::file_predictor(detect::PredictionFolder(predictions_dir));
+      const detect::PredictionFolder folder(predictions_dir);
+      // Refused before --out is made, so a refused run leaves nothing behind.
+      const bool any_file = std::any_of(images.begin(), images.end(), [&](std::size_t i) {
+        return !folder.find(dataset[i].id, dataset[i].folder).empty();
+      });
+      if (!images.empty() && !any_file)
+        throw FileError(predictions_dir,
+                        "no prediction file for any of the " + std::to_string(images.size()) +
+                            " images (pcdNNNNgrasps.txt, flat or mirroring --data)");
+      predict = detect::file_predictor(folder);
     }
 
     detect::ImageCallback on_image;
@@ -139,10 +149,6 @@ int main(int argc, char** argv) {
 
     const detect::Evaluation evaluation =
         detect::evaluate(dataset, images, predict, options, on_image);
-    if (!detector && !images.empty() && evaluation.missing.size() == images.size())
-      throw FileError(predictions_dir, "no prediction file for any of the " +
-                                           std::to_string(images.size()) +
-                                           " images (pcdNNNNgrasps.txt, flat or mirroring --data)");
     if (!out_dir.empty()) {
       write_text_atomically(fs::path(out_dir) / "results.csv", detect::to_csv(evaluation));
       write_text_atomically(fs::path(out_dir) / "results.json",

@@ -11,6 +11,9 @@
 
 namespace vqgrasp::data {
 namespace {
+// Far beyond any image, yet small enough that the pixel arithmetic downstream stays exact in int.
+constexpr double kLargestCoordinate = 1e6;
+
 // "12.5", "300", "286.999": up to three decimals without trailing zeros.
 std::string format_coordinate(double v) {
   char buffer[64];
@@ -45,6 +48,11 @@ RectangleFile read_rectangle_file(const std::filesystem::path& path) {
         throw FileError(
             name, "not a number: \"" + std::string(tokens[static_cast<std::size_t>(k)]) + "\"",
             line_no);
+      if (std::abs(xy[k]) > kLargestCoordinate)
+        throw FileError(name,
+                        "coordinate " + std::string(tokens[static_cast<std::size_t>(k)]) +
+                            " is no pixel position (beyond +-1e6)",
+                        line_no);
     }
     if (filled == 0) first_line = line_no;
     has_nan = has_nan || std::isnan(xy[0]) || std::isnan(xy[1]);

@@ -120,10 +120,16 @@ cv::Point2d mean_centre(const std::vector<GraspRectangle>& rectangles) {
 
 std::vector<cv::Point> pixels_inside(const GraspRectangle& rectangle, const cv::Size& size) {
   const cv::Rect2d box = rectangle.bounding_box();
-  const int x0 = std::max(0, static_cast<int>(std::ceil(box.x)));
-  const int y0 = std::max(0, static_cast<int>(std::ceil(box.y)));
-  const int x1 = std::min(size.width - 1, static_cast<int>(std::floor(box.x + box.width)));
-  const int y1 = std::min(size.height - 1, static_cast<int>(std::floor(box.y + box.height)));
+  if (!std::isfinite(box.x + box.y + box.width + box.height)) return {};  // a rectangle nowhere
+  // Clamped to the image before the cast: a corner far outside it (or infinite) is no int.
+  const auto clamped = [](double v, int last) {
+    return static_cast<int>(std::clamp(v, -1.0, static_cast<double>(last) + 1.0));
+  };
+  const int x0 = std::max(0, clamped(std::ceil(box.x), size.width - 1));
+  const int y0 = std::max(0, clamped(std::ceil(box.y), size.height - 1));
+  const int x1 = std::min(size.width - 1, clamped(std::floor(box.x + box.width), size.width - 1));
+  const int y1 =
+      std::min(size.height - 1, clamped(std::floor(box.y + box.height), size.height - 1));
   std::vector<cv::Point> pixels;
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x)

@@ -1,8 +1,11 @@
 // OpenCV FileStorage access with vqgrasp's file errors.
 #include "file_storage.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <opencv2/core/utils/logger.hpp>
 #include <regex>
 #include <sstream>
@@ -24,11 +27,72 @@ std::string node_text(double value) {
   s << value;
   return s.str();
 }
+// Two classes of malformed YAML that OpenCV 4.6's reader cannot survive, both found by the
+// fuzzers and refused here (naming the line) before OpenCV reads the file; no valid file has
+// either:
+// - an empty key with blanks before it, in a block map ("a:\n  b: 1\n  : 2") or a flow map
+//   ("{ a: 1, : 2 }"): std::terminate on a std::length_error from its key parser (fuzz_mapping);
+// - a bare scalar line in block context (" n: d\npe\n- n": neither "key: value" nor "- item"
+//   nor inside [...] or {...}): an endless loop (fuzz_camera).
+// A NUL byte, which no text file holds, is refused too (fuzz_mapping's second finding had many).
+void refuse_what_opencv_cannot_read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.rfind("%YAML", 0) != 0) return;  // XML and JSON go to other readers
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
+    throw FileError(path, "holds a NUL byte: not a text file",
+                    1 + static_cast<long>(std::count(text.begin(), text.begin() + nul, '\n')));
+  long line = 1;
+  int flow_depth = 0, flow_depth_at_line_start = 0;
+  char quote = 0;
+  char key_may_start = '\n';  // the last character after which a key may begin, or 0
+  bool line_has_colon = false;
+  std::size_t line_start = 0;
+  const auto check_line_end = [&](std::size_t end) {
+    std::size_t first = text.find_first_not_of(" \t", line_start);
+    if (line > 1 && flow_depth_at_line_start == 0 && first < end && !line_has_colon &&
+        std::string("#-.%").find(text[first]) == std::string::npos)
+      throw FileError(path, "neither \"key: value\" nor \"- item\"", line);
+  };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quote != 0) {
+      if (c == quote) quote = 0;
+    } else if (c == '"' || c == '\'') {
+      quote = c;
+    } else if (c == '#' && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\n')) {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;  // a comment
+      continue;
+    } else if (c == '[' || c == '{') {
+      ++flow_depth;
+    } else if ((c == ']' || c == '}') && flow_depth > 0) {
+      --flow_depth;
+    } else if (c == ':') {
+      if (key_may_start != 0 && i > 0 && text[i - 1] == ' ')
+        throw FileError(path, "an empty key", line);
+      line_has_colon = true;
+    }
+    if (c == '\n') {
+      check_line_end(i);
+      ++line;
+      line_start = i + 1;
+      flow_depth_at_line_start = flow_depth;
+      line_has_colon = false;
+      quote = 0;
+    }
+    if (c == '\n' || c == '{' || c == ',')
+      key_may_start = c;
+    else if (c != ' ')
+      key_may_start = 0;
+  }
+  check_line_end(text.size());
+}
 }  // namespace
 
 cv::FileStorage open_for_reading(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw FileError(path, "no such file");
   if (std::filesystem::file_size(path) == 0) throw FileError(path, "empty file");
+  refuse_what_opencv_cannot_read(path);
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) throw FileError(path, "cannot open for reading");

@@ -46,7 +46,6 @@ LeastSquaresSolution solve_dense(const Eigen::SparseMatrix<double>& a, const Eig
 
 #if VQG_WITH_SPQR
 Eigen::MatrixXd orthonormal_columns(const Eigen::MatrixXd& m) {
-  if (m.cols() == 0) return m;
   Eigen::HouseholderQR<Eigen::MatrixXd> qr(m);
   return qr.householderQ() * Eigen::MatrixXd::Identity(m.rows(), m.cols());
 }
@@ -64,8 +63,13 @@ LeastSquaresSolution solve_spqr(const Eigen::SparseMatrix<double>& a, const Eige
   s.method = LeastSquaresMethod::kSuiteSparseQR;
   s.rank = qr.rank();
   const Eigen::VectorXd basic = qr.solve(b);
-  // A P = Q [R11 R12; 0 ~0]: the null space is P [-R11^-1 R12; I].
   const Eigen::Index n = a.cols(), r = s.rank;
+  if (r == n) {  // full rank: no null space, and the solution is unique
+    s.null_space = Eigen::MatrixXd(n, 0);
+    s.x = basic;
+    return s;
+  }
+  // A P = Q [R11 R12; 0 ~0]: the null space is P [-R11^-1 R12; I].
   const Eigen::MatrixXd rr = Eigen::MatrixXd(qr.matrixR()).topRows(r);
   Eigen::MatrixXd kernel(n, n - r);
   kernel.topRows(r) = -rr.leftCols(r).triangularView<Eigen::Upper>().solve(rr.rightCols(n - r));

@@ -60,7 +60,7 @@ std::string describe_build() {
 }
 
 void warn_if_debug_build(std::ostream& out) {
-#ifndef NDEBUG
+#if !defined(NDEBUG) && !VQG_SANITIZED  // a sanitized build checks on purpose, and says so
   static std::atomic<bool> warned{false};
   if (!warned.exchange(true))
     out << "vqgrasp: warning: Debug build (no NDEBUG); expect kernels many times slower\n";

@@ -12,6 +12,7 @@
 #include "temp_dir.hpp"
 #include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/loader.hpp"
+#include "vqgrasp/support/config.hpp"
 
 namespace vqgrasp::data {
 namespace {
@@ -108,6 +109,9 @@ TEST(JacquardLoader, MemoryStaysFlatOverEpochsAndThroughputIsRecorded) {
   RecordProperty("resident_mb_before", std::to_string(before / 1024));
   RecordProperty("resident_mb_epoch4", std::to_string(after_last / 1024));
   if (before < 0) GTEST_SKIP() << "no /proc/self/status to read memory from";
+  if (VQG_SANITIZED)
+    GTEST_SKIP() << "resident memory says nothing in a sanitized build (ASan's quarantine keeps "
+                    "freed blocks)";
   // Keeping the 33 decoded images (1024x1024 BGR + float depth, 7 MB each) would add 230 MB;
   // streaming holds at most `prefetch` batches (11 MB each at 8 x 4 x 300 x 300 floats, inputs
   // and targets) and the workers' decoding buffers, whatever the number of images read.

@@ -80,6 +80,10 @@ TEST(RectangleFile, BadTokensNameFileAndLine) {
   const FileError one = read_error(dir.write("o.txt", "\n1 1\n5\n5 3\n1 3\n"));
   EXPECT_EQ(one.line(), 3);  // blank lines still count in line numbers
   EXPECT_EQ(read_error(dir.write("i.txt", "1 1\n5 1\n5 3\n1 inf\n")).line(), 4);
+  const FileError far = read_error(dir.write("f.txt", "1 1\n5 1\n5 3\n1 3e45\n"));
+  EXPECT_EQ(far.line(), 4);  // (fuzz_rectangle_file's finding)
+  EXPECT_NE(std::string(far.what()).find("3e45 is no pixel position"), std::string::npos)
+      << far.what();
   const FileError missing = read_error(dir.path() / "absent.txt");
   EXPECT_NE(std::string(missing.what()).find("absent.txt"), std::string::npos);
 }

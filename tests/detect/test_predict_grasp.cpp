@@ -104,7 +104,8 @@ TEST_F(CheckpointTools, PredictGraspTextAndErrors) {
       testing::run_tool("predict_grasp", image + " --checkpoint " + quoted(kCheckpoint) +
                                              " --roi 200,150,200,200 --json");
   ASSERT_EQ(roi.status, 0) << roi.err;
-  for (const Json& g : Json::parse(roi.out)["grasps"]) {
+  const Json parsed = Json::parse(roi.out);  // (a loop over a temporary's member would dangle)
+  for (const Json& g : parsed.at("grasps")) {
     EXPECT_GE(g["center"][0].get<double>(), 200);
     EXPECT_LE(g["center"][0].get<double>(), 400);
   }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "vqgrasp/grasp/rectangle.hpp"
@@ -143,6 +144,11 @@ TEST(GraspRectangle, MeanCentreAndPixelsInside) {
   // Clipped to the image: columns 0..3 of 4, rows 0..1 of 2.
   EXPECT_EQ(pixels_inside(box(-5, -5, 10, 10), {4, 2}).size(), 8u);
   EXPECT_TRUE(pixels_inside(box(200, 200, 210, 210), {100, 100}).empty());
+  // Corners far beyond an int (fuzz_rectangle_file's finding: the bounds were cast unclamped).
+  EXPECT_EQ(pixels_inside(box(-1e45, -1e45, 1e45, 1e45), {4, 2}).size(), 8u);
+  EXPECT_TRUE(pixels_inside(box(1e45, 0, 2e45, 10), {4, 2}).empty());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(pixels_inside(box(nan, 0, 10, 10), {4, 2}).empty());
 }
 
 }  // namespace vqgrasp::grasp

@@ -203,6 +203,61 @@ TEST_F(Mapping, NonFiniteValuesAndBadRanksAreRefused) {
             std::string::npos);
 }
 
+// OpenCV 4.6's YAML reader aborts the process on an empty key after blanks (fuzz_mapping's
+// finding), so such a file must be refused, naming its line, before OpenCV reads it.
+TEST_F(Mapping, EmptyKeysAreRefusedBeforeOpenCvReadsThem) {
+  const std::string path = ::testing::TempDir() + "empty_key_mapping.yaml";
+  const auto line_of_error = [&](const std::string& text) {
+    std::ofstream(path) << text;
+    try {
+      load_mapping(path);
+    } catch (const FileError& e) {
+      EXPECT_NE(std::string(e.what()).find("an empty key"), std::string::npos) << e.what();
+      return e.line();
+    }
+    return 0L;
+  };
+  EXPECT_EQ(line_of_error("%YAML:1.0\n d: d\n :"), 3);
+  EXPECT_EQ(line_of_error("%YAML:1.0\nkind: rigid\nm: { a: 1, : 2 }\n"), 3);
+  EXPECT_EQ(line_of_error("%YAML:1.0\na:\n   b: 1\n   : 2\n"), 4);
+}
+
+// OpenCV 4.6's YAML reader loops forever on a bare scalar line in block context (fuzz_camera's
+// finding); that and a NUL byte are refused, naming the line, before OpenCV reads the file.
+TEST_F(Mapping, LinesOpenCvWouldLoopOnAreRefusedBeforeItReadsThem) {
+  const std::string path = ::testing::TempDir() + "bare_line_mapping.yaml";
+  const auto error = [&](const std::string& text) {
+    std::ofstream(path, std::ios::binary) << text;
+    try {
+      load_mapping(path);
+    } catch (const FileError& e) {
+      return std::to_string(e.line()) + " " + e.what();
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("%YAML:1.0\n n: d\npe\n- n").find("3 "), std::string::npos);
+  EXPECT_NE(error("%YAML:1.0\n n: d\npe\n- n").find("neither \"key: value\" nor \"- item\""),
+            std::string::npos);
+  EXPECT_NE(error(std::string("%YAML:1.0\nkind: rigid\n  x") + '\0' + "y: 1\n").find("3 "),
+            std::string::npos);
+  EXPECT_NE(error(std::string("%YAML:1.0\nkind: rigid\n  x") + '\0' + "y: 1\n").find("NUL byte"),
+            std::string::npos);
+  // What OpenCV writes passes: flow sequences over several lines, block sequences, comments.
+  const std::string written = error(
+      "%YAML:1.0\n---\n# a comment\nkind: affine\ninputs:\n   - cx\n   - \"1\"\n"
+      "weights: [ 0., 1.,\n       2. ]\nundetermined:\n   -\n      description: cqz\n");
+  EXPECT_EQ(written.find("neither \"key"), std::string::npos) << written;
+  EXPECT_EQ(written.find("NUL"), std::string::npos) << written;
+  // Colons elsewhere are no keys: the file is read (and refused later for what it lacks).
+  std::ofstream(path) << "%YAML:1.0\nkind: rigid\nnote: \"a: b\"\n";
+  EXPECT_THROW(load_mapping(path), FileError);
+  try {
+    load_mapping(path);
+  } catch (const FileError& e) {
+    EXPECT_EQ(std::string(e.what()).find("an empty key"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(Mapping, RigidNeedsThreeSpreadObservations) {
   EXPECT_THROW(fit_rigid_mapping({fit[0], fit[1]}), ValueError);
   std::vector<Observation> one_place{fit[0], fit[1], fit[2]};

@@ -1,3 +1,8 @@
+# The training flags train_rggcnn2 and sweep_ratios share.
+if(TARGET vqgrasp_training_flags)
+  vqg_add_test(test_training_flags SOURCES test_training_flags.cpp LIBS vqgrasp_training_flags)
+endif()
+
 # The command-line tools as a whole: every tool against bad input (docs/reliability.md's table).
 set(vqg_tools make_synthetic_cornell train_rggcnn2 evaluate_iou predict_grasp sweep_ratios
     cornell_info calibrate_mapping plan_grasp baxter_kinematics simulate_grasp_chain)

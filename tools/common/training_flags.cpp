@@ -36,7 +36,12 @@ std::vector<CLI::Option*> add_training_flags(CLI::App& app, train::TrainOptions&
           ->check(CLI::Range(0, 4096)),
       app.add_option("--input", flags.input, "rgb (the paper's), depth or rgbd")
           ->check(CLI::IsMember({"rgb", "depth", "rgbd"})),
-      app.add_flag("--augment", flags.augment, "random 90-degree rotations and zoom in [0.5, 1]"),
+      app.add_flag("--augment", flags.augment,
+                   "random 90-degree rotations and zoom in [--zoom-min, 1]"),
+      app.add_option("--zoom-min", options.sample.crop.zoom_min,
+                     "--augment's strongest zoom: a window of this share of the crop, magnified "
+                     "to fill it (default 0.5, as GGCNN; 1: rotations only)")
+          ->check(CLI::Range(0.1, 1.0)),
       app.add_option("--workers", options.workers, "loader threads")->check(at_least(1)),
       app.add_option("--val-share", options.validation_share,
                      "share of the training images held back and scored after every phase-2 "

@@ -1,9 +1,9 @@
 // The square crop and augmentation of a Cornell sample as one affine map from source pixels to
 // output pixels, applied alike to the image, the depth and the rectangles (so they cannot drift
 // apart): rotation by a multiple of 90 degrees about the grasps' centre, the crop window
-// (crop_size, centred on that point, clamped to the image, as GGCNN), then a zoom in [0.5, 1]
-// about the window's centre (0.5 keeps the middle half, magnified twice) and an optional resize
-// to output_size. Pixel centres sit at integer coordinates.
+// (crop_size, centred on that point, clamped to the image, as GGCNN), then a zoom in [zoom_min,
+// zoom_max] (default [0.5, 1]) about the window's centre (0.5 keeps the middle half, magnified
+// twice) and an optional resize to output_size. Pixel centres sit at integer coordinates.
 #pragma once
 
 #include <opencv2/core.hpp>

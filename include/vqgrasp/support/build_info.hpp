@@ -24,7 +24,8 @@ BuildInfo build_info();
 /// Several lines "key: value", ending with a warning line when the build is not optimised.
 std::string describe_build();
 
-/// Writes a one-line warning to `out` when this is a build without NDEBUG; once per process.
+/// Writes a one-line warning to `out` when this is a build without NDEBUG (but for a sanitized
+/// build, whose assertions are meant); once per process.
 void warn_if_debug_build(std::ostream& out);
 
 }  // namespace vqgrasp
