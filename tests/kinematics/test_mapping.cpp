@@ -258,6 +258,21 @@ TEST_F(Mapping, LinesOpenCvWouldLoopOnAreRefusedBeforeItReadsThem) {
   }
 }
 
+// Other inputs OpenCV 4.6's reader loops on (fuzz_camera, fuzz_mapping) are found by reading the
+// file in a child process first: refused, and this process goes on.
+TEST_F(Mapping, FilesOpenCvHangsOnAreRefusedAndTheProcessGoesOn) {
+  const std::string path = ::testing::TempDir() + "hanging_mapping.yaml";
+  std::ofstream(path, std::ios::binary) << "%YAML:1.: {et7:05\x10 :%YAM{{\n   rows:@6\n"
+                                           "{0e-0{{{{{{{{({{{{{{\n   rows:@6\n{0e-0101";
+  try {
+    load_mapping(path);
+    ADD_FAILURE() << "read";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not finish reading it"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(Mapping, RigidNeedsThreeSpreadObservations) {
   EXPECT_THROW(fit_rigid_mapping({fit[0], fit[1]}), ValueError);
   std::vector<Observation> one_place{fit[0], fit[1], fit[2]};
