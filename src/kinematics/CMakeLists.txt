@@ -13,6 +13,7 @@ target_sources(vqgrasp_kinematics PRIVATE
   mapping_file.cpp
   mapping_fit.cpp
   observations.cpp
+  opencv_probe.cpp
   orientation.cpp
   plan_error.cpp
   pose.cpp

@@ -1,22 +1,16 @@
 // OpenCV FileStorage access with vqgrasp's file errors.
 #include "file_storage.hpp"
 
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <opencv2/core/utils/logger.hpp>
 #include <regex>
 #include <sstream>
-#include <thread>
 
+#include "opencv_probe.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::kinematics::detail {
@@ -95,46 +89,15 @@ void refuse_what_opencv_cannot_read(const std::string& path) {
   check_line_end(text.size());
 }
 
-// The fuzzers found more inputs on which OpenCV 4.6's reader hangs or aborts than the two
-// classes above, so every file is first read by OpenCV in a child process: if that child is
-// killed by a signal, exits abnormally or is still reading after kReadLimit, the file is refused
-// and this process never reads it. (Each file is read twice; they are a few kilobytes.)
-constexpr auto kReadLimit = std::chrono::seconds(2);
-
-void refuse_what_opencv_dies_on(const std::string& path) {
-  const pid_t child = ::fork();
-  if (child < 0) return;  // no process to spare: read it here, as before the check existed
-  if (child == 0) {
-    const int null = ::open("/dev/null", O_WRONLY);
-    ::dup2(null, STDOUT_FILENO);
-    ::dup2(null, STDERR_FILENO);
-    for (int signal : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(signal, SIG_DFL);
-    try {
-      cv::FileStorage fs(path, cv::FileStorage::READ);
-    } catch (...) {  // an exception is reported by this process's own read
-    }
-    ::_exit(0);
-  }
-  const auto deadline = std::chrono::steady_clock::now() + kReadLimit;
-  int status = 0;
-  while (::waitpid(child, &status, WNOHANG) == 0) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      ::kill(child, SIGKILL);
-      ::waitpid(child, &status, 0);
-      throw FileError(path, "OpenCV's reader does not finish reading it (malformed YAML?)");
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw FileError(path, "OpenCV's reader aborts on it (malformed YAML?)");
-}
 }  // namespace
 
 cv::FileStorage open_for_reading(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw FileError(path, "no such file");
   if (std::filesystem::file_size(path) == 0) throw FileError(path, "empty file");
   refuse_what_opencv_cannot_read(path);
-  refuse_what_opencv_dies_on(path);
+  // The fuzzers found more inputs on which OpenCV 4.6's reader hangs or aborts than the two
+  // classes above (bug 20), so OpenCV reads every file in a helper process first.
+  probe_with_opencv(path);
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) throw FileError(path, "cannot open for reading");

@@ -1,6 +1,6 @@
 # Tests of vqgrasp::kinematics, and of its two tools run as programs.
 vqg_add_test(test_kinematics
-  SOURCES urdf_chain.cpp test_baxter_model.cpp test_ik.cpp test_orientation.cpp test_camera.cpp test_least_squares.cpp test_mapping.cpp test_trajectory.cpp
+  SOURCES urdf_chain.cpp test_baxter_model.cpp test_ik.cpp test_orientation.cpp test_camera.cpp test_least_squares.cpp test_mapping.cpp test_opencv_probe.cpp test_trajectory.cpp
           test_reports.cpp
   LIBS vqgrasp::kinematics nlohmann_json::nlohmann_json)
 

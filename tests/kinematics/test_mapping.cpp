@@ -259,7 +259,7 @@ TEST_F(Mapping, LinesOpenCvWouldLoopOnAreRefusedBeforeItReadsThem) {
 }
 
 // Other inputs OpenCV 4.6's reader loops on (fuzz_camera, fuzz_mapping) are found by reading the
-// file in a child process first: refused, and this process goes on.
+// file in a helper process first (test_opencv_probe.cpp): refused, and this process goes on.
 TEST_F(Mapping, FilesOpenCvHangsOnAreRefusedAndTheProcessGoesOn) {
   const std::string path = ::testing::TempDir() + "hanging_mapping.yaml";
   std::ofstream(path, std::ios::binary) << "%YAML:1.: {et7:05\x10 :%YAM{{\n   rows:@6\n"
