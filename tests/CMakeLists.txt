@@ -4,9 +4,14 @@ include(GoogleTest)
 
 set(VQG_FIXTURE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 
-# vqg_add_test(NAME SOURCES src... [LIBS lib...]): one test executable, its tests listed in ctest.
+# vqg_add_test(NAME SOURCES src... [LIBS lib...] [COST c]): one test executable, its tests listed
+# in ctest. A COST makes ctest start those tests first when it has no timings of its own (a fresh
+# build, as in CI), so that the slowest do not begin last.
 function(vqg_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "COST" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_COST)
+    set(ARG_COST 0)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${ARG_LIBS})
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_FUNCTION_LIST_DIR}")
@@ -17,7 +22,8 @@ function(vqg_add_test name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/tests")
   vqg_configure_executable(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "VQG_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+                       PROPERTIES ENVIRONMENT "VQG_DATA_DIR=${PROJECT_SOURCE_DIR}/data"
+                                  COST ${ARG_COST})
 endfunction()
 
 foreach(area IN ITEMS support kinematics core io nn optim grasp models data detect train robot tools)

@@ -1,13 +1,13 @@
 // safetensors: round trip with metadata, files written by Python (the committed fixtures were
 // written with json + struct only), and clear errors on truncated or corrupted files.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <utility>
 
 #include <fstream>
 
+#include "support/scratch_folder.hpp"
 #include "vqgrasp/core/random.hpp"
 #include "vqgrasp/io/safetensors.hpp"
 #include "vqgrasp/support/error.hpp"
@@ -17,9 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path temp_path(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("vqg_test_io_" + std::to_string(getpid()));
-  fs::create_directories(dir);
-  return dir / name;
+  return testing::process_scratch_folder() / name;
 }
 
 std::string read_bytes(const fs::path& path) {

@@ -2,7 +2,6 @@
 // on stdout, one line on stderr for errors, negative numbers on the command line, and results
 // that agree with the library.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -111,10 +110,7 @@ TEST(BaxterKinematicsTool, UsageErrorsExitTwo) {
 class CalibratedTools : public ::testing::Test {
  protected:
   void SetUp() override {
-    // Unique per test and process: ctest may run these tests in parallel.
-    dir_ = ::testing::TempDir() + "vqg_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
-           std::to_string(getpid()) + "_";
+    dir_ = vqgrasp::testing::process_scratch_folder().string() + "/";
     ASSERT_EQ(calibrate("synthesize --output " + dir_ + "fit.csv --seed 1").status, 0);
     ASSERT_EQ(calibrate("synthesize --output " + dir_ + "check.csv --seed 2 --positions 20").status,
               0);

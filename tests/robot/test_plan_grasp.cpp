@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "support/scratch_folder.hpp"
 #include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
 #include "vqgrasp/kinematics/gripper.hpp"
@@ -221,9 +222,7 @@ TEST_F(PlanGrasp, ImagesOfAnotherSizeThanTheCameraAreRefused) {
 // A GGCNN2 trained for three short epochs on six synthetic images (a few seconds): its grasps go
 // through plan_grasp unchanged, and the depth is the median under the chosen one.
 TEST_F(PlanGrasp, DetectorToPlanWithACheckpointTrainedInTheTest) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("vqg_robot_train_" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
+  const std::filesystem::path dir = testing::process_scratch_folder() / "train";
   data::write_synthetic_dataset(dir, {5, 6});
   const data::GraspDataset dataset(dir);
   train::TrainOptions t;

@@ -2,12 +2,12 @@
 // the writer, a folder that does not exist) leaves the old file untouched and no temporary
 // behind, and names the file.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "support/scratch_folder.hpp"
 #include "vqgrasp/support/atomic_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -28,9 +28,7 @@ std::size_t files_in(const fs::path& dir) {
 }  // namespace
 
 TEST(AtomicFile, ReplacesTheFileWholeOrNotAtAll) {
-  const fs::path dir = fs::temp_directory_path() / ("vqg-atomic-" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = testing::process_scratch_folder();
   const fs::path path = dir / "notes.txt";
   write_text_atomically(path, "first");
   EXPECT_EQ(read(path), "first");

@@ -4,12 +4,13 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include "support/scratch_folder.hpp"
 
 namespace vqgrasp::testing {
 
@@ -21,8 +22,7 @@ struct ToolRun {
 
 /// Runs `command` (a shell command line, arguments already quoted) and waits for it.
 inline ToolRun run_command(const std::string& command) {
-  const std::string err_path =
-      ::testing::TempDir() + "vqg_tool_stderr_" + std::to_string(getpid()) + ".txt";
+  const std::string err_path = (process_scratch_folder() / "tool_stderr.txt").string();
   ToolRun run;
   FILE* pipe = popen((command + " 2>'" + err_path + "'").c_str(), "r");
   if (pipe == nullptr) return run;

@@ -3,10 +3,12 @@ vqg_add_test(test_train SOURCES test_losses.cpp test_two_phase.cpp test_report.c
              LIBS vqgrasp::vqgrasp opencv_imgcodecs nlohmann_json::nlohmann_json)
 
 # Faults: train_rggcnn2 killed at random moments, a full disk, one thread against two. They run
-# the tools, so the tools must be built first.
+# the tools, so the tools must be built first. The slowest tests of the suite (KillAndResume: a
+# minute, seven under ASan), so they start first.
 vqg_add_test(test_train_faults SOURCES test_kill_resume.cpp test_disk_full.cpp
              test_thread_counts.cpp
-             LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json)
+             LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json
+             COST 1000)
 add_dependencies(test_train_faults train_rggcnn2 make_synthetic_cornell evaluate_iou)
 
 # train_rggcnn2 as a user runs it: a tiny synthetic set, one epoch per phase, then the files.
@@ -35,7 +37,8 @@ if(VQG_WITH_MPI)
   # One process, then two: training over the ranks ends where one process ends.
   add_executable(test_data_parallel test_data_parallel.cpp)
   target_link_libraries(test_data_parallel PRIVATE GTest::gtest GTest::gtest_main vqgrasp::vqgrasp)
-  target_include_directories(test_data_parallel PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_include_directories(test_data_parallel PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
+                                                        "${PROJECT_SOURCE_DIR}/tests")
   set_target_properties(test_data_parallel PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                                                       "${PROJECT_BINARY_DIR}/tests")
   vqg_configure_executable(test_data_parallel)

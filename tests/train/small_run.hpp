@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "support/scratch_folder.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
 #include "vqgrasp/nn/module.hpp"
 #include "vqgrasp/support/threads.hpp"
@@ -20,8 +21,7 @@ namespace vqgrasp::train {
 inline const data::GraspDataset& small_dataset() {
   namespace fs = std::filesystem;
   static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("vqg_train_test_" + std::to_string(getpid()));
-    fs::remove_all(d);
+    const fs::path d = testing::process_scratch_folder() / "small_dataset";
     data::write_synthetic_dataset(d, {5, 10});
     return d;
   }();

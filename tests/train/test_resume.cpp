@@ -4,12 +4,12 @@
 // reused through TrainOptions::pretrained gives the same phase 2 as the run with both phases;
 // what does not fit is refused naming the file.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "small_run.hpp"
+#include "support/scratch_folder.hpp"
 #include "vqgrasp/io/safetensors.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/factory.hpp"
@@ -39,7 +39,7 @@ std::vector<std::size_t> eight() {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("vqg_resume_" + std::to_string(getpid())) / name;
+  const fs::path d = testing::process_scratch_folder() / name;
   fs::remove_all(d);
   return d;
 }

@@ -4,23 +4,21 @@
 #pragma once
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "detect/tool_runner.hpp"
+#include "support/scratch_folder.hpp"
 #include "vqgrasp/io/safetensors.hpp"
 
 namespace vqgrasp::testing {
 
 /// A fresh folder of this test process's own under the temporary folder.
 inline std::filesystem::path fresh_folder(const std::string& name) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("vqg_faults_" + std::to_string(getpid())) / name;
+  const std::filesystem::path dir = process_scratch_folder() / name;
   std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir.parent_path());
   return dir;
 }
 
