@@ -1,4 +1,5 @@
-// max_pool2d: forward keeps the winning index of each window; backward scatters to it.
+// max_pool2d: forward keeps the winning index of each window when a gradient may be asked for
+// (none under NoGradGuard or for inputs without grad); backward scatters to it.
 #include "vqgrasp/core/pool.hpp"
 
 #include <cmath>
@@ -26,7 +27,10 @@ Tensor max_pool2d(const Tensor& x, const MaxPool2dOptions& options) {
     throw ShapeError("max_pool2d: window larger than the padded input " + shape_string(x.shape()));
   const std::int64_t Ho = (H + 2 * p - span) / s + 1, Wo = (W + 2 * p - span) / s + 1;
   Tensor out = Tensor::empty({N, C, Ho, Wo});
-  auto winners = std::make_shared<std::vector<std::int64_t>>(static_cast<std::size_t>(out.numel()));
+  const bool tracked = autograd::any_requires_grad({x});
+  auto winners = std::make_shared<std::vector<std::int64_t>>(
+      tracked ? static_cast<std::size_t>(out.numel()) : 0);
+  std::int64_t* pw = winners->data();
   const float* px = x.data();
   float* po = out.data();
 #pragma omp parallel for if (N * C > 1)
@@ -51,7 +55,7 @@ Tensor max_pool2d(const Tensor& x, const MaxPool2dOptions& options) {
         }
         const std::int64_t o = (plane * Ho + oy) * Wo + ox;
         po[o] = best;
-        (*winners)[static_cast<std::size_t>(o)] = plane * H * W + best_index;
+        if (tracked) pw[o] = plane * H * W + best_index;
       }
   }
   return autograd::record(out, "max_pool2d", {x},

@@ -1,9 +1,13 @@
-// The autodiff tape: fan-out accumulation, no-grad scope, detach, frozen leaves, explicit
-// gradients for non-scalars, and the error for an op without a backward.
+// The autodiff tape: fan-out accumulation, no-grad scope (and an op that skips its tape work
+// there), detach, frozen leaves, explicit gradients for non-scalars, and the error for an op
+// without a backward.
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "vqgrasp/core/autograd.hpp"
 #include "vqgrasp/core/ops.hpp"
+#include "vqgrasp/core/random.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp {
@@ -30,6 +34,37 @@ TEST(Autograd, NoGradScopeRecordsNothing) {
   }
   EXPECT_TRUE(autograd::grad_enabled());
   EXPECT_TRUE(mul(x, 2.0f).requires_grad());
+}
+
+// Without a gradient to come (NoGradGuard, or an input that needs none) max_pool2d keeps no
+// winning indices: its values must be those of the tracked forward, NaN windows included.
+TEST(Autograd, MaxPoolWithoutAGradientGivesTheTrackedValues) {
+  Generator gen(8);
+  Tensor x = Tensor::uniform({2, 3, 9, 8}, -1.0f, 1.0f, gen, true);
+  x.data()[5] = std::nanf("");
+  for (const MaxPool2dOptions& o : {MaxPool2dOptions{}, MaxPool2dOptions{3, 2, 1, 1}}) {
+    const std::vector<float> tracked = max_pool2d(x, o).to_vector();
+    std::vector<float> untracked;
+    {
+      autograd::NoGradGuard no_grad;
+      const Tensor y = max_pool2d(x, o);
+      EXPECT_FALSE(y.requires_grad());
+      untracked = y.to_vector();
+    }
+    const std::vector<float> plain = max_pool2d(x.detach(), o).to_vector();
+    ASSERT_EQ(tracked.size(), untracked.size());
+    int nan_windows = 0;
+    for (std::size_t i = 0; i < tracked.size(); ++i) {
+      if (std::isnan(tracked[i])) {
+        ++nan_windows;
+        EXPECT_TRUE(std::isnan(untracked[i]) && std::isnan(plain[i])) << i;
+      } else {
+        EXPECT_EQ(tracked[i], untracked[i]) << i;
+        EXPECT_EQ(tracked[i], plain[i]) << i;
+      }
+    }
+    EXPECT_GE(nan_windows, 1);
+  }
 }
 
 TEST(Autograd, DetachAndFrozenStopGradients) {
