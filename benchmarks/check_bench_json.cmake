@@ -34,4 +34,5 @@ function(check_report label)
 endfunction()
 
 check_report("one workload" ARGS --model ggcnn2 --workload inference EXPECT_RECORDS 1)
-check_report("every model" EXPECT_RECORDS 8)
+check_report("one detection" ARGS --model rggcnn2 --workload detect EXPECT_RECORDS 1)
+check_report("every model" EXPECT_RECORDS 11)

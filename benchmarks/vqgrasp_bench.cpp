@@ -1,12 +1,15 @@
-// vqgrasp_bench: per model at 300x300 RGB, inference (batch 1) and a training step (batch 8,
-// forward + backward + Adam) for GGCNN, GGCNN2, the VQ-VAE (phase 1) and RGGCNN2 (phase 2: frozen
-// encoder and quantizer, trained decoder and GGCNN2), in ms per image and GFLOP/s, with peak
+// vqgrasp_bench: per model at 300x300 RGB, inference (batch 1), a training step (batch 8,
+// forward + backward + Adam) and, for the grasp models, detection end to end (GraspDetector on a
+// 640x480 synthetic scene: the 300-pixel window cropped and resized to the input size,
+// normalised, the network, GGCNN's post-processing and the peak search) for GGCNN, GGCNN2, the
+// VQ-VAE (phase 1) and RGGCNN2 (phase 2: frozen encoder and quantizer, trained decoder and
+// GGCNN2), in ms per image and GFLOP/s, with peak
 // memory, beside the machine's Eigen float matrix-multiply rate (2048^3, same threads) measured
 // in the same process just before the workload (each record carries its own rate, since the
 // machines are shared and noisy). Each workload runs in a child process of its own, so its peak
 // RSS is its own.
 //
-//   vqgrasp_bench [--model M] [--workload inference|train_step] [--batch B] [--size S]
+//   vqgrasp_bench [--model M] [--workload inference|train_step|detect] [--batch B] [--size S]
 //                 [--repetitions R] [--threads T] [--profile] [--json]
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -24,6 +27,8 @@
 #include "vqgrasp/core/autograd.hpp"
 #include "vqgrasp/core/profiler.hpp"
 #include "vqgrasp/core/random.hpp"
+#include "vqgrasp/data/synthetic_scene.hpp"
+#include "vqgrasp/detect/detector.hpp"
 #include "vqgrasp/models/cascade.hpp"
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/optim/adam.hpp"
@@ -37,7 +42,11 @@ using Json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 const std::vector<std::string> kModels = {"ggcnn", "ggcnn2", "vqvae", "rggcnn2"};
-const std::vector<std::string> kWorkloads = {"inference", "train_step"};
+const std::vector<std::string> kWorkloads = {"inference", "train_step", "detect"};
+
+bool has_workload(const std::string& model, const std::string& workload) {
+  return workload != "detect" || model != "vqvae";  // the VQ-VAE predicts no grasps
+}
 
 struct Settings {
   std::string model, workload;
@@ -75,6 +84,15 @@ std::function<void()> make_step(const Settings& s, int batch) {
   if (s.model == "rggcnn2") {
     auto& cascade = dynamic_cast<models::Cascade&>(*model);
     cascade.freeze_representation();
+  }
+  if (s.workload == "detect") {
+    detect::DetectorOptions options;
+    options.crop_size = 300;
+    options.input_size = s.size;
+    const auto detector = std::make_shared<detect::GraspDetector>(
+        std::dynamic_pointer_cast<models::GraspModel>(model), options);
+    const cv::Mat image = data::render_synthetic_scene(1, 0).image;
+    return [detector, image] { detector->detect(image); };
   }
   const Tensor x = Tensor::uniform({batch, 3, s.size, s.size}, -0.5f, 0.5f, gen);
   if (s.workload == "inference") {
@@ -117,7 +135,9 @@ std::function<void()> make_step(const Settings& s, int batch) {
 
 // Measures one workload in this process.
 Json measure(const Settings& s, double matmul) {
-  const int batch = s.batch > 0 ? s.batch : (s.workload == "inference" ? 1 : 8);
+  const int batch = s.workload == "detect" ? 1
+                    : s.batch > 0          ? s.batch
+                                           : (s.workload == "inference" ? 1 : 8);
   const auto step = make_step(s, batch);
   profiler::reset();
   profiler::enable();
@@ -203,9 +223,10 @@ int main(int argc, char** argv) {
   CLI::App app{"Time inference and training steps of the vqgrasp models", "vqgrasp_bench"};
   Settings s;
   app.add_option("--model", s.model, "one model (default: all)")->check(CLI::IsMember(kModels));
-  app.add_option("--workload", s.workload, "one workload (default: both)")
+  app.add_option("--workload", s.workload, "one workload (default: all)")
       ->check(CLI::IsMember(kWorkloads));
-  app.add_option("--batch", s.batch, "batch size (default: 1 for inference, 8 for training)")
+  app.add_option("--batch", s.batch,
+                 "batch size (default: 1 for inference, 8 for training; detection is one image)")
       ->check(CLI::PositiveNumber);
   app.add_option("--size", s.size, "input height and width")->check(CLI::Range(32, 2048));
   app.add_option("--repetitions", s.repetitions, "timed runs per workload")
@@ -217,12 +238,14 @@ int main(int argc, char** argv) {
     Json report = {
         {"matmul_gflops", matmul}, {"threads", num_threads()}, {"results", Json::array()}};
     if (!s.model.empty() && !s.workload.empty()) {
+      if (!has_workload(s.model, s.workload))
+        throw UsageError("the " + s.model + " has no " + s.workload + " workload");
       report["results"].push_back(measure(s, matmul));
     } else {
       for (const std::string& model : kModels)
         for (const std::string& workload : kWorkloads) {
           if ((!s.model.empty() && model != s.model) ||
-              (!s.workload.empty() && workload != s.workload))
+              (!s.workload.empty() && workload != s.workload) || !has_workload(model, workload))
             continue;
           std::cerr << "vqgrasp_bench: " << model << " " << workload << "\n";
           report["results"].push_back(run_child(s, model, workload));
