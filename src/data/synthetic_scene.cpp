@@ -12,8 +12,9 @@
 namespace vqgrasp::data {
 namespace {
 const cv::Size kSize(640, 480);
-constexpr double kMaxOpening = 140.0;  // the widest the simulated gripper opens, pixels
-constexpr int kShift = 4;              // sub-pixel bits of OpenCV's drawing functions
+constexpr double kMaxOpening = 140.0;      // the widest the simulated gripper opens, pixels
+constexpr int kShift = 4;                  // sub-pixel bits of OpenCV's drawing functions
+constexpr std::size_t kMaxPositives = 16;  // a crowded scene keeps a random 16 of its tiles
 
 // A piece of an object. bar: `length` along `angle`, `width` across; disk: diameter `length`;
 // ring: outer diameter `length`, wall `width` (a mug's body, open inside).
@@ -171,7 +172,12 @@ bool can_grasp(const cv::Mat& mask, const grasp::GraspRectangle& r) {
 }
 
 // Candidate grasps on a part: `good` ones across it, `bad` ones that should fail (along the long
-// axis of a bar, across a disk too wide for the gripper).
+// axis of a bar, across a disk too wide for the gripper). The good ones cover all of the part a
+// gripper can take, as a careful labeller marks it: a bar's length tiled a jaw apart (at most
+// kTilesPerBar), a disk at three angles 60 degrees apart, a rim at six places around it. So a
+// detector that picks any graspable place is scored right, not only one near where a label fell.
+constexpr int kTilesPerBar = 8;
+
 void candidates(const Part& p, Generator& g, std::vector<grasp::Grasp>& good,
                 std::vector<grasp::Grasp>& bad) {
   const double jaw = uniform(g, 14, 32);
@@ -179,8 +185,12 @@ void candidates(const Part& p, Generator& g, std::vector<grasp::Grasp>& good,
   const cv::Point2d axis(std::cos(p.angle), -std::sin(p.angle));
   if (p.kind == Part::Kind::kBar) {
     const double reach = std::max(0.0, p.length / 2 - jaw / 2 - 2);
-    for (int i = 0; i < 4; ++i)
-      good.push_back({p.centre + uniform(g, -reach, reach) * axis, p.angle + kPi / 2 + jitter(),
+    const int tiles = std::min(kTilesPerBar, 1 + static_cast<int>(2 * reach / jaw));
+    const double spacing = tiles > 1 ? std::min(jaw, 2 * reach / (tiles - 1)) : 0.0;
+    const double slack = 2 * reach - (tiles - 1) * spacing;
+    const double first = -(tiles - 1) * spacing / 2 + uniform(g, -slack / 2, slack / 2);
+    for (int i = 0; i < tiles; ++i)
+      good.push_back({p.centre + (first + i * spacing) * axis, p.angle + kPi / 2 + jitter(),
                       p.width + uniform(g, 14, 26), jaw});
     if (p.length > 1.6 * p.width)  // closing along the long axis: the fingers land on the box
       bad.push_back({p.centre, p.angle + jitter(), p.length * uniform(g, 0.5, 0.85), jaw});
@@ -189,15 +199,17 @@ void candidates(const Part& p, Generator& g, std::vector<grasp::Grasp>& good,
                    p.width * uniform(g, 0.4, 0.8), jaw});
   } else if (p.kind == Part::Kind::kDisk) {
     const double opening = p.length + uniform(g, 14, 26);
+    const double first = uniform(g, -kPi / 2, -kPi / 6);
     for (int i = 0; i < 3; ++i) {
-      const double a = uniform(g, -kPi / 2, kPi / 2);
+      const double a = first + i * kPi / 3 + jitter();
       (opening <= kMaxOpening ? good : bad)
           .push_back({p.centre, a,
                       opening <= kMaxOpening ? opening : uniform(g, 0.6, 0.9) * p.length, jaw});
     }
   } else {
-    for (int i = 0; i < 3; ++i) {  // across the wall of the rim, radially
-      const double phi = uniform(g, -kPi, kPi);
+    const double first = uniform(g, -kPi, kPi);
+    for (int i = 0; i < 6; ++i) {  // across the wall of the rim, radially
+      const double phi = first + i * kPi / 3 + jitter();
       const cv::Point2d dir(std::cos(phi), -std::sin(phi));
       good.push_back({p.centre + (p.length - p.width) / 2 * dir, phi + jitter(),
                       p.width + uniform(g, 12, 18), jaw});
@@ -289,7 +301,7 @@ SyntheticScene render_synthetic_scene(std::uint64_t seed, int index) {
     g.shuffle(bad);
     for (const grasp::Grasp& c : good) {
       const grasp::GraspRectangle r = c.as_rectangle();
-      if (scene.positives.size() < 8 && inside_image(r) && can_grasp(mask, r))
+      if (scene.positives.size() < kMaxPositives && inside_image(r) && can_grasp(mask, r))
         scene.positives.push_back(r);
     }
     // Negatives on the objects first (too wide, along a long axis), then off them.

@@ -2,7 +2,10 @@
 // reader, grasps on the objects, and the cache folder filled atomically even by racing threads.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <opencv2/imgproc.hpp>
 #include <thread>
 
 #include "temp_dir.hpp"
@@ -12,6 +15,7 @@
 #include "vqgrasp/data/synthetic_dataset.hpp"
 #include "vqgrasp/data/synthetic_scene.hpp"
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp::data {
 namespace {
@@ -54,7 +58,7 @@ TEST(SyntheticScene, GraspsSitOnObjectsAndDepthSeesThem) {
     ASSERT_EQ(s.image.type(), CV_8UC3);
     ASSERT_EQ(s.depth.type(), CV_32FC1);
     EXPECT_GE(s.positives.size(), 1u) << index;
-    EXPECT_LE(s.positives.size(), 8u);
+    EXPECT_LE(s.positives.size(), 16u);
     EXPECT_GE(s.negatives.size(), 1u) << index;
     EXPECT_EQ(s.object_id, index / kSyntheticImagesPerObject);
     double board = 0;
@@ -75,6 +79,45 @@ TEST(SyntheticScene, GraspsSitOnObjectsAndDepthSeesThem) {
   }
   // Images of one object id share the kind of their main object.
   EXPECT_EQ(render_synthetic_scene(11, 0).object_kind, render_synthetic_scene(11, 3).object_kind);
+}
+
+// The positives cover a box's whole graspable length, a jaw apart at most, as a careful labeller
+// marks it (generator version 2; version 1 put four at random places, so a detector that picked
+// another part of the same box was scored wrong). Checked on the scenes whose only object is a
+// box, so that every positive is across that box.
+TEST(SyntheticScene, PositivesTileABoxAlongItsLength) {
+  int boxes_alone = 0;
+  for (int index = 0; index < 400 && boxes_alone < 12; ++index) {
+    const SyntheticScene s = render_synthetic_scene(11, index);
+    if (s.object_kind != "box") continue;
+    // The objects are saturated colours on a grey board (a tool's grey head comes with a
+    // coloured handle): one saturated component means no companion.
+    cv::Mat hsv, labels;
+    cv::cvtColor(s.image, hsv, cv::COLOR_BGR2HSV);
+    cv::Mat saturation;
+    cv::extractChannel(hsv, saturation, 1);
+    if (cv::connectedComponents(saturation > 80, labels) != 2) continue;
+    ++boxes_alone;
+    // Along the box: perpendicular to the closing direction (the rectangles' mean angle).
+    double c = 0, sn = 0;
+    for (const grasp::GraspRectangle& r : s.positives) {
+      c += std::cos(2 * r.angle());
+      sn += std::sin(2 * r.angle());
+    }
+    const double along = std::atan2(sn, c) / 2 + kPi / 2;
+    std::vector<double> positions;
+    double jaw = 0;
+    for (const grasp::GraspRectangle& r : s.positives) {
+      positions.push_back(r.centre().x * std::cos(along) - r.centre().y * std::sin(along));
+      jaw = std::max(jaw, r.jaw());
+    }
+    std::sort(positions.begin(), positions.end());
+    for (std::size_t i = 1; i < positions.size(); ++i)
+      EXPECT_LE(positions[i] - positions[i - 1], jaw + 0.5)
+          << "index " << index << ": a gap along the box between positives " << i - 1 << " and "
+          << i;
+  }
+  EXPECT_GE(boxes_alone, 12);
 }
 
 TEST(SyntheticDataset, PassesThroughTheReaderSplitsAndSamplePreparation) {
@@ -119,7 +162,7 @@ TEST(SyntheticDataset, CacheIsFilledOnceAtomicallyEvenByRacingThreads) {
   a.join();
   b.join();
   EXPECT_EQ(paths[0], paths[1]);
-  EXPECT_EQ(paths[0], dir.path() / "vqgrasp" / "synthetic-cornell-v1-seed21-n6");
+  EXPECT_EQ(paths[0], dir.path() / "vqgrasp" / "synthetic-cornell-v2-seed21-n6");
   EXPECT_EQ(GraspDataset(paths[0]).size(), 6u);
   int entries = 0;
   for (const auto& e : fs::directory_iterator(dir.path() / "vqgrasp")) {

@@ -12,7 +12,7 @@
 namespace vqgrasp::data {
 
 /// Bumped whenever the scenes change, so stale caches are not reused.
-inline constexpr int kSyntheticGeneratorVersion = 1;
+inline constexpr int kSyntheticGeneratorVersion = 2;
 
 struct SyntheticOptions {
   std::uint64_t seed = 1;

@@ -1,9 +1,11 @@
 // One synthetic Cornell-style scene, 640x480: a light, slightly textured board under varied
 // lighting with one or more objects (boxes, cylinders seen from above, L and T shapes, mugs with
 // handles, tools) of varied colour, size and pose. Positive rectangles are where a parallel gripper
-// closes across an object with both fingers on free board; negative ones are where it cannot (a
-// finger lands on the object: too wide, or along the long axis of a box; or nothing between the
-// fingers: off the object). Deterministic in (seed, index).
+// closes across an object with both fingers on free board, laid over all of each part it can take
+// (a bar tiled a jaw apart, a disk at three angles, a rim at six places; at most 16 a scene), as a
+// careful labeller would mark them; negative ones are where it cannot (a finger lands on the
+// object: too wide, or along the long axis of a box; or nothing between the fingers: off the
+// object). Deterministic in (seed, index).
 #pragma once
 
 #include <cstdint>
