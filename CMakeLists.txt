@@ -8,6 +8,8 @@ option(VQG_BUILD_TOOLS "Build the command-line tools" ON)
 option(VQG_NATIVE "Compile for the building machine's processor (-march=native)" ON)
 option(VQG_WITH_SPQR "Use SuiteSparseQR (GPL-2+) for sparse least squares" ON)
 option(VQG_WITH_MPI "Data-parallel training and distributed sweeps over MPI (Open MPI)" OFF)
+option(VQG_PRECOMPILED_HEADERS
+       "Precompile the third-party headers most files include (Eigen, OpenCV, JSON, GoogleTest)" ON)
 set(VQG_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data"
     CACHE PATH "Folder with the real Cornell samples and the Baxter URDF, read by some tests")
 

@@ -1,4 +1,5 @@
-# Helpers shared by the targets of vqgrasp: warnings and the optional -march=native flag.
+# Helpers shared by the targets of vqgrasp: warnings, the optional -march=native flag, and
+# precompiled third-party headers.
 #
 # GCC 12 reports false -Wmaybe-uninitialized and -Warray-bounds inside Eigen's AVX-512 packet
 # code; those two are off for GCC so that real warnings stay visible.
@@ -42,4 +43,14 @@ function(vqg_configure_executable target)
     target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native>)
   endif()
   vqg_instrument(${target})
+endfunction()
+
+# vqg_precompile_headers(target header...): with VQG_PRECOMPILED_HEADERS, the target's files are
+# compiled with these headers precompiled (each target of several files makes its own). Parsing
+# Eigen, OpenCV, nlohmann/json and GoogleTest is about a third of a test file's compile time.
+# No file of vqgrasp defines a macro before its includes, so pre-including them changes nothing.
+function(vqg_precompile_headers target)
+  if(VQG_PRECOMPILED_HEADERS)
+    target_precompile_headers(${target} PRIVATE <filesystem> <memory> <string> <vector> ${ARGN})
+  endif()
 endfunction()

@@ -28,6 +28,8 @@ target_link_libraries(vqgrasp_kinematics PUBLIC vqgrasp_support Eigen3::Eigen
 if(VQG_WITH_SPQR)
   target_link_libraries(vqgrasp_kinematics PRIVATE SuiteSparse::SPQR)
 endif()
+vqg_precompile_headers(vqgrasp_kinematics <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp>
+                       <nlohmann/json.hpp>)
 
 add_library(vqgrasp)
 add_library(vqgrasp::vqgrasp ALIAS vqgrasp)
@@ -39,6 +41,8 @@ target_link_libraries(vqgrasp PUBLIC vqgrasp_support vqgrasp_kinematics Eigen3::
                                      ${VQG_OPENCV_PUBLIC}
                               PRIVATE ${VQG_OPENCV_PRIVATE} OpenMP::OpenMP_CXX
                                       nlohmann_json::nlohmann_json)
+vqg_precompile_headers(vqgrasp <Eigen/Core> <opencv2/core.hpp> <opencv2/imgproc.hpp>
+                       <nlohmann/json.hpp>)
 
 # Areas of the libraries, in dependency order (see docs/architecture.md).
 foreach(area IN ITEMS kinematics core io nn optim grasp models data detect train robot)

@@ -21,6 +21,16 @@ function(vqg_add_test name)
     VQG_BINARY_DIR="${PROJECT_BINARY_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/tests")
   vqg_configure_executable(${name})
+  list(LENGTH ARG_SOURCES files)
+  if(files GREATER 1)  # one file gains nothing from a precompiled header of its own
+    set(headers <gtest/gtest.h> <nlohmann/json.hpp>)
+    if(vqgrasp::vqgrasp IN_LIST ARG_LIBS)
+      list(APPEND headers <Eigen/Core> <opencv2/core.hpp>)
+    elseif(vqgrasp::kinematics IN_LIST ARG_LIBS)
+      list(APPEND headers <Eigen/Core>)
+    endif()
+    vqg_precompile_headers(${name} ${headers})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "VQG_DATA_DIR=${PROJECT_SOURCE_DIR}/data"
                                   COST ${ARG_COST})
