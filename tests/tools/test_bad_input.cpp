@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -270,6 +271,8 @@ TEST_F(BadInput, EveryToolAnswersWithOneLineAndLeavesEverythingAsItWas) {
     EXPECT_TRUE(snapshot(dir_.path()) == before) << "the working folder changed";
     replace_all(message, root + "/", "W/");
     replace_all(message, root, "W");
+    // A checkpoint records its data folder, so its header's length depends on W's path.
+    message = std::regex_replace(message, std::regex("header length [0-9]+"), "header length H");
     message.erase(0, c.tool.size() + 2);  // "tool: "
     table += "| " + c.tool + " | " + table_cell(c.input) + " | " + std::to_string(run.status) +
              " | " + table_cell(message) + " |\n";
