@@ -174,8 +174,9 @@ bool can_grasp(const cv::Mat& mask, const grasp::GraspRectangle& r) {
 // Candidate grasps on a part: `good` ones across it, `bad` ones that should fail (along the long
 // axis of a bar, across a disk too wide for the gripper). The good ones cover all of the part a
 // gripper can take, as a careful labeller marks it: a bar's length tiled a jaw apart (at most
-// kTilesPerBar), a disk at three angles 60 degrees apart, a rim at six places around it. So a
-// detector that picks any graspable place is scored right, not only one near where a label fell.
+// kTilesPerBar), a disk at three angles 60 degrees apart (each jittered by up to 8), a rim at six
+// places around it. So a detector that picks any graspable place is scored right, not only one near
+// where a label fell.
 constexpr int kTilesPerBar = 8;
 
 void candidates(const Part& p, Generator& g, std::vector<grasp::Grasp>& good,
