@@ -1,5 +1,7 @@
-// Every GGCNN2 convolution shape at batch 8, forward and backward (input and weight gradients),
-// in GFLOP/s and as a fraction of the machine's Eigen float matrix-multiply rate, measured first
+// Every GGCNN2 convolution shape: the forward at batch 8 (training) and 1 (inference) by each
+// kernel, the im2col GEMM and the direct one, and the backward (input and weight gradients) at
+// batch 8, in
+// GFLOP/s and as a fraction of the machine's Eigen float matrix-multiply rate, measured first
 // in the same run (a 2048^3 product at the same thread count).
 //
 //   build/bin/bench_conv_layers [--benchmark_min_time=1]   (VQG_THREADS sets the thread count)
@@ -59,9 +61,9 @@ constexpr Layer kLayers[] = {
     {"conv3x3_16to16_300", 16, 16, 300, 3, 1, 1},
 };
 
-ConvGeometry geometry(const Layer& l) {
+ConvGeometry geometry(const Layer& l, std::int64_t batch) {
   ConvGeometry g;
-  g.batch = 8;
+  g.batch = batch;
   g.image_channels = l.in_channels;
   g.image_height = g.image_width = l.size;
   g.column_channels = l.out_channels;
@@ -78,21 +80,25 @@ std::vector<float> random_buffer(std::int64_t n, vqgrasp::Generator& gen) {
   return v;
 }
 
-void BM_ConvForward(benchmark::State& state, Layer layer) {
-  const ConvGeometry g = geometry(layer);
+using ForwardKernel = void (*)(const ConvGeometry&, const float*, const float*, const float*,
+                               float*);
+
+void BM_ConvForward(benchmark::State& state, Layer layer, std::int64_t batch,
+                    ForwardKernel kernel) {
+  const ConvGeometry g = geometry(layer, batch);
   vqgrasp::Generator gen(1);
   const auto image = random_buffer(g.batch * g.image_size(), gen);
   const auto weight = random_buffer(g.column_channels * g.patch_size(), gen);
   const auto bias = random_buffer(g.column_channels, gen);
   std::vector<float> out(static_cast<std::size_t>(g.batch * g.column_channels * g.column_plane()));
   run_timed(state, 2.0 * g.macs(), [&] {
-    vqgrasp::kernels::forward(g, image.data(), weight.data(), bias.data(), out.data());
+    kernel(g, image.data(), weight.data(), bias.data(), out.data());
     benchmark::DoNotOptimize(out.data());
   });
 }
 
 void BM_ConvBackward(benchmark::State& state, Layer layer) {
-  const ConvGeometry g = geometry(layer);
+  const ConvGeometry g = geometry(layer, 8);
   vqgrasp::Generator gen(2);
   const auto image = random_buffer(g.batch * g.image_size(), gen);
   const auto weight = random_buffer(g.column_channels * g.patch_size(), gen);
@@ -111,9 +117,18 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("EigenMatmul2048", BM_EigenMatmul2048)
       ->Unit(benchmark::kMillisecond);
   for (const Layer& l : kLayers) {
-    benchmark::RegisterBenchmark((std::string("forward/") + l.name).c_str(), BM_ConvForward, l)
-        ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark((std::string("backward/") + l.name).c_str(), BM_ConvBackward, l)
+    const std::string name = l.name;
+    for (std::int64_t batch : {8, 1}) {
+      const std::string prefix = "forward_b" + std::to_string(batch);
+      benchmark::RegisterBenchmark((prefix + "_im2col/" + name).c_str(), BM_ConvForward, l, batch,
+                                   vqgrasp::kernels::im2col_forward)
+          ->Unit(benchmark::kMillisecond);
+      if (vqgrasp::kernels::direct_forward_applies(geometry(l, batch)))
+        benchmark::RegisterBenchmark((prefix + "_direct/" + name).c_str(), BM_ConvForward, l, batch,
+                                     vqgrasp::kernels::direct_forward)
+            ->Unit(benchmark::kMillisecond);
+    }
+    benchmark::RegisterBenchmark(("backward/" + name).c_str(), BM_ConvBackward, l)
         ->Unit(benchmark::kMillisecond);
   }
   benchmark::Initialize(&argc, argv);

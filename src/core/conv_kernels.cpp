@@ -125,6 +125,15 @@ std::vector<Lane> make_lanes(std::size_t tiles) {
 
 void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
              float* columns) {
+  if (direct_forward_applies(g)) {
+    direct_forward(g, image, weight, bias, columns);
+  } else {
+    im2col_forward(g, image, weight, bias, columns);
+  }
+}
+
+void im2col_forward(const ConvGeometry& g, const float* image, const float* weight,
+                    const float* bias, float* columns) {
   const std::vector<Tile> tiles = make_tiles(g);
   const std::int64_t K = g.patch_size();
   const ConstMatrix w(weight, g.column_channels, K);

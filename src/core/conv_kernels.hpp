@@ -31,10 +31,19 @@ struct ConvGeometry {
   }
 };
 
-/// columns = weight * im2col(image) (+ bias[o] when bias is not null). Tiled by output rows, the
-/// column buffer kept in cache, threads over (image, tile), Eigen's GEMM inside each tile.
+/// columns = weight * im2col(image) (+ bias[o] when bias is not null): direct_forward where it
+/// applies, else im2col_forward.
 void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
              float* columns);
+/// forward tiled by output rows, the column buffer kept in cache, threads over (image, tile),
+/// Eigen's GEMM inside each tile.
+void im2col_forward(const ConvGeometry& g, const float* image, const float* weight,
+                    const float* bias, float* columns);
+/// forward summed tap by tap in vector registers (conv_direct.cpp): for stride 1, at least 8
+/// output channels and windows of 25 taps or more, where it is faster than im2col's.
+bool direct_forward_applies(const ConvGeometry& g);
+void direct_forward(const ConvGeometry& g, const float* image, const float* weight,
+                    const float* bias, float* columns);
 /// image_grad = col2im(weight^T * column_grad) (overwritten).
 void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
                     float* image_grad);

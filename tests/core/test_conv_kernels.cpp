@@ -77,9 +77,30 @@ ConvGeometry tiled_geometry(std::int64_t batch) {
   return g;
 }
 
-// Batch 1 and 3 (fewer images than lanes) and 6.
+// Batch 1 and 3 (fewer images than lanes) and 6; and 12 output channels, which the direct
+// forward takes (a full block of 8 and a part block of 4).
 std::vector<ConvGeometry> tiled_geometries() {
-  return {tiled_geometry(1), tiled_geometry(3), tiled_geometry(6)};
+  ConvGeometry direct = tiled_geometry(2);
+  direct.column_channels = 12;
+  return {tiled_geometry(1), tiled_geometry(3), tiled_geometry(6), direct};
+}
+
+// A stride-1 geometry the direct forward takes: 8 to 20 output channels, windows of 25 taps or
+// more, widths from under one vector to several blocks of three vectors.
+ConvGeometry random_direct_geometry(Generator& gen) {
+  ConvGeometry g;
+  do {
+    g = random_geometry(gen);
+    g.stride = 1;
+    g.column_channels = 8 + static_cast<std::int64_t>(gen.uniform_int(13));
+    g.kernel_height = 5 + static_cast<std::int64_t>(gen.uniform_int(3));
+    g.kernel_width = 1 + static_cast<std::int64_t>(gen.uniform_int(8));
+    if (g.kernel_height * g.kernel_width < 25) g.kernel_width = 5;
+    g.image_width = 1 + static_cast<std::int64_t>(gen.uniform_int(110));
+    g.column_height = g.image_height + 2 * g.padding - g.dilation * (g.kernel_height - 1);
+    g.column_width = g.image_width + 2 * g.padding - g.dilation * (g.kernel_width - 1);
+  } while (g.column_height < 1 || g.column_width < 1);
+  return g;
 }
 }  // namespace
 
@@ -143,6 +164,45 @@ TEST(ConvKernels, FastMatchesNaiveOnRandomGeometries) {
   }
   set_num_threads(0);
   EXPECT_GT(tested, 40);
+}
+
+TEST(ConvKernels, DirectForwardMatchesNaiveOnRandomGeometries) {
+  Generator gen(13);
+  for (int trial = 0; trial < 40; ++trial) {
+    const ConvGeometry g = random_direct_geometry(gen);
+    ASSERT_TRUE(direct_forward_applies(g));
+    const auto image = random_vector(g.batch * g.image_size(), gen);
+    const auto weight = random_vector(g.column_channels * g.patch_size(), gen);
+    const auto bias = random_vector(g.column_channels, gen);
+    std::vector<float> naive(
+        static_cast<std::size_t>(g.batch * g.column_channels * g.column_plane()));
+    for (const float* b : {bias.data(), static_cast<const float*>(nullptr)}) {
+      reference::forward(g, image.data(), weight.data(), b, naive.data());
+      for (int threads : {1, 3}) {
+        set_num_threads(threads);
+        std::vector<float> fast(naive.size(), -7.0f);
+        direct_forward(g, image.data(), weight.data(), b, fast.data());
+        SCOPED_TRACE("trial " + std::to_string(trial) + ", " + std::to_string(g.column_channels) +
+                     " channels, width " + std::to_string(g.column_width) + ", " +
+                     std::to_string(threads) + " threads");
+        expect_close(fast, naive, b != nullptr ? "direct forward with bias" : "direct forward");
+      }
+    }
+  }
+  set_num_threads(0);
+}
+
+TEST(ConvKernels, DirectForwardTakesStrideOneWithEightChannelsAndAWideWindow) {
+  ConvGeometry g = tiled_geometry(1);
+  EXPECT_FALSE(direct_forward_applies(g));  // 4 output channels: the GEMM path
+  g.column_channels = 8;
+  EXPECT_TRUE(direct_forward_applies(g));
+  g.kernel_height = g.kernel_width = 3;
+  EXPECT_FALSE(direct_forward_applies(g));
+  g.kernel_height = g.kernel_width = 5;
+  EXPECT_TRUE(direct_forward_applies(g));
+  g.stride = 2;
+  EXPECT_FALSE(direct_forward_applies(g));
 }
 
 TEST(ConvKernels, LargeImageUsesSeveralTiles) {

@@ -1,0 +1,164 @@
+// Direct convolution for stride 1: no column buffer and no GEMM. Each output value is summed
+// over its taps in registers: a tile of 8 output channels times up to 3 vectors of output
+// columns, each input vector loaded once per tap for all the tile's channels. Threads take
+// bands of output rows; each band first copies the input rows it reads into a zero-padded private
+// buffer, so the inner loops have no bounds checks and no thread waits for another inside the call.
+#include <Eigen/Core>
+#include <algorithm>
+#include <cstring>
+#include <vector>
+
+#include "conv_kernels.hpp"
+#include "vqgrasp/support/threads.hpp"
+
+namespace vqgrasp::kernels {
+namespace {
+using Packet = Eigen::internal::packet_traits<float>::type;
+constexpr std::int64_t kPacket = sizeof(Packet) / sizeof(float);
+// The register tile: kBlock output channels times kWide vectors of output columns, 24
+// accumulators where there are 32 vector registers (AVX-512), 8 where there are 16 (AVX2: with
+// 4 channels times 3 vectors it measured slower).
+constexpr std::int64_t kBlock = 8;
+constexpr int kWide = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 ? 3 : 1;
+constexpr std::int64_t kBandBytes = 256 * 1024;     // a band's padded input rows
+constexpr std::int64_t kMinimumTasksPerThread = 4;  // bands, so that the threads stay busy
+
+// Weights repacked as [ceil(O / 8)][C][KH][KW][8], zeros for the missing channels of the last
+// block: the 8 weights one tap multiplies are adjacent.
+std::vector<float> pack_weights(const ConvGeometry& g, const float* weight) {
+  const std::int64_t blocks = (g.column_channels + kBlock - 1) / kBlock, taps = g.patch_size();
+  std::vector<float> packed(static_cast<std::size_t>(blocks * taps * kBlock), 0.0f);
+  for (std::int64_t o = 0; o < g.column_channels; ++o)
+    for (std::int64_t t = 0; t < taps; ++t)
+      packed[static_cast<std::size_t>(((o / kBlock) * taps + t) * kBlock + o % kBlock)] =
+          weight[o * taps + t];
+  return packed;
+}
+
+// Where one band reads: its padded rows, `width` floats each (the image's columns shifted by
+// the padding, zeros around, and room for the last vector's overhang).
+struct PaddedBand {
+  std::int64_t rows = 0, width = 0;
+  std::int64_t plane() const { return rows * width; }
+};
+
+PaddedBand band_layout(const ConvGeometry& g, std::int64_t output_rows) {
+  const std::int64_t vectors = (g.column_width + kPacket - 1) / kPacket;
+  return {output_rows + g.dilation * (g.kernel_height - 1),
+          vectors * kPacket + g.dilation * (g.kernel_width - 1)};
+}
+
+std::int64_t rows_per_band(const ConvGeometry& g) {
+  const PaddedBand one = band_layout(g, 1);
+  const std::int64_t fit =
+      kBandBytes / std::max<std::int64_t>(g.image_channels * one.width * 4, 1) - (one.rows - 1);
+  const std::int64_t busy =
+      (g.batch * g.column_height + kMinimumTasksPerThread * num_threads() - 1) /
+      (kMinimumTasksPerThread * num_threads());
+  return std::clamp<std::int64_t>(std::min(fit, busy), 1, g.column_height);
+}
+
+// Copies image rows [y0 - padding, ...) of every channel into the band buffer, zero-padded (its
+// width, at least the output's plus the window's, is at least the image's plus both paddings).
+void fill_band(const ConvGeometry& g, const float* image, std::int64_t y0, const PaddedBand& b,
+               float* band) {
+  std::fill(band, band + g.image_channels * b.plane(), 0.0f);
+  for (std::int64_t c = 0; c < g.image_channels; ++c)
+    for (std::int64_t r = 0; r < b.rows; ++r) {
+      const std::int64_t iy = y0 - g.padding + r;
+      if (iy < 0 || iy >= g.image_height) continue;
+      std::memcpy(band + c * b.plane() + r * b.width + g.padding,
+                  image + (c * g.image_height + iy) * g.image_width, sizeof(float) * g.image_width);
+    }
+}
+
+// One block of output channels at Vectors x kPacket adjacent output columns of one row: `in` is
+// the band at that row and column, `w` the block's packed weights. Writes `channels` (<= kBlock)
+// rows of `columns` values at `out`, `out_plane` apart.
+template <int Vectors>
+void tile(const ConvGeometry& g, const PaddedBand& b, const float* in, const float* w,
+          const float* bias, std::int64_t channels, std::int64_t columns, float* out,
+          std::int64_t out_plane) {
+  Packet acc[kBlock][Vectors];
+  for (std::int64_t o = 0; o < kBlock; ++o)
+    for (int v = 0; v < Vectors; ++v)
+      acc[o][v] = Eigen::internal::pset1<Packet>(bias != nullptr && o < channels ? bias[o] : 0.0f);
+  for (std::int64_t c = 0; c < g.image_channels; ++c)
+    for (std::int64_t i = 0; i < g.kernel_height; ++i) {
+      const float* row = in + c * b.plane() + i * g.dilation * b.width;
+      for (std::int64_t j = 0; j < g.kernel_width; ++j, w += kBlock) {
+        Packet x[Vectors];
+        for (int v = 0; v < Vectors; ++v)
+          x[v] = Eigen::internal::ploadu<Packet>(row + j * g.dilation + v * kPacket);
+        for (std::int64_t o = 0; o < kBlock; ++o) {
+          const Packet weight = Eigen::internal::pset1<Packet>(w[o]);
+          for (int v = 0; v < Vectors; ++v)
+            acc[o][v] = Eigen::internal::pmadd(weight, x[v], acc[o][v]);
+        }
+      }
+    }
+  for (std::int64_t o = 0; o < channels; ++o)
+    for (int v = 0; v < Vectors; ++v) {
+      const std::int64_t left = columns - v * kPacket;
+      if (left >= kPacket) {
+        Eigen::internal::pstoreu(out + o * out_plane + v * kPacket, acc[o][v]);
+      } else if (left > 0) {
+        alignas(64) float lanes[kPacket];
+        Eigen::internal::pstoreu(lanes, acc[o][v]);
+        std::memcpy(out + o * out_plane + v * kPacket, lanes, sizeof(float) * left);
+      }
+    }
+}
+
+// Every output of rows [y0, y1) of output channel block k from the band.
+void band_rows(const ConvGeometry& g, const PaddedBand& b, const float* band, const float* packed,
+               const float* bias, std::int64_t k, std::int64_t y0, std::int64_t y1, float* out) {
+  const std::int64_t channels = std::min(kBlock, g.column_channels - k * kBlock);
+  const float* w = packed + k * g.patch_size() * kBlock;
+  const float* tile_bias = bias != nullptr ? bias + k * kBlock : nullptr;
+  float* tile_out = out + k * kBlock * g.column_plane();
+  for (std::int64_t y = y0; y < y1; ++y) {
+    const float* in = band + (y - y0) * b.width;
+    float* row_out = tile_out + y * g.column_width;
+    std::int64_t x = 0;
+    for (; x + kWide * kPacket <= g.column_width; x += kWide * kPacket)
+      tile<kWide>(g, b, in + x, w, tile_bias, channels, kWide * kPacket, row_out + x,
+                  g.column_plane());
+    for (; x < g.column_width; x += kPacket)
+      tile<1>(g, b, in + x, w, tile_bias, channels, g.column_width - x, row_out + x,
+              g.column_plane());
+  }
+}
+}  // namespace
+
+// im2col copies each input value once per tap of the window, so the larger the window the more
+// the direct kernel saves; measured (docs/performance.md), it is faster from 5x5 on and slower
+// at 3x3, where the GEMM of the copied columns wins.
+bool direct_forward_applies(const ConvGeometry& g) {
+  return g.stride == 1 && g.column_channels >= kBlock && g.kernel_height * g.kernel_width >= 25;
+}
+
+void direct_forward(const ConvGeometry& g, const float* image, const float* weight,
+                    const float* bias, float* columns) {
+  const std::vector<float> packed = pack_weights(g, weight);
+  const std::int64_t rows = rows_per_band(g);
+  const std::int64_t bands_per_image = (g.column_height + rows - 1) / rows;
+  const PaddedBand full = band_layout(g, rows);
+#pragma omp parallel num_threads(num_threads())
+  {
+    std::vector<float> band(static_cast<std::size_t>(g.image_channels * full.plane()));
+#pragma omp for schedule(dynamic)
+    for (std::int64_t task = 0; task < g.batch * bands_per_image; ++task) {
+      const std::int64_t n = task / bands_per_image;
+      const std::int64_t y0 = (task % bands_per_image) * rows;
+      const std::int64_t y1 = std::min(y0 + rows, g.column_height);
+      const PaddedBand b = band_layout(g, y1 - y0);
+      fill_band(g, image + n * g.image_size(), y0, b, band.data());
+      float* out = columns + n * g.column_channels * g.column_plane();
+      for (std::int64_t k = 0; k * kBlock < g.column_channels; ++k)
+        band_rows(g, b, band.data(), packed.data(), bias, k, y0, y1, out);
+    }
+  }
+}
+
+}  // namespace vqgrasp::kernels
