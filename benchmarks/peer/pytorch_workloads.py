@@ -1,5 +1,10 @@
-"""The peer of vqgrasp_bench: the same four workloads in PyTorch (Debian's python3-torch), same
-architectures, batch, input size and thread count. Prints one JSON object on stdout.
+"""The peer of vqgrasp_bench: the same workloads in PyTorch (Debian's python3-torch), same
+architectures, batch, input size and thread count. Prints one JSON object on stdout. `detect` is
+GraspDetector's pipeline written in torch: the 300-pixel window cut from the middle of a 640x480
+8-bit image, scaled to [0, 1] less its mean, resized to --size, the network, GGCNN's
+post-processing (angle from cos and sin, width times 150, Gaussian filters of sigma 2, 2 and 1
+with edge replication, as scikit-image's) and the best local maximum of Q (20 pixels apart,
+above 0.2).
 
   /usr/bin/python3 benchmarks/peer/pytorch_workloads.py --model ggcnn2 --workload inference \
       --batch 1 --size 300 --threads 2 --repetitions 20
@@ -110,6 +115,44 @@ class RGGCNN2(nn.Module):
         return self.grasp(self.vqvae.decoder(q))
 
 
+def gaussian(image, sigma):
+    """scikit-image's gaussian(mode="nearest", truncate=4) of one [H, W] map, separably."""
+    radius = int(4 * sigma + 0.5)
+    t = torch.arange(-radius, radius + 1, dtype=torch.float32)
+    kernel = torch.exp(-0.5 * (t / sigma) ** 2)
+    kernel /= kernel.sum()
+    x = image[None, None]
+    x = F.conv2d(F.pad(x, (radius, radius, 0, 0), mode="replicate"), kernel.view(1, 1, 1, -1))
+    x = F.conv2d(F.pad(x, (0, 0, radius, radius), mode="replicate"), kernel.view(1, 1, -1, 1))
+    return x[0, 0]
+
+
+def best_peak(q, min_distance=20, threshold=0.2):
+    """The highest local maximum of q above threshold (row, column), or None."""
+    window = F.max_pool2d(q[None, None], 2 * min_distance + 1, stride=1, padding=min_distance)
+    mask = (q == window[0, 0]) & (q > threshold)
+    if not bool(mask.any()):
+        return None
+    return mask.nonzero()[q[mask].argmax()]
+
+
+def detect(model, image, size):
+    """One detection on an 8-bit [H, W, 3] image: the best grasp's centre, angle and width."""
+    h, w = image.shape[:2]
+    top, left = (h - 300) // 2, (w - 300) // 2
+    x = image[top:top + 300, left:left + 300].permute(2, 0, 1).float() / 255.0
+    x = (x - x.mean())[None]
+    if size != 300:
+        x = F.interpolate(x, size=(size, size), mode="bilinear", align_corners=False)
+    with torch.no_grad():
+        q, cos, sin, width = (o[0, 0] for o in model(x))
+        q = gaussian(q, 2.0)
+        angle = gaussian(torch.atan2(sin, cos) / 2.0, 2.0)
+        width = gaussian(width * 150.0, 1.0)
+        peak = best_peak(q)
+        return None if peak is None else (peak, angle[tuple(peak)], width[tuple(peak)])
+
+
 def grasp_loss(outputs, targets):
     return sum(F.mse_loss(o, t) for o, t in zip(outputs, targets))
 
@@ -121,7 +164,7 @@ def make(model_name):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--model", required=True, choices=["ggcnn", "ggcnn2", "vqvae", "rggcnn2"])
-    parser.add_argument("--workload", required=True, choices=["inference", "train_step"])
+    parser.add_argument("--workload", required=True, choices=["inference", "train_step", "detect"])
     parser.add_argument("--batch", type=int, default=1)
     parser.add_argument("--size", type=int, default=300)
     parser.add_argument("--threads", type=int, default=2)
@@ -132,7 +175,13 @@ def main():
     torch.manual_seed(0)
     model = make(args.model)
     x = torch.rand(args.batch, 3, args.size, args.size) - 0.5
-    if args.workload == "inference":
+    if args.workload == "detect":
+        model.eval()
+        image = torch.randint(0, 256, (480, 640, 3), dtype=torch.uint8)
+
+        def step():
+            detect(model, image, args.size)
+    elif args.workload == "inference":
         model.eval()
 
         def step():

@@ -1,5 +1,6 @@
-"""Measures vqgrasp and PyTorch on the same four workloads in one run, alternating rounds of
-each, and writes the ratio table into its own section of docs/performance.md.
+"""Measures vqgrasp and PyTorch on the same workloads (inference, training step, and detection
+end to end on a 640x480 image) in one run, alternating rounds of each, and writes the ratio
+table into its own section of docs/performance.md.
 
   /usr/bin/python3 benchmarks/peer/run_peer.py [--bench build/bin/vqgrasp_bench] [--rounds 4]
       [--repetitions 5] [--threads 2]
@@ -20,7 +21,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 WORKLOADS = [("ggcnn", "inference", 1), ("ggcnn2", "inference", 1), ("vqvae", "inference", 1),
              ("rggcnn2", "inference", 1), ("ggcnn", "train_step", 8), ("ggcnn2", "train_step", 8),
-             ("vqvae", "train_step", 8), ("rggcnn2", "train_step", 8)]
+             ("vqvae", "train_step", 8), ("rggcnn2", "train_step", 8), ("ggcnn", "detect", 1),
+             ("ggcnn2", "detect", 1), ("rggcnn2", "detect", 1)]
 BEGIN = "<!-- peer-comparison:begin -->"
 END = "<!-- peer-comparison:end -->"
 
