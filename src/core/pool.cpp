@@ -12,6 +12,45 @@
 
 namespace vqgrasp {
 
+namespace {
+// The winner of one window at `origin` (row-major offset in its plane) whose every tap is inside
+// the plane: `k` x `k` taps `d` apart, scanned as the bounds-checked loop scans them. Kernel is
+// k when it is 0, else a constant the compiler unrolls.
+template <int Kernel>
+inline void unpadded_window(const float* in, std::int64_t origin, std::int64_t W, std::int64_t k,
+                            std::int64_t d, float& best, std::int64_t& best_index) {
+  const std::int64_t taps = Kernel > 0 ? Kernel : k;
+  best = in[origin];
+  best_index = origin;
+  for (std::int64_t i = 0; i < taps; ++i)
+    for (std::int64_t j = 0; j < taps; ++j) {
+      const std::int64_t at = origin + i * d * W + j * d;
+      const float v = in[at];
+      if (v > best || std::isnan(v)) {  // NaN wins, as in PyTorch
+        best = v;
+        best_index = at;
+      }
+    }
+}
+
+// max with NaN winning, as PyTorch's: branch-free, so a loop of it vectorises.
+inline float nan_max(float a, float b) {
+  return a > b || std::isnan(a) ? a : b;
+}
+
+// Values only (no winner to keep) of 2x2 windows, stride 2, no padding: GGCNN2's inference.
+void pool_2x2_values(const float* in, std::int64_t W, std::int64_t Ho, std::int64_t Wo,
+                     float* out) {
+  for (std::int64_t oy = 0; oy < Ho; ++oy) {
+    const float* r0 = in + 2 * oy * W;
+    const float* r1 = r0 + W;
+    float* o = out + oy * Wo;
+    for (std::int64_t ox = 0; ox < Wo; ++ox)
+      o[ox] = nan_max(nan_max(r0[2 * ox], r0[2 * ox + 1]), nan_max(r1[2 * ox], r1[2 * ox + 1]));
+  }
+}
+}  // namespace
+
 Tensor max_pool2d(const Tensor& x, const MaxPool2dOptions& options) {
   profiler::Scope scope("max_pool2d");
   if (x.dim() != 4)
@@ -36,20 +75,33 @@ Tensor max_pool2d(const Tensor& x, const MaxPool2dOptions& options) {
 #pragma omp parallel for if (N * C > 1)
   for (std::int64_t plane = 0; plane < N * C; ++plane) {
     const float* in = px + plane * H * W;
+    if (!tracked && k == 2 && s == 2 && d == 1 && p == 0) {
+      pool_2x2_values(in, W, Ho, Wo, po + plane * Ho * Wo);
+      continue;
+    }
     for (std::int64_t oy = 0; oy < Ho; ++oy)
       for (std::int64_t ox = 0; ox < Wo; ++ox) {
         float best = -std::numeric_limits<float>::infinity();
         std::int64_t best_index = -1;
-        for (std::int64_t i = 0; i < k; ++i) {
-          const std::int64_t iy = oy * s - p + i * d;
-          if (iy < 0 || iy >= H) continue;
-          for (std::int64_t j = 0; j < k; ++j) {
-            const std::int64_t ix = ox * s - p + j * d;
-            if (ix < 0 || ix >= W) continue;
-            const float v = in[iy * W + ix];
-            if (best_index < 0 || v > best || std::isnan(v)) {
-              best = v;
-              best_index = iy * W + ix;
+        if (p == 0) {  // every window inside the plane (GGCNN2's 2x2 windows)
+          const std::int64_t origin = oy * s * W + ox * s;
+          if (k == 2 && d == 1) {
+            unpadded_window<2>(in, origin, W, k, d, best, best_index);
+          } else {
+            unpadded_window<0>(in, origin, W, k, d, best, best_index);
+          }
+        } else {
+          for (std::int64_t i = 0; i < k; ++i) {
+            const std::int64_t iy = oy * s - p + i * d;
+            if (iy < 0 || iy >= H) continue;
+            for (std::int64_t j = 0; j < k; ++j) {
+              const std::int64_t ix = ox * s - p + j * d;
+              if (ix < 0 || ix >= W) continue;
+              const float v = in[iy * W + ix];
+              if (best_index < 0 || v > best || std::isnan(v)) {
+                best = v;
+                best_index = iy * W + ix;
+              }
             }
           }
         }
