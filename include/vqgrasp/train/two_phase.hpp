@@ -32,7 +32,9 @@ struct TrainOptions {
   double labelled_ratio = 1.0;  ///< n1 / (n1 + n2) of the training images, in (0, 1]
   int pretrain_epochs = 10;     ///< phase 1 (cascades only)
   int grasp_epochs = 20;        ///< phase 2
-  double pretrain_learning_rate = 1e-3;
+  /// 3e-4: on real Cornell images phase 1 at 1e-3 has a loss spike in its second epoch, at 3e-4
+  /// none (docs/accuracy.md §8).
+  double pretrain_learning_rate = 3e-4;
   /// Phase 1 weighs the reconstruction by 1 / the batch's variance (see inverse_variance).
   bool normalise_reconstruction = true;
   double grasp_learning_rate = 1e-3;
