@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
+#include "support/scratch_folder.hpp"
 #include "vqgrasp/data/preprocessing.hpp"
 #include "vqgrasp/detect/detector.hpp"
 #include "vqgrasp/grasp/affine.hpp"
@@ -123,7 +124,7 @@ TEST(DetectorErrors, RefusesModelsWithoutGraspMapsAndMissingDepth) {
 // A checkpoint that names the crop and input size it was trained with: the detector takes them
 // when none is given, refuses a different one, and names the file when the metadata is bad.
 TEST(DetectorSizes, ComeFromTheCheckpointUnlessGiven) {
-  const fs::path dir = fs::temp_directory_path() / "vqgrasp-detector-sizes";
+  const fs::path dir = vqgrasp::testing::process_scratch_folder() / "vqgrasp-detector-sizes";
   fs::create_directories(dir);
   const std::shared_ptr<models::Model> model = models::make_model("ggcnn2", "{}");
   const auto save = [&](const std::string& name, const std::string& crop,
@@ -164,7 +165,8 @@ TEST(DetectorSizes, ComeFromTheCheckpointUnlessGiven) {
 // one refused), an input kind that does not fit the model's channels or an unknown
 // normalisation is a FileError naming the file, and the metadata training writes reads back.
 TEST(DetectorPreprocessing, WidthScaleInputKindAndNormalisationComeFromTheCheckpoint) {
-  const fs::path dir = fs::temp_directory_path() / "vqgrasp-detector-preprocessing";
+  const fs::path dir =
+      vqgrasp::testing::process_scratch_folder() / "vqgrasp-detector-preprocessing";
   fs::create_directories(dir);
   const std::shared_ptr<models::Model> model = models::make_model("ggcnn2", "{}");
   data::SampleOptions sample;

@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "support/scratch_folder.hpp"
 #include "support/tool_run.hpp"
 
 namespace vqgrasp::testing {
@@ -32,15 +33,17 @@ inline std::filesystem::path jacquard_dir() {
   return std::filesystem::path(VQG_SHARED_DATA_DIR) / "jacquard_samples";
 }
 
-/// Skips (saying why) without `data`; dir_ is an empty folder named after the test.
+/// Skips (saying why) without `data`; dir_ is an empty folder named after the test, in this
+/// test process's scratch folder.
 class SharedDataToolTest : public ::testing::Test {
  protected:
   explicit SharedDataToolTest(std::filesystem::path data) : data_(std::move(data)) {}
   void SetUp() override {
     if (!std::filesystem::is_directory(data_))
       GTEST_SKIP() << "the real samples are not at " << data_;
-    dir_ = std::filesystem::temp_directory_path() /
-           ("vqg_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    // In this process's own folder: tests of two suites may share a name and run at once.
+    const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = process_scratch_folder() / (std::string(test->test_suite_name()) + "." + test->name());
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <random>
 
+#include "support/scratch_folder.hpp"
 #include "urdf_chain.hpp"
 #include "vqgrasp/kinematics/baxter_model.hpp"
 #include "vqgrasp/support/error.hpp"
@@ -120,7 +121,7 @@ TEST(BaxterModelErrors, UnknownFrameListsTheKnownOnes) {
 }
 
 TEST(BaxterModelErrors, MalformedTableNamesFileAndLine) {
-  const std::string path = ::testing::TempDir() + "bad_arms.csv";
+  const std::string path = (vqgrasp::testing::process_scratch_folder() / "bad_arms.csv").string();
   std::ifstream in(default_arm_table());
   std::ofstream out(path);
   std::string line;

@@ -4,6 +4,7 @@
 
 #include <fstream>
 
+#include "support/scratch_folder.hpp"
 #include "vqgrasp/kinematics/camera.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -11,7 +12,7 @@ namespace vqgrasp::kinematics {
 namespace {
 
 std::string write_text(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
+  const std::string path = (vqgrasp::testing::process_scratch_folder() / name).string();
   std::ofstream(path) << text;
   return path;
 }
@@ -26,7 +27,7 @@ TEST(Camera, LoadsTheShippedD435File) {
 
 TEST(Camera, SaveLoadRoundTrip) {
   CameraModel c{600.5, 601.5, 321.0, 239.0, {0.1, -0.05, 0.001, -0.002, 0.01}, 640, 480};
-  const std::string path = ::testing::TempDir() + "camera.yaml";
+  const std::string path = (vqgrasp::testing::process_scratch_folder() / "camera.yaml").string();
   save_camera(c, path);
   const CameraModel back = load_camera(path);
   EXPECT_DOUBLE_EQ(back.fx, c.fx);
@@ -36,7 +37,8 @@ TEST(Camera, SaveLoadRoundTrip) {
 
 TEST(Camera, WithoutDistortionRoundTrip) {
   const CameraModel c{500.0, 500.0, 320.0, 240.0, {}, 640, 480};
-  const std::string path = ::testing::TempDir() + "camera_no_distortion.yaml";
+  const std::string path =
+      (vqgrasp::testing::process_scratch_folder() / "camera_no_distortion.yaml").string();
   save_camera(c, path);
   EXPECT_TRUE(load_camera(path).distortion.empty());
 }
@@ -96,7 +98,9 @@ TEST(Camera, MissingKeyIsNamed) {
   } catch (const FileError& e) {
     EXPECT_NE(std::string(e.what()).find("camera_matrix"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(load_camera(::testing::TempDir() + "does_not_exist.yaml"), FileError);
+  EXPECT_THROW(
+      load_camera((vqgrasp::testing::process_scratch_folder() / "does_not_exist.yaml").string()),
+      FileError);
   // Found by fuzz_camera: a top level, a second document or a matrix that is not a map made a
   // key lookup an OpenCV assertion.
   for (const char* text :

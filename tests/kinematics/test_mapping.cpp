@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "support/scratch_folder.hpp"
 #include "vqgrasp/kinematics/mapping_file.hpp"
 #include "vqgrasp/kinematics/synthetic_observations.hpp"
 #include "vqgrasp/support/config.hpp"
@@ -105,8 +106,10 @@ TEST_F(Mapping, PapersLinearFormCannotTranslate) {
 }
 
 TEST_F(Mapping, FilesRoundTrip) {
-  const std::string affine_path = ::testing::TempDir() + "affine.yaml";
-  const std::string rigid_path = ::testing::TempDir() + "rigid.yaml";
+  const std::string affine_path =
+      (vqgrasp::testing::process_scratch_folder() / "affine.yaml").string();
+  const std::string rigid_path =
+      (vqgrasp::testing::process_scratch_folder() / "rigid.yaml").string();
   const AffineMapping affine = fit_affine_mapping(fit);
   const RigidMapping rigid = fit_rigid_mapping(fit);
   save_mapping(affine, affine_path);
@@ -124,13 +127,15 @@ TEST_F(Mapping, FilesRoundTrip) {
 }
 
 TEST_F(Mapping, ObservationCsvRoundTripAndErrors) {
-  const std::string path = ::testing::TempDir() + "observations.csv";
+  const std::string path =
+      (vqgrasp::testing::process_scratch_folder() / "observations.csv").string();
   write_observations(fit, path);
   const auto back = read_observations(path);
   ASSERT_EQ(back.size(), fit.size());
   EXPECT_LT((back[3].robot - fit[3].robot).norm(), 1e-9);
 
-  const std::string bad = ::testing::TempDir() + "bad_observations.csv";
+  const std::string bad =
+      (vqgrasp::testing::process_scratch_folder() / "bad_observations.csv").string();
   {
     std::ifstream in(path);
     std::ofstream out(bad);
@@ -147,7 +152,8 @@ TEST_F(Mapping, ObservationCsvRoundTripAndErrors) {
     EXPECT_EQ(e.line(), 4);
     EXPECT_NE(std::string(e.what()).find("cz"), std::string::npos) << e.what();
   }
-  const std::string short_row = ::testing::TempDir() + "short_observations.csv";
+  const std::string short_row =
+      (vqgrasp::testing::process_scratch_folder() / "short_observations.csv").string();
   std::ofstream(short_row) << "cx,cy,cz,cqx,cqy,cqz,cqw,rx,ry,rz,rqx,rqy,rqz,rqw\n1,2,3\n";
   try {
     read_observations(short_row);
@@ -158,7 +164,8 @@ TEST_F(Mapping, ObservationCsvRoundTripAndErrors) {
 }
 
 TEST_F(Mapping, MalformedMappingFileIsNamed) {
-  const std::string path = ::testing::TempDir() + "bad_mapping.yaml";
+  const std::string path =
+      (vqgrasp::testing::process_scratch_folder() / "bad_mapping.yaml").string();
   std::ofstream(path) << "%YAML:1.0\n---\nkind: affine\nrank: 3\n";
   try {
     load_mapping(path);
@@ -172,7 +179,8 @@ TEST_F(Mapping, MalformedMappingFileIsNamed) {
 // an integer (undefined behaviour).
 TEST_F(Mapping, NonFiniteValuesAndBadRanksAreRefused) {
   const auto error = [](const std::string& text) {
-    const std::string path = ::testing::TempDir() + "nonfinite_mapping.yaml";
+    const std::string path =
+        (vqgrasp::testing::process_scratch_folder() / "nonfinite_mapping.yaml").string();
     std::ofstream(path) << "%YAML:1.0\n---\n" << text;
     try {
       load_mapping(path);
@@ -206,7 +214,8 @@ TEST_F(Mapping, NonFiniteValuesAndBadRanksAreRefused) {
 // OpenCV 4.6's YAML reader aborts the process on an empty key after blanks (fuzz_mapping's
 // finding), so such a file must be refused, naming its line, before OpenCV reads it.
 TEST_F(Mapping, EmptyKeysAreRefusedBeforeOpenCvReadsThem) {
-  const std::string path = ::testing::TempDir() + "empty_key_mapping.yaml";
+  const std::string path =
+      (vqgrasp::testing::process_scratch_folder() / "empty_key_mapping.yaml").string();
   const auto line_of_error = [&](const std::string& text) {
     std::ofstream(path) << text;
     try {
@@ -225,7 +234,8 @@ TEST_F(Mapping, EmptyKeysAreRefusedBeforeOpenCvReadsThem) {
 // OpenCV 4.6's YAML reader loops forever on a bare scalar line in block context (fuzz_camera's
 // finding); that and a NUL byte are refused, naming the line, before OpenCV reads the file.
 TEST_F(Mapping, LinesOpenCvWouldLoopOnAreRefusedBeforeItReadsThem) {
-  const std::string path = ::testing::TempDir() + "bare_line_mapping.yaml";
+  const std::string path =
+      (vqgrasp::testing::process_scratch_folder() / "bare_line_mapping.yaml").string();
   const auto error = [&](const std::string& text) {
     std::ofstream(path, std::ios::binary) << text;
     try {
@@ -261,7 +271,8 @@ TEST_F(Mapping, LinesOpenCvWouldLoopOnAreRefusedBeforeItReadsThem) {
 // Other inputs OpenCV 4.6's reader loops on (fuzz_camera, fuzz_mapping) are found by reading the
 // file in a helper process first (test_opencv_probe.cpp): refused, and this process goes on.
 TEST_F(Mapping, FilesOpenCvHangsOnAreRefusedAndTheProcessGoesOn) {
-  const std::string path = ::testing::TempDir() + "hanging_mapping.yaml";
+  const std::string path =
+      (vqgrasp::testing::process_scratch_folder() / "hanging_mapping.yaml").string();
   std::ofstream(path, std::ios::binary) << "%YAML:1.: {et7:05\x10 :%YAM{{\n   rows:@6\n"
                                            "{0e-0{{{{{{{{({{{{{{\n   rows:@6\n{0e-0101";
   try {

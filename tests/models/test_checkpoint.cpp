@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "nn/pytorch_fixture.hpp"
+#include "support/scratch_folder.hpp"
 #include "vqgrasp/core/ops.hpp"
 #include "vqgrasp/core/random.hpp"
 #include "vqgrasp/io/safetensors.hpp"
@@ -23,8 +24,8 @@ namespace fs = std::filesystem;
 class Checkpoint : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("vqg_checkpoint_" +
+    dir_ = vqgrasp::testing::process_scratch_folder() /
+           ("checkpoint_" +
             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "support/scratch_folder.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/train/report.hpp"
 
@@ -90,7 +91,7 @@ TEST(TrainingReport, RunSummaryNamesTheCheckpointAndTheShares) {
 }
 
 TEST(TrainingReport, LossChartIsAPng) {
-  const fs::path path = fs::temp_directory_path() / "vqgrasp-test-loss-chart.png";
+  const fs::path path = vqgrasp::testing::process_scratch_folder() / "vqgrasp-test-loss-chart.png";
   save_loss_chart(path, two_phases(), "rggcnn2", 0.4);
   const cv::Mat chart = cv::imread(path.string(), cv::IMREAD_COLOR);
   fs::remove(path);
@@ -102,7 +103,8 @@ TEST(TrainingReport, ValidatedRunsGetAnAccuracyPanelBelowTheLosses) {
   std::vector<EpochRecord> history = two_phases();
   history[1].metrics = {{"val_accuracy", 0.5}, {"val_ci_low", 0.2}, {"val_ci_high", 0.8}};
   history[2].metrics = {{"val_accuracy", 0.75}, {"val_ci_low", 0.4}, {"val_ci_high", 0.9}};
-  const fs::path path = fs::temp_directory_path() / "vqgrasp-test-validated-chart.png";
+  const fs::path path =
+      vqgrasp::testing::process_scratch_folder() / "vqgrasp-test-validated-chart.png";
   save_loss_chart(path, history, "ggcnn2", 1.0);
   const cv::Mat chart = cv::imread(path.string(), cv::IMREAD_COLOR);
   fs::remove(path);
