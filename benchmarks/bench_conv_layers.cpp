@@ -1,8 +1,7 @@
 // Every GGCNN2 convolution shape: the forward at batch 8 (training) and 1 (inference) by each
 // kernel, the im2col GEMM and the direct one, and the backward (input and weight gradients) at
-// batch 8, in
-// GFLOP/s and as a fraction of the machine's Eigen float matrix-multiply rate, measured first
-// in the same run (a 2048^3 product at the same thread count).
+// batch 8, in GFLOP/s and as a fraction of the machine's Eigen float matrix-multiply rate,
+// measured first in the same run (a 2048^3 product at the same thread count).
 //
 //   build/bin/bench_conv_layers [--benchmark_min_time=1]   (VQG_THREADS sets the thread count)
 #include <benchmark/benchmark.h>
