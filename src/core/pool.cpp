@@ -13,6 +13,11 @@
 namespace vqgrasp {
 
 namespace {
+// Whether v takes a window from best: the larger wins, and NaN wins and stays, as in PyTorch.
+inline bool beats(float v, float best) {
+  return v > best || std::isnan(v);
+}
+
 // The winner of one window at `origin` (row-major offset in its plane) whose every tap is inside
 // the plane: `k` x `k` taps `d` apart, scanned as the bounds-checked loop scans them. Kernel is
 // k when it is 0, else a constant the compiler unrolls.
@@ -26,16 +31,16 @@ inline void unpadded_window(const float* in, std::int64_t origin, std::int64_t W
     for (std::int64_t j = 0; j < taps; ++j) {
       const std::int64_t at = origin + i * d * W + j * d;
       const float v = in[at];
-      if (v > best || std::isnan(v)) {  // NaN wins, as in PyTorch
+      if (beats(v, best)) {
         best = v;
         best_index = at;
       }
     }
 }
 
-// max with NaN winning, as PyTorch's: branch-free, so a loop of it vectorises.
+// max by the same rule, branch-free, so a loop of it vectorises.
 inline float nan_max(float a, float b) {
-  return a > b || std::isnan(a) ? a : b;
+  return beats(a, b) ? a : b;
 }
 
 // Values only (no winner to keep) of 2x2 windows, stride 2, no padding: GGCNN2's inference.
@@ -98,7 +103,7 @@ Tensor max_pool2d(const Tensor& x, const MaxPool2dOptions& options) {
               const std::int64_t ix = ox * s - p + j * d;
               if (ix < 0 || ix >= W) continue;
               const float v = in[iy * W + ix];
-              if (best_index < 0 || v > best || std::isnan(v)) {
+              if (best_index < 0 || beats(v, best)) {
                 best = v;
                 best_index = iy * W + ix;
               }
