@@ -163,7 +163,8 @@ int main(int argc, char** argv) {
                 << "% over " << run.validation.size() << " images, kept in "
                 << (fs::path(out_dir) / train::kBestCheckpoint).string() << "\n";
     if (json)
-      std::cout << train::run_summary_json(run, options, checkpoint, parts.test.size()) << "\n";
+      std::cout << train::run_summary_json(run, options, dataset, checkpoint, parts.test.size())
+                << "\n";
     else
       std::cout << "checkpoint: " << checkpoint.string()
                 << "\nloss curve: " << (fs::path(out_dir) / train::kLossChart).string() << "\n";

@@ -110,13 +110,22 @@ void save_loss_chart(const std::filesystem::path& path, const std::vector<EpochR
 }
 
 std::string run_summary_json(const TrainingRun& run, const TrainOptions& options,
+                             const data::GraspDataset& dataset,
                              const std::filesystem::path& checkpoint, std::size_t held_out_images) {
+  const auto names = [&dataset](const std::vector<std::size_t>& indices) {
+    nlohmann::json out = nlohmann::json::array();
+    for (std::size_t i : indices) out.push_back(dataset[i].name);
+    return out;
+  };
   return nlohmann::json{{"checkpoint", checkpoint.string()},
                         {"model", options.model},
                         {"labelled_ratio", options.labelled_ratio},
                         {"labelled_images", run.partition.labelled.size()},
                         {"unlabelled_images", run.partition.unlabelled.size()},
                         {"held_out_images", held_out_images},
+                        {"labelled_names", names(run.partition.labelled)},
+                        {"unlabelled_names", names(run.partition.unlabelled)},
+                        {"validation_names", names(run.validation)},
                         {"history", history_array(run.history)}}
       .dump();
 }

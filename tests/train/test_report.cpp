@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "small_run.hpp"
 #include "support/scratch_folder.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/train/report.hpp"
@@ -71,22 +72,29 @@ TEST(TrainingReport, HistoryReadsBackFromItsJson) {
   EXPECT_THROW(history_from_json("{\"epochs\": [{\"phase\": 1}]}", "h.json"), FileError);
 }
 
-TEST(TrainingReport, RunSummaryNamesTheCheckpointAndTheShares) {
+TEST(TrainingReport, RunSummaryNamesTheCheckpointTheSharesAndTheImages) {
+  const data::GraspDataset& dataset = small_dataset();
   TrainingRun run;
   run.partition.labelled = {0, 2};
   run.partition.unlabelled = {1, 3, 4};
+  run.validation = {5};
   run.history = two_phases();
   TrainOptions options;
   options.model = "rggcnn2";
   options.labelled_ratio = 0.4;
-  const nlohmann::json j =
-      nlohmann::json::parse(run_summary_json(run, options, "runs/x/rggcnn2.safetensors", 7));
+  const nlohmann::json j = nlohmann::json::parse(
+      run_summary_json(run, options, dataset, "runs/x/rggcnn2.safetensors", 7));
   EXPECT_EQ(j["checkpoint"], "runs/x/rggcnn2.safetensors");
   EXPECT_EQ(j["model"], "rggcnn2");
   EXPECT_DOUBLE_EQ(j["labelled_ratio"].get<double>(), 0.4);
   EXPECT_EQ(j["labelled_images"], 2);
   EXPECT_EQ(j["unlabelled_images"], 3);
   EXPECT_EQ(j["held_out_images"], 7);
+  const auto name = [&dataset](std::size_t i) { return dataset[i].name; };
+  EXPECT_EQ(j["labelled_names"], nlohmann::json({name(0), name(2)}));
+  EXPECT_EQ(j["unlabelled_names"], nlohmann::json({name(1), name(3), name(4)}));
+  EXPECT_EQ(j["validation_names"], nlohmann::json({name(5)}));
+  EXPECT_NE(name(0), name(2));
   EXPECT_EQ(j["history"], nlohmann::json::parse(history_json(run.history))["epochs"]);
 }
 

@@ -28,8 +28,11 @@ void save_loss_chart(const std::filesystem::path& path, const std::vector<EpochR
                      const std::string& model, double labelled_ratio);
 
 /// {"checkpoint", "model", "labelled_ratio", "labelled_images", "unlabelled_images",
-///  "held_out_images", "history"}, compact.
+///  "held_out_images", "labelled_names", "unlabelled_names", "validation_names", "history"},
+/// compact; the names are those of `dataset`'s samples (Sample::name), so that another program
+/// can train and validate on the same images.
 std::string run_summary_json(const TrainingRun& run, const TrainOptions& options,
+                             const data::GraspDataset& dataset,
                              const std::filesystem::path& checkpoint, std::size_t held_out_images);
 
 }  // namespace vqgrasp::train
