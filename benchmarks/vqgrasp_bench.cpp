@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tool_app.hpp"
+#include "vqgrasp/core/allocator.hpp"
 #include "vqgrasp/core/autograd.hpp"
 #include "vqgrasp/core/profiler.hpp"
 #include "vqgrasp/core/random.hpp"
@@ -165,6 +166,7 @@ Json measure(const Settings& s, double matmul) {
     std::cerr << "profile of one " << s.model << " " << s.workload << " (batch " << batch << "):\n"
               << profiler::table() << "\n";
   }
+  const StorageStatistics storage = storage_statistics();
   return {{"model", s.model},
           {"workload", s.workload},
           {"batch", batch},
@@ -177,7 +179,9 @@ Json measure(const Settings& s, double matmul) {
           {"gflops", gflops},
           {"fraction_of_matmul", gflops / matmul},
           {"matmul_gflops", matmul},
-          {"peak_rss_mib", peak_rss_mib()}};
+          {"peak_rss_mib", peak_rss_mib()},
+          {"peak_tensor_mib", storage.peak_live_bytes / 1048576.0},
+          {"peak_tensor_and_cache_mib", storage.peak_held_bytes / 1048576.0}};
 }
 
 // Runs this executable again for one workload and returns its JSON result.

@@ -19,20 +19,21 @@ void accumulate(std::shared_ptr<TensorImpl>& slot, const Tensor& grad) {
     add_(Tensor(slot), grad);
 }
 
-// Nodes reachable from `root`, each after every node that consumes its output.
-std::vector<Node*> reverse_topological(Node* root) {
-  std::vector<Node*> order;
+// Nodes reachable from `root`, each after every node that consumes its output. The order owns
+// them, so that nodes can let go of their inputs while the pass runs.
+std::vector<std::shared_ptr<Node>> reverse_topological(const std::shared_ptr<Node>& root) {
+  std::vector<std::shared_ptr<Node>> order;
   std::unordered_set<Node*> visited;
-  std::vector<std::pair<Node*, std::size_t>> stack{{root, 0}};
-  visited.insert(root);
+  std::vector<std::pair<std::shared_ptr<Node>, std::size_t>> stack{{root, 0}};
+  visited.insert(root.get());
   while (!stack.empty()) {
     auto& [node, next_input] = stack.back();
     if (next_input < node->inputs.size()) {
       const auto& input = node->inputs[next_input++];
-      Node* child = input ? input->grad_fn.get() : nullptr;
-      if (child != nullptr && visited.insert(child).second) stack.emplace_back(child, 0);
+      if (input && input->grad_fn && visited.insert(input->grad_fn.get()).second)
+        stack.emplace_back(input->grad_fn, 0);
     } else {
-      order.push_back(node);
+      order.push_back(std::move(node));
       stack.pop_back();
     }
   }
@@ -82,13 +83,18 @@ void run_backward(const Tensor& root, const Tensor& grad_root) {
     return;
   }
   std::unordered_map<Node*, Tensor> pending;
-  Node* root_node = root.impl()->grad_fn.get();
-  pending[root_node] = grad_root;
-  for (Node* node : reverse_topological(root_node)) {
+  const std::shared_ptr<Node>& root_node = root.impl()->grad_fn;
+  pending[root_node.get()] = grad_root;
+  for (std::shared_ptr<Node>& owned : reverse_topological(root_node)) {
+    Node* node = owned.get();
     auto found = pending.find(node);
     if (found == pending.end()) continue;
     const Tensor grad_output = std::move(found->second);
     pending.erase(found);
+    if (node->walked)
+      throw Error("backward: op '" + node->op +
+                  "' was already walked by an earlier backward, which freed what it saved; run "
+                  "the forward again");
     if (!node->backward) throw Error("backward: op '" + node->op + "' has no backward");
     std::vector<bool> needed;
     for (const auto& input : node->inputs) needed.push_back(input && input->requires_grad);
@@ -117,6 +123,10 @@ void run_backward(const Tensor& root, const Tensor& grad_root) {
         accumulate(input.grad, grads[i]);
       }
     }
+    node->walked = true;
+    node->backward = nullptr;
+    node->inputs.clear();
+    owned.reset();
   }
 }
 

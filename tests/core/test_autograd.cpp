@@ -1,9 +1,12 @@
 // The autodiff tape: fan-out accumulation, no-grad scope (and an op that skips its tape work
 // there), detach, frozen leaves, explicit gradients for non-scalars, and the error for an op
-// without a backward.
+// without a backward; a backward pass frees the graph's saved tensors as it goes, and a second
+// pass through a walked graph is refused.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <string>
 
 #include "vqgrasp/core/autograd.hpp"
 #include "vqgrasp/core/ops.hpp"
@@ -95,6 +98,30 @@ TEST(Autograd, MissingBackwardNamesTheOp) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("mystery_op"), std::string::npos) << e.what();
   }
+}
+
+TEST(Autograd, BackwardFreesIntermediatesItNoLongerNeeds) {
+  Tensor x = Tensor::from_vector({3}, {1, 2, 3}, true);
+  Tensor y = sum(mul(exp(x), 2.0f));
+  // The product is held by the graph alone, as the input of sum's node.
+  const std::weak_ptr<TensorImpl> intermediate = y.impl()->grad_fn->inputs.at(0);
+  ASSERT_FALSE(intermediate.expired());
+  y.backward();
+  EXPECT_TRUE(intermediate.expired());  // gone although y (the graph's root) is still alive
+  EXPECT_NEAR(x.grad().to_vector()[2], 2 * std::exp(3.0f), 1e-4);
+}
+
+TEST(Autograd, ASecondBackwardThroughAWalkedGraphNamesTheOp) {
+  Tensor x = Tensor::from_vector({2}, {1, 2}, true);
+  Tensor y = sum(mul(x, x));
+  y.backward();
+  try {
+    y.backward();
+    FAIL() << "a second backward through the same graph was allowed";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("already walked"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(x.grad().to_vector(), (std::vector<float>{2, 4}));  // the first pass only
 }
 
 TEST(Autograd, OnlyLeavesChangeRequiresGrad) {

@@ -3,6 +3,8 @@
 // pass over memory), and large blocks are cached for reuse instead of being returned to the
 // system, because a training step allocates the same sizes every time and a fresh block from the
 // system costs a page fault per 4 KiB on first touch (tens of milliseconds for one activation).
+// A freed block serves any later request it fits (the rest split off, free neighbours merged),
+// so the cache holds little beyond the most the tensors ever needed at once.
 #pragma once
 
 #include <cstddef>
@@ -11,15 +13,27 @@
 namespace vqgrasp {
 
 namespace detail {
-/// A block of at least `bytes`, 64-byte aligned; from the cache when one of that size is free.
+/// A block of at least `bytes`, 64-byte aligned; from the cache when a free block fits.
 void* allocate_storage(std::size_t bytes);
 /// Returns a block to the cache (large blocks, up to a total cap) or to the system.
 void free_storage(void* block, std::size_t bytes) noexcept;
 }  // namespace detail
 
-/// Bytes of freed blocks the cache currently holds.
+/// Bytes the cache currently holds free.
 std::size_t cached_storage_bytes();
-/// Gives every cached block back to the system.
+
+/// Bytes of the large blocks (those the cache takes, 64 KiB and up: every activation and
+/// gradient of a real input), counted since the program started or the last reset of the peaks.
+struct StorageStatistics {
+  std::size_t live_bytes = 0;       ///< in tensors now
+  std::size_t peak_live_bytes = 0;  ///< the most ever in tensors at once
+  std::size_t cached_bytes = 0;     ///< freed and kept for reuse now
+  std::size_t peak_held_bytes = 0;  ///< the most ever in tensors or the cache at once
+};
+StorageStatistics storage_statistics();
+/// Sets the peaks to the present figures.
+void reset_peak_storage_statistics();
+/// Gives back to the system every chunk of the cache that holds no tensor's storage.
 void release_cached_storage();
 
 /// std::allocator-compatible; default construction leaves elements uninitialised.

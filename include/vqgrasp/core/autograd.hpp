@@ -20,6 +20,9 @@ struct Node {
   std::string op;
   std::vector<std::shared_ptr<TensorImpl>> inputs;
   BackwardFn backward;  ///< empty for an op without a backward: using it throws, naming the op
+  /// Set once a backward pass has run this node; it then holds neither its inputs nor the
+  /// tensors its backward saved, and a second pass through it throws.
+  bool walked = false;
 };
 
 /// Whether ops record history in this thread (true unless inside a NoGradGuard).
@@ -46,7 +49,10 @@ bool any_requires_grad(const std::vector<Tensor>& inputs);
 Tensor record(Tensor output, std::string op, const std::vector<Tensor>& inputs,
               BackwardFn backward);
 
-/// Runs backpropagation from `root` with gradient `grad_root` (same shape as root).
+/// Runs backpropagation from `root` with gradient `grad_root` (same shape as root). As PyTorch
+/// without retain_graph, each node lets go of its inputs and saved tensors as soon as its
+/// gradients are passed on, so activations are freed during the pass rather than after it; a
+/// second backward through the same nodes throws (run the forward again).
 void run_backward(const Tensor& root, const Tensor& grad_root);
 
 }  // namespace vqgrasp::autograd
