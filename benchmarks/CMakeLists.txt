@@ -6,12 +6,13 @@ target_link_libraries(bench_conv_layers PRIVATE vqgrasp::vqgrasp benchmark::benc
 target_include_directories(bench_conv_layers PRIVATE "${PROJECT_SOURCE_DIR}/src")  # conv_kernels
 vqg_configure_executable(bench_conv_layers)
 
-# vqgrasp_bench shares the tools' command-line handling, so it needs VQG_BUILD_TOOLS.
-if(NOT TARGET vqgrasp_tool_common)
+# vqgrasp_bench shares the tools' command-line handling and image reading, so it needs
+# VQG_BUILD_TOOLS.
+if(NOT TARGET vqgrasp_tool_detection)
   return()
 endif()
 add_executable(vqgrasp_bench vqgrasp_bench.cpp)
-target_link_libraries(vqgrasp_bench PRIVATE vqgrasp::vqgrasp vqgrasp_tool_common
+target_link_libraries(vqgrasp_bench PRIVATE vqgrasp::vqgrasp vqgrasp_tool_detection
                                             nlohmann_json::nlohmann_json)
 vqg_configure_executable(vqgrasp_bench)
 install(TARGETS vqgrasp_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

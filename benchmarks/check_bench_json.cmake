@@ -16,7 +16,8 @@ function(check_report label)
   math(EXPR last "${records} - 1")
   foreach(i RANGE ${last})
     foreach(key model workload batch ms_per_image ms_per_image_min ms_per_image_runs p50_ms
-                p90_ms gflop_per_image gflops fraction_of_matmul matmul_gflops peak_rss_mib)
+                p90_ms gflop_per_image gflops fraction_of_matmul matmul_gflops peak_rss_mib
+                peak_tensor_mib peak_tensor_and_cache_mib)
       string(JSON value ERROR_VARIABLE missing GET "${out}" results ${i} ${key})
       if(missing)
         message(FATAL_ERROR "${label}: record ${i} has no '${key}': ${out}")
@@ -35,4 +36,5 @@ endfunction()
 
 check_report("one workload" ARGS --model ggcnn2 --workload inference EXPECT_RECORDS 1)
 check_report("one detection" ARGS --model rggcnn2 --workload detect EXPECT_RECORDS 1)
-check_report("every model" EXPECT_RECORDS 11)
+check_report("one prediction from a file" ARGS --model ggcnn2 --workload predict EXPECT_RECORDS 1)
+check_report("every model" EXPECT_RECORDS 14)

@@ -1,16 +1,17 @@
 // vqgrasp_bench: per model at 300x300 RGB, inference (batch 1), a training step (batch 8,
 // forward + backward + Adam) and, for the grasp models, detection end to end (GraspDetector on a
 // 640x480 synthetic scene: the 300-pixel window cropped and resized to the input size,
-// normalised, the network, GGCNN's post-processing and the peak search) for GGCNN, GGCNN2, the
-// VQ-VAE (phase 1) and RGGCNN2 (phase 2: frozen encoder and quantizer, trained decoder and
-// GGCNN2), in ms per image and GFLOP/s, with peak
-// memory, beside the machine's Eigen float matrix-multiply rate (2048^3, same threads) measured
-// in the same process just before the workload (each record carries its own rate, since the
-// machines are shared and noisy). Each workload runs in a child process of its own, so its peak
-// RSS is its own.
+// normalised, the network, GGCNN's post-processing and the peak search) and prediction from a
+// file (the same with the PNG read from disk every call, as predict_grasp does) for GGCNN,
+// GGCNN2, the VQ-VAE (phase 1) and RGGCNN2 (phase 2: frozen encoder and quantizer, trained
+// decoder and GGCNN2), in ms per image and GFLOP/s, with peak memory (of the process, and of
+// the tensors alone with and without the storage cache's free blocks), beside the machine's Eigen
+// float matrix-multiply rate (2048^3, same threads) measured in the same process just before the
+// workload (each record carries its own rate, since the machines are shared and noisy). Each
+// workload runs in a child process of its own, so its peak RSS is its own.
 //
-//   vqgrasp_bench [--model M] [--workload inference|train_step|detect] [--batch B] [--size S]
-//                 [--repetitions R] [--threads T] [--profile] [--json]
+//   vqgrasp_bench [--model M] [--workload inference|train_step|detect|predict] [--batch B]
+//                 [--size S] [--repetitions R] [--threads T] [--image PNG] [--profile] [--json]
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,9 +21,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
+#include "detection_cli.hpp"
 #include "tool_app.hpp"
 #include "vqgrasp/core/allocator.hpp"
 #include "vqgrasp/core/autograd.hpp"
@@ -30,6 +34,7 @@
 #include "vqgrasp/core/random.hpp"
 #include "vqgrasp/data/synthetic_scene.hpp"
 #include "vqgrasp/detect/detector.hpp"
+#include "vqgrasp/io/png_file.hpp"
 #include "vqgrasp/models/cascade.hpp"
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/optim/adam.hpp"
@@ -41,12 +46,14 @@ namespace {
 using namespace vqgrasp;
 using Json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
 
 const std::vector<std::string> kModels = {"ggcnn", "ggcnn2", "vqvae", "rggcnn2"};
-const std::vector<std::string> kWorkloads = {"inference", "train_step", "detect"};
+const std::vector<std::string> kWorkloads = {"inference", "train_step", "detect", "predict"};
 
 bool has_workload(const std::string& model, const std::string& workload) {
-  return workload != "detect" || model != "vqvae";  // the VQ-VAE predicts no grasps
+  const bool finds_grasps = workload == "detect" || workload == "predict";
+  return !finds_grasps || model != "vqvae";  // the VQ-VAE predicts no grasps
 }
 
 struct Settings {
@@ -56,6 +63,7 @@ struct Settings {
   int repetitions = 10;
   bool profile = false;
   bool json = false;
+  std::string image;  // predict's PNG ("": the synthetic scene, written to a temporary file)
 };
 
 double matmul_gflops() {
@@ -78,6 +86,26 @@ double peak_rss_mib() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;
 }
 
+// GraspDetector on a 640x480 image: the 300-pixel window about its centre, resized to the size.
+detect::DetectorOptions detector_options(const Settings& s) {
+  detect::DetectorOptions options;
+  options.crop_size = 300;
+  options.input_size = s.size;
+  return options;
+}
+
+// `image` as a PNG in the temporary folder, removed when the last copy of the handle goes.
+std::shared_ptr<const fs::path> temporary_png(const cv::Mat& image) {
+  const fs::path path =
+      fs::temp_directory_path() / ("vqgrasp_bench_" + std::to_string(getpid()) + ".png");
+  io::write_png(path, image);
+  return std::shared_ptr<const fs::path>(new fs::path(path), [](const fs::path* p) {
+    std::error_code ignored;
+    fs::remove(*p, ignored);
+    delete p;
+  });
+}
+
 // One step of the workload, ready to be called repeatedly.
 std::function<void()> make_step(const Settings& s, int batch) {
   Generator gen(1);
@@ -87,13 +115,17 @@ std::function<void()> make_step(const Settings& s, int batch) {
     cascade.freeze_representation();
   }
   if (s.workload == "detect") {
-    detect::DetectorOptions options;
-    options.crop_size = 300;
-    options.input_size = s.size;
     const auto detector = std::make_shared<detect::GraspDetector>(
-        std::dynamic_pointer_cast<models::GraspModel>(model), options);
+        std::dynamic_pointer_cast<models::GraspModel>(model), detector_options(s));
     const cv::Mat image = data::render_synthetic_scene(1, 0).image;
     return [detector, image] { detector->detect(image); };
+  }
+  if (s.workload == "predict") {
+    const auto detector = std::make_shared<detect::GraspDetector>(
+        std::dynamic_pointer_cast<models::GraspModel>(model), detector_options(s));
+    const auto file = s.image.empty() ? temporary_png(data::render_synthetic_scene(1, 0).image)
+                                      : std::make_shared<const fs::path>(s.image);
+    return [detector, file] { detector->detect(tools::read_colour_image(file->string())); };
   }
   const Tensor x = Tensor::uniform({batch, 3, s.size, s.size}, -0.5f, 0.5f, gen);
   if (s.workload == "inference") {
@@ -136,9 +168,9 @@ std::function<void()> make_step(const Settings& s, int batch) {
 
 // Measures one workload in this process.
 Json measure(const Settings& s, double matmul) {
-  const int batch = s.workload == "detect" ? 1
-                    : s.batch > 0          ? s.batch
-                                           : (s.workload == "inference" ? 1 : 8);
+  const int batch = s.workload == "detect" || s.workload == "predict" ? 1
+                    : s.batch > 0                                     ? s.batch
+                                  : (s.workload == "inference" ? 1 : 8);
   const auto step = make_step(s, batch);
   profiler::reset();
   profiler::enable();
@@ -196,6 +228,7 @@ Json run_child(const Settings& s, const std::string& model, const std::string& w
                         std::to_string(num_threads());
   if (s.batch > 0) command += " --batch " + std::to_string(s.batch);
   if (s.profile) command += " --profile";
+  if (!s.image.empty()) command += " --image '" + s.image + "'";
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) throw Error("vqgrasp_bench: cannot start " + command);
   std::string out;
@@ -229,12 +262,18 @@ int main(int argc, char** argv) {
   app.add_option("--model", s.model, "one model (default: all)")->check(CLI::IsMember(kModels));
   app.add_option("--workload", s.workload, "one workload (default: all)")
       ->check(CLI::IsMember(kWorkloads));
-  app.add_option("--batch", s.batch,
-                 "batch size (default: 1 for inference, 8 for training; detection is one image)")
+  app.add_option(
+         "--batch", s.batch,
+         "batch size (default: 1 for inference, 8 for training; detection and prediction are "
+         "one image)")
       ->check(CLI::PositiveNumber);
   app.add_option("--size", s.size, "input height and width")->check(CLI::Range(32, 2048));
   app.add_option("--repetitions", s.repetitions, "timed runs per workload")
       ->check(CLI::Range(1, 10000));
+  app.add_option("--image", s.image,
+                 "predict's image, read from disk every call (default: the synthetic 640x480 "
+                 "scene of detect, written to a temporary PNG)")
+      ->check(CLI::ExistingFile);
   app.add_flag("--profile", s.profile, "print a per-op time profile of one step to stderr");
   app.add_flag("--json", s.json, "one JSON object on stdout");
   return tools::run_tool(app, argc, argv, [&] {

@@ -4,7 +4,8 @@ GraspDetector's pipeline written in torch: the 300-pixel window cut from the mid
 8-bit image, scaled to [0, 1] less its mean, resized to --size, the network, GGCNN's
 post-processing (angle from cos and sin, width times 150, Gaussian filters of sigma 2, 2 and 1
 with edge replication, as scikit-image's) and the best local maximum of Q (20 pixels apart,
-above 0.2).
+above 0.2). `predict` is the same with the image read from a PNG file every call (--image; PIL),
+as vqgrasp_bench's predict reads its file with OpenCV.
 
   /usr/bin/python3 benchmarks/peer/pytorch_workloads.py --model ggcnn2 --workload inference \
       --batch 1 --size 300 --threads 2 --repetitions 20
@@ -13,13 +14,18 @@ Peak memory is that of this whole Python process (interpreter and torch included
 """
 import argparse
 import json
+import os
 import resource
 import statistics
+import tempfile
 import time
+
+import numpy as np
 
 import torch
 import torch.nn as nn
 import torch.nn.functional as F
+from PIL import Image
 
 
 class GGCNN(nn.Module):
@@ -164,7 +170,9 @@ def make(model_name):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--model", required=True, choices=["ggcnn", "ggcnn2", "vqvae", "rggcnn2"])
-    parser.add_argument("--workload", required=True, choices=["inference", "train_step", "detect"])
+    parser.add_argument("--workload", required=True,
+                        choices=["inference", "train_step", "detect", "predict"])
+    parser.add_argument("--image", help="predict's PNG (default: a random 640x480 image)")
     parser.add_argument("--batch", type=int, default=1)
     parser.add_argument("--size", type=int, default=300)
     parser.add_argument("--threads", type=int, default=2)
@@ -181,6 +189,16 @@ def main():
 
         def step():
             detect(model, image, args.size)
+    elif args.workload == "predict":
+        model.eval()
+        path = args.image
+        if path is None:
+            path = os.path.join(tempfile.mkdtemp(), "scene.png")
+            Image.fromarray(torch.randint(0, 256, (480, 640, 3), dtype=torch.uint8).numpy()).save(path)
+
+        def step():
+            rgb = torch.from_numpy(np.asarray(Image.open(path).convert("RGB")))
+            detect(model, rgb, args.size)
     elif args.workload == "inference":
         model.eval()
 

@@ -1,5 +1,5 @@
-"""Measures vqgrasp and PyTorch on the same workloads (inference, training step, and detection
-end to end on a 640x480 image) in one run, alternating rounds of each, and writes the ratio
+"""Measures vqgrasp and PyTorch on the same workloads (inference, training step, detection end to
+end on a 640x480 image in memory, and prediction from a 640x480 PNG read every call) in one run, alternating rounds of each, and writes the ratio
 table into its own section of docs/performance.md.
 
   /usr/bin/python3 benchmarks/peer/run_peer.py [--bench build/bin/vqgrasp_bench] [--rounds 4]
@@ -22,7 +22,11 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 WORKLOADS = [("ggcnn", "inference", 1), ("ggcnn2", "inference", 1), ("vqvae", "inference", 1),
              ("rggcnn2", "inference", 1), ("ggcnn", "train_step", 8), ("ggcnn2", "train_step", 8),
              ("vqvae", "train_step", 8), ("rggcnn2", "train_step", 8), ("ggcnn", "detect", 1),
-             ("ggcnn2", "detect", 1), ("rggcnn2", "detect", 1)]
+             ("ggcnn2", "detect", 1), ("rggcnn2", "detect", 1), ("ggcnn", "predict", 1),
+             ("ggcnn2", "predict", 1), ("rggcnn2", "predict", 1)]
+# predict's file: a real Cornell image (640x480) when the shared data is there.
+CORNELL_IMAGE = os.path.join(os.path.dirname(ROOT), "shared", "data", "cornell_real", "01",
+                             "pcd0100r.png")
 BEGIN = "<!-- peer-comparison:begin -->"
 END = "<!-- peer-comparison:end -->"
 
@@ -52,6 +56,8 @@ def main():
             common = ["--model", model, "--workload", workload, "--batch", str(batch),
                       "--size", str(args.size), "--threads", str(args.threads),
                       "--repetitions", str(args.repetitions)]
+            if workload == "predict" and os.path.exists(CORNELL_IMAGE):
+                common += ["--image", CORNELL_IMAGE]
             mine = run_json([args.bench, *common, "--json"])
             matmul.append(mine["matmul_gflops"])
             result = mine["results"][0]
