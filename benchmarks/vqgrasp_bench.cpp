@@ -86,14 +86,6 @@ double peak_rss_mib() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;
 }
 
-// GraspDetector on a 640x480 image: the 300-pixel window about its centre, resized to the size.
-detect::DetectorOptions detector_options(const Settings& s) {
-  detect::DetectorOptions options;
-  options.crop_size = 300;
-  options.input_size = s.size;
-  return options;
-}
-
 // `image` as a PNG in the temporary folder, removed when the last copy of the handle goes.
 std::shared_ptr<const fs::path> temporary_png(const cv::Mat& image) {
   const fs::path path =
@@ -114,17 +106,16 @@ std::function<void()> make_step(const Settings& s, int batch) {
     auto& cascade = dynamic_cast<models::Cascade&>(*model);
     cascade.freeze_representation();
   }
-  if (s.workload == "detect") {
+  if (s.workload == "detect" || s.workload == "predict") {
+    detect::DetectorOptions options;  // the 300-pixel window about the image's centre
+    options.crop_size = 300;
+    options.input_size = s.size;
     const auto detector = std::make_shared<detect::GraspDetector>(
-        std::dynamic_pointer_cast<models::GraspModel>(model), detector_options(s));
+        std::dynamic_pointer_cast<models::GraspModel>(model), options);
     const cv::Mat image = data::render_synthetic_scene(1, 0).image;
-    return [detector, image] { detector->detect(image); };
-  }
-  if (s.workload == "predict") {
-    const auto detector = std::make_shared<detect::GraspDetector>(
-        std::dynamic_pointer_cast<models::GraspModel>(model), detector_options(s));
-    const auto file = s.image.empty() ? temporary_png(data::render_synthetic_scene(1, 0).image)
-                                      : std::make_shared<const fs::path>(s.image);
+    if (s.workload == "detect") return [detector, image] { detector->detect(image); };
+    const auto file =
+        s.image.empty() ? temporary_png(image) : std::make_shared<const fs::path>(s.image);
     return [detector, file] { detector->detect(tools::read_colour_image(file->string())); };
   }
   const Tensor x = Tensor::uniform({batch, 3, s.size, s.size}, -0.5f, 0.5f, gen);
