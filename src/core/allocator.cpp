@@ -76,17 +76,16 @@ struct Cache {
     bytes -= size;
   }
   // Hands back `base`'s chunk when its one block is free.
-  bool release_if_free(char* base) {
+  void release_if_free(char* base) {
     const auto block = blocks.find(base);
     const std::size_t size = chunks.at(base);
-    if (!block->second.free || block->second.size != size) return false;
+    if (!block->second.free || block->second.size != size) return;
     remove_free(base, size);
     blocks.erase(block);
     chunks.erase(base);
     chunk_bytes -= size;
     mark_in_use(base, size);
     std::free(base);
-    return true;
   }
 };
 
