@@ -1,9 +1,11 @@
 // sweep_ratios: the paper's Table 1 as one command. Models x labelled ratios x seeds on one split
-// of one Cornell-format folder (the built-in synthetic set by default); phase 1 once per seed,
-// reused by every cascade at every ratio; every cell scored on the split's test images from its
-// best-on-validation checkpoint. Writes table1.md, table1.json and table1.png into --out, after
-// every cell; run it again with the same --out to resume an interrupted sweep. Under `mpirun -np
-// N` (a build with VQG_WITH_MPI) the runs are spread over the ranks and rank 0 writes the table.
+// of one Cornell-format folder (the built-in synthetic set by default), or on every fold of a
+// k-fold cross-validation (--folds K); phase 1 once per seed and fold, reused by every cascade at
+// every ratio; every cell scored on its fold's test images from its best-on-validation
+// checkpoint. Writes table1.md, table1.json and table1.png into --out, after every cell; run it
+// again with the same --out to resume an interrupted sweep. Under `mpirun -np N` (a build with
+// VQG_WITH_MPI) the runs are spread over the ranks and rank 0 writes the table.
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -11,6 +13,7 @@
 #include "dataset_cli.hpp"
 #include "tool_app.hpp"
 #include "training_flags.hpp"
+#include "vqgrasp/data/splits.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
 #include "vqgrasp/models/registry.hpp"
 #include "vqgrasp/support/communicator.hpp"
@@ -49,41 +52,76 @@ int main(int argc, char** argv) {
   app.add_option("--split", split,
                  "image, object (by folder without z.txt) or kfold:K:I: trains on its training "
                  "part, scores its test part (default: image for Cornell, object for Jacquard)");
-  app.add_option("--models", models, "comma-separated models");
+  int folds = 0;
+  app.add_option("--folds", folds,
+                 "cross-validation: K folds of contiguous images, each tested once per cell "
+                 "(instead of --split)")
+      ->check(tools::at_least(2));
+  app.add_option("--models", models,
+                 "comma-separated models, each optionally with its own ratios "
+                 "(ggcnn:1 or rggcnn:0.3:1 instead of --ratios)");
   app.add_option("--ratios", ratios, "comma-separated labelled ratios in (0, 1]");
   app.add_option("--seeds", sweep.seeds, "seeds 1..N per cell (mean ± sd when N > 1)")
       ->check(tools::at_least(1));
   app.add_option("--out", out_dir, "folder for every run and table1.md/json/png");
   return tools::run_tool(app, argc, argv, [&] {
     tools::apply_training_flags(flags, sweep.train);
-    sweep.models = split_names(models);
-    for (const std::string& m : sweep.models) {
+    sweep.models.clear();
+    for (const std::string& item : split_names(models)) {
+      const std::size_t colon = item.find(':');
+      const std::string m = item.substr(0, colon);
       const models::ModelEntry* entry = models::find_model(m);
       if (!entry || !entry->is_grasp_model)
         throw UsageError("--models: '" + m + "' is not one of " +
                          models::join_names(models::model_names(true)));
+      if (std::find(sweep.models.begin(), sweep.models.end(), m) != sweep.models.end())
+        throw UsageError("--models: '" + m + "' is named twice");
+      sweep.models.push_back(m);
+      if (colon != std::string::npos) {
+        std::string own = item.substr(colon + 1);
+        std::replace(own.begin(), own.end(), ':', ',');
+        sweep.model_ratios[m] = tools::parse_number_list(own, "--models " + m);
+      }
     }
     sweep.ratios = tools::parse_number_list(ratios, "--ratios");
-    for (double r : sweep.ratios)
-      if (!(r > 0 && r <= 1))
-        throw UsageError("--ratios: " + std::to_string(r) + " is not in (0, 1]");
+    for (const std::string& m : sweep.models) {
+      if (sweep.ratios_of(m).empty()) throw UsageError("--models " + m + ": at least one ratio");
+      for (double r : sweep.ratios_of(m))
+        if (!(r > 0 && r <= 1))
+          throw UsageError("--ratios: " + std::to_string(r) + " is not in (0, 1]");
+    }
     if (sweep.models.empty() || sweep.ratios.empty())
       throw UsageError("--models and --ratios need at least one value each");
+    if (folds > 0 && !split.empty()) throw UsageError("--folds and --split exclude each other");
     const fs::path data_path = data_dir.empty() ? data::default_dataset() : fs::path(data_dir);
     const data::GraspDataset dataset = tools::open_dataset(data_path, dataset_args);
-    if (split.empty()) split = data::default_split(dataset.kind());
-    const data::Split parts = tools::split_for_flag(dataset, split);
-    if (split == "all")
-      throw UsageError("--split all trains on the test images; use image, object or kfold:K:I");
-    const train::SweepContext context{fs::absolute(data_path).string(), split, parts.train.size(),
-                                      parts.test.size()};
+    std::vector<data::Split> parts;
+    if (folds > 0) {
+      if (static_cast<std::size_t>(folds) > dataset.size())
+        throw UsageError("--folds: " + std::to_string(folds) + " folds of " +
+                         std::to_string(dataset.size()) + " images");
+      parts = data::k_fold(dataset.size(), folds);
+      split = "kfold:" + std::to_string(folds);
+    } else {
+      if (split.empty()) split = data::default_split(dataset.kind());
+      if (split == "all")
+        throw UsageError("--split all trains on the test images; use image, object or kfold:K:I");
+      parts = {tools::split_for_flag(dataset, split)};
+    }
+    std::size_t test_images = 0;
+    for (const data::Split& p : parts) test_images += p.test.size();
+    const train::SweepContext context{fs::absolute(data_path).string(), split,
+                                      parts.front().train.size(), test_images,
+                                      static_cast<int>(parts.size())};
     const Communicator& ranks = Communicator::world();
     const tools::NewOutputFolder guard(out_dir);
     if (ranks.is_root()) {
       std::ostringstream opening;  // one write, so that no other rank's line lands inside it
       opening << "sweep_ratios: " << sweep.models.size() << " models x " << sweep.ratios.size()
-              << " ratios x " << sweep.seeds << " seeds on " << parts.train.size()
-              << " training and " << parts.test.size() << " test images into " << out_dir << " ("
+              << " ratios x " << sweep.seeds << " seeds";
+      if (folds > 0) opening << " x " << folds << " folds";
+      opening << " on " << context.train_images << " training and " << test_images << " test images"
+              << (folds > 0 ? " per fold and in all" : "") << " into " << out_dir << " ("
               << ranks.size() << " ranks)\n";
       std::cerr << opening.str();
     }
@@ -96,8 +134,12 @@ int main(int argc, char** argv) {
     if (!ranks.is_root()) return 0;  // the root reports every rank's cells
     std::cout << "table: " << (fs::path(out_dir) / "table1.md").string()
               << "\nplot: " << (fs::path(out_dir) / "table1.png").string() << "\n";
-    for (const train::SweepSummary& s : train::summarise_sweep(result))
+    for (const train::SweepSummary& s : train::summarise_sweep(result, context.folds))
       std::cout << s.model << " ratio " << s.ratio << ": " << s.mean << " %\n";
+    for (const train::PairedComparison& p : train::paired_comparisons(result))
+      std::cout << p.cascade << " against " << p.baseline << " at ratio " << p.ratio << " seed "
+                << p.seed << ": " << p.only_cascade << " images only the cascade gets right, "
+                << p.only_baseline << " only the baseline, McNemar p " << p.p_value << "\n";
     return 0;
   });
 }

@@ -53,6 +53,18 @@ Interval wilson_interval(int successes, int trials, double z) {
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
+double mcnemar_exact_p(int only_first, int only_second) {
+  if (only_first < 0 || only_second < 0)
+    throw ValueError("mcnemar_exact_p: the discordant counts must be non-negative");
+  const int n = only_first + only_second, k = std::min(only_first, only_second);
+  // P(X <= k) for X ~ Binomial(n, 1/2), each term C(n, i) / 2^n through logarithms.
+  double tail = 0.0;
+  for (int i = 0; i <= k; ++i)
+    tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) -
+                     n * std::log(2.0));
+  return std::min(1.0, 2 * tail);
+}
+
 AccuracySummary summarise(const std::vector<ImageScore>& scores) {
   AccuracySummary s;
   s.images = static_cast<int>(scores.size());

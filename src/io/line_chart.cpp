@@ -39,7 +39,8 @@ std::string number(double v) {
 }
 }  // namespace
 
-cv::Mat draw_line_chart(const std::vector<Series>& series, const ChartOptions& options) {
+cv::Mat draw_line_chart(const std::vector<Series>& series, const ChartOptions& options,
+                        ChartLayout* layout) {
   double x_min = std::numeric_limits<double>::infinity(), x_max = -x_min;
   double y_min = x_min, y_max = -x_min;
   auto ty = [&](double y) { return options.log_y ? std::log10(y) : y; };
@@ -68,9 +69,58 @@ cv::Mat draw_line_chart(const std::vector<Series>& series, const ChartOptions& o
   y_min -= pad;
   y_max += pad;
 
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  const double tick_scale = 0.4, label_scale = 0.45, legend_scale = 0.45;
+  const cv::Scalar grey(60, 60, 60), black(0, 0, 0);
+  const auto text_size = [&](const std::string& text, double scale) {
+    int baseline = 0;
+    cv::Size size = cv::getTextSize(text, font, scale, 1, &baseline);
+    size.height += baseline;
+    return size;
+  };
+  ChartLayout placed;
+  // Draws `text` with its box's top-left corner at `corner` and records the box.
   cv::Mat image(options.height, options.width, CV_8UC3, cv::Scalar(255, 255, 255));
-  const int left = 80, right = 20, top = 40, bottom = 60;
-  const cv::Rect plot(left, top, options.width - left - right, options.height - top - bottom);
+  const auto put = [&](const std::string& text, cv::Point corner, double scale,
+                       const cv::Scalar& colour) {
+    if (text.empty()) return;
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(text, font, scale, 1, &baseline);
+    cv::putText(image, text, {corner.x, corner.y + size.height}, font, scale, colour, 1,
+                cv::LINE_AA);
+    placed.texts.emplace_back(corner.x, corner.y, size.width, size.height + baseline);
+  };
+
+  // The margins, from the texts they hold.
+  const std::vector<double> y_ticks = ticks(y_min, y_max), x_ticks = ticks(x_min, x_max);
+  std::vector<std::string> y_tick_text;
+  int widest_tick = 0;
+  for (double t : y_ticks) {
+    y_tick_text.push_back(number(options.log_y ? std::pow(10.0, t) : t));
+    widest_tick = std::max(widest_tick, text_size(y_tick_text.back(), tick_scale).width);
+  }
+  int legend_width = 0;
+  const int legend_row = text_size("Ag", legend_scale).height + 8;
+  for (const Series& s : series)
+    legend_width = std::max(legend_width, 34 + text_size(s.label, legend_scale).width);
+  // A title too wide for the image is drawn smaller, down to half size, then cut short.
+  double title_scale = 0.6;
+  std::string title = options.title;
+  while (title_scale > 0.3 && text_size(title, title_scale).width > options.width - 16)
+    title_scale -= 0.05;
+  while (title.size() > 3 && text_size(title, title_scale).width > options.width - 16)
+    title = title.substr(0, title.size() - 4) + "...";
+  const int gap = 8;
+  const int title_height = title.empty() ? 0 : text_size(title, title_scale).height;
+  const int y_label_height = text_size(options.y_label, label_scale).height;
+  const int tick_height = text_size("0", tick_scale).height;
+  const int top = gap + title_height + gap + y_label_height + gap;
+  const int left = gap + widest_tick + 10;
+  const int right = legend_width > 0 ? legend_width + 2 * gap : gap + 10;
+  const int bottom = 10 + tick_height + gap + text_size(options.x_label, label_scale).height + gap;
+  const cv::Rect plot(left, top, std::max(options.width - left - right, 10),
+                      std::max(options.height - top - bottom, 10));
+  placed.plot = plot;
   auto px = [&](double x) {
     return plot.x + static_cast<int>(std::lround((x - x_min) / (x_max - x_min) * plot.width));
   };
@@ -78,22 +128,35 @@ cv::Mat draw_line_chart(const std::vector<Series>& series, const ChartOptions& o
     return plot.y + plot.height -
            static_cast<int>(std::lround((y - y_min) / (y_max - y_min) * plot.height));
   };
-  const int font = cv::FONT_HERSHEY_SIMPLEX;
-  for (double t : ticks(y_min, y_max)) {
-    cv::line(image, {plot.x, py(t)}, {plot.x + plot.width, py(t)}, {230, 230, 230}, 1);
-    cv::putText(image, number(options.log_y ? std::pow(10.0, t) : t), {5, py(t) + 4}, font, 0.4,
-                {60, 60, 60}, 1, cv::LINE_AA);
+
+  // Axes, ticks and texts.
+  for (std::size_t i = 0; i < y_ticks.size(); ++i) {
+    const int y = py(y_ticks[i]);
+    cv::line(image, {plot.x, y}, {plot.x + plot.width, y}, {230, 230, 230}, 1);
+    const cv::Size size = text_size(y_tick_text[i], tick_scale);
+    put(y_tick_text[i], {plot.x - 6 - size.width, y - size.height / 2}, tick_scale, grey);
   }
-  for (double t : ticks(x_min, x_max)) {
-    cv::line(image, {px(t), plot.y + plot.height}, {px(t), plot.y + plot.height + 5}, {0, 0, 0});
-    cv::putText(image, number(t), {px(t) - 10, plot.y + plot.height + 20}, font, 0.4, {60, 60, 60},
-                1, cv::LINE_AA);
+  int last_x_text_end = -1;  // x tick labels that would touch the previous one are left out
+  for (double t : x_ticks) {
+    const int x = px(t);
+    cv::line(image, {x, plot.y + plot.height}, {x, plot.y + plot.height + 5}, black);
+    const std::string text = number(t);
+    const cv::Size size = text_size(text, tick_scale);
+    const int start = std::clamp(x - size.width / 2, 0, options.width - size.width);
+    if (start <= last_x_text_end + 4) continue;
+    put(text, {start, plot.y + plot.height + 10}, tick_scale, grey);
+    last_x_text_end = start + size.width;
   }
-  cv::rectangle(image, plot, {0, 0, 0}, 1);
-  cv::putText(image, options.title, {left, 25}, font, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
-  cv::putText(image, options.x_label, {plot.x + plot.width / 2 - 40, options.height - 15}, font,
-              0.5, {0, 0, 0}, 1, cv::LINE_AA);
-  cv::putText(image, options.y_label, {5, top - 8}, font, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::rectangle(image, plot, black, 1);
+  put(title, {gap, gap}, title_scale, black);
+  put(options.y_label, {gap, gap + title_height + gap}, label_scale, black);
+  const cv::Size x_label = text_size(options.x_label, label_scale);
+  put(options.x_label,
+      {std::max(plot.x + plot.width / 2 - x_label.width / 2, 0),
+       plot.y + plot.height + 10 + tick_height + gap},
+      label_scale, black);
+
+  // The series, then the legend right of the plot.
   for (std::size_t k = 0; k < series.size(); ++k) {
     const cv::Scalar colour = kColours[k % std::size(kColours)];
     std::vector<cv::Point> points;
@@ -112,15 +175,15 @@ cv::Mat draw_line_chart(const std::vector<Series>& series, const ChartOptions& o
       if (points.size() > 1) cv::polylines(image, points, false, colour, 2, cv::LINE_AA);
       for (const cv::Point& p : points) cv::circle(image, p, 3, colour, cv::FILLED, cv::LINE_AA);
     }
-    const int ly = plot.y + 18 + 20 * static_cast<int>(k);
+    const int lx = plot.x + plot.width + gap, ly = plot.y + legend_row * static_cast<int>(k);
+    const int mid = ly + legend_row / 2 - 4;
     if (s.markers_only)
-      cv::rectangle(image, {plot.x + plot.width - 142, ly - 9, 11, 11}, colour, 2);
+      cv::rectangle(image, {lx + 7, mid - 5, 11, 11}, colour, 2);
     else
-      cv::line(image, {plot.x + plot.width - 150, ly - 4}, {plot.x + plot.width - 125, ly - 4},
-               colour, 2);
-    cv::putText(image, series[k].label, {plot.x + plot.width - 118, ly}, font, 0.45, {0, 0, 0}, 1,
-                cv::LINE_AA);
+      cv::line(image, {lx, mid}, {lx + 25, mid}, colour, 2);
+    put(s.label, {lx + 34, mid - text_size(s.label, legend_scale).height / 2}, legend_scale, black);
   }
+  if (layout) *layout = placed;
   return image;
 }
 

@@ -5,17 +5,44 @@
 
 #include "vqgrasp/core/elementwise.hpp"
 #include "vqgrasp/core/loss.hpp"
+#include "vqgrasp/core/reduce.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::train {
 
+std::string to_string(WidthLoss loss) {
+  return loss == WidthLoss::kGraspPixels ? "grasp-pixels" : "every-pixel";
+}
+
+WidthLoss parse_width_loss(const std::string& text) {
+  if (text == "every-pixel") return WidthLoss::kEveryPixel;
+  if (text == "grasp-pixels") return WidthLoss::kGraspPixels;
+  throw ValueError("width loss '" + text + "': expected every-pixel or grasp-pixels");
+}
+
+namespace {
+// The mean squared width error over the pixels whose quality target is positive.
+Tensor grasp_pixel_mse(const Tensor& prediction, const Tensor& target, const Tensor& quality) {
+  Tensor mask = Tensor::zeros(quality.shape());
+  const float* q = quality.data();
+  float* m = mask.data();
+  std::int64_t count = 0;
+  for (std::int64_t i = 0; i < quality.numel(); ++i)
+    if (q[i] > 0) m[i] = 1, ++count;
+  return sum(mask * square(prediction - target)) /
+         static_cast<float>(std::max<std::int64_t>(count, 1));
+}
+}  // namespace
+
 GraspLoss grasp_loss(const grasp::NetworkMaps<Tensor>& prediction,
-                     const grasp::NetworkMaps<Tensor>& target) {
+                     const grasp::NetworkMaps<Tensor>& target, WidthLoss width_loss) {
   GraspLoss loss;
   const Tensor quality = mse_loss(prediction.quality, target.quality);
   const Tensor cos2 = mse_loss(prediction.cos2, target.cos2);
   const Tensor sin2 = mse_loss(prediction.sin2, target.sin2);
-  const Tensor width = mse_loss(prediction.width, target.width);
+  const Tensor width = width_loss == WidthLoss::kGraspPixels
+                           ? grasp_pixel_mse(prediction.width, target.width, target.quality)
+                           : mse_loss(prediction.width, target.width);
   loss.total = quality + cos2 + sin2 + width;
   loss.quality = quality.item();
   loss.cos2 = cos2.item();

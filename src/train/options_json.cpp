@@ -28,6 +28,7 @@ std::string options_json(const TrainOptions& o) {
               {"normalise_reconstruction", o.normalise_reconstruction},
               {"match_decoder_scale", o.match_decoder_scale},
               {"grasp_learning_rate", o.grasp_learning_rate},
+              {"width_loss", to_string(o.width_loss)},
               {"lr_schedule", o.lr_schedule.to_string()},
               {"batch_size", o.batch_size},
               {"grasp_batches_per_epoch", o.grasp_batches_per_epoch},
@@ -42,6 +43,7 @@ std::string options_json(const TrainOptions& o) {
                 {"zoom_max", c.zoom_max}}},
               {"width_scale", o.sample.width_scale},
               {"validation_share", o.validation_share},
+              {"patience", o.patience},
               {"seed", o.seed},
               {"pretrained", o.pretrained.string()},
               {"pretrain_only", o.pretrain_only}}
@@ -60,6 +62,9 @@ TrainOptions options_from_json(const std::string& text, const std::string& sourc
     o.pretrain_learning_rate = get<double>(j, "pretrain_learning_rate");
     o.normalise_reconstruction = get<bool>(j, "normalise_reconstruction");
     o.grasp_learning_rate = get<double>(j, "grasp_learning_rate");
+    // Runs written before the option existed had GGCNN's width loss.
+    o.width_loss = j.contains("width_loss") ? parse_width_loss(get<std::string>(j, "width_loss"))
+                                            : WidthLoss::kEveryPixel;
     // Runs written before the option existed had the plain re-initialisation.
     o.match_decoder_scale =
         j.contains("match_decoder_scale") && get<bool>(j, "match_decoder_scale");
@@ -77,6 +82,7 @@ TrainOptions options_from_json(const std::string& text, const std::string& sourc
     o.sample.crop.zoom_max = get<double>(c, "zoom_max");
     o.sample.width_scale = get<double>(j, "width_scale");
     o.validation_share = get<double>(j, "validation_share");
+    o.patience = j.contains("patience") ? get<int>(j, "patience") : 0;  // runs before it had none
     o.seed = get<std::uint64_t>(j, "seed");
     o.pretrained = get<std::string>(j, "pretrained");
     o.pretrain_only = get<bool>(j, "pretrain_only");

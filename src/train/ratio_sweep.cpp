@@ -29,16 +29,22 @@ double seconds_since(Clock::time_point start) {
 }  // namespace
 
 std::string sweep_cell_json(const SweepCell& c) {
+  json images = json::array();
+  for (const ImageOutcome& o : c.per_image)
+    images.push_back({{"id", o.id}, {"success", o.success}});
   return json{{"model", c.model},
               {"ratio", c.ratio},
               {"seed", c.seed},
+              {"fold", c.fold},
               {"accuracy", c.accuracy},
               {"ci95", {c.ci_low, c.ci_high}},
               {"images", c.images},
               {"successes", c.successes},
               {"labelled_images", c.labelled_images},
               {"best_val_accuracy", c.best_val_accuracy},
-              {"seconds", c.seconds}}
+              {"grasp_epochs", c.grasp_epochs},
+              {"seconds", c.seconds},
+              {"per_image", images}}
       .dump();
 }
 
@@ -50,6 +56,7 @@ SweepCell parse_cell(const std::string& text, const std::string& source) {
     c.model = j.at("model").get<std::string>();
     c.ratio = j.at("ratio").get<double>();
     c.seed = j.at("seed").get<std::uint64_t>();
+    c.fold = j.at("fold").get<int>();
     c.accuracy = j.at("accuracy").get<double>();
     c.ci_low = j.at("ci95").at(0).get<double>();
     c.ci_high = j.at("ci95").at(1).get<double>();
@@ -57,7 +64,14 @@ SweepCell parse_cell(const std::string& text, const std::string& source) {
     c.successes = j.at("successes").get<std::size_t>();
     c.labelled_images = j.at("labelled_images").get<std::size_t>();
     c.best_val_accuracy = j.at("best_val_accuracy").get<double>();
+    c.grasp_epochs = j.at("grasp_epochs").get<int>();
     c.seconds = j.at("seconds").get<double>();
+    for (const json& o : j.at("per_image"))
+      c.per_image.push_back({o.at("id").get<std::string>(), o.at("success").get<bool>()});
+    if (c.per_image.size() != c.images)
+      throw FileError(source, "not a sweep cell result: " + std::to_string(c.images) +
+                                  " images but " + std::to_string(c.per_image.size()) +
+                                  " per-image outcomes");
     return c;
   } catch (const json::exception& e) {
     throw FileError(source, std::string("not a sweep cell result: ") + e.what());
@@ -86,13 +100,25 @@ std::string ratio_text(double ratio) {
 }
 }  // namespace
 
-fs::path cell_folder(const fs::path& out, const std::string& model, double ratio,
-                     std::uint64_t seed) {
-  return out / (model + "-ratio" + ratio_text(ratio) + "-seed" + std::to_string(seed));
+const std::vector<double>& SweepOptions::ratios_of(const std::string& model) const {
+  const auto it = model_ratios.find(model);
+  return it == model_ratios.end() ? ratios : it->second;
 }
 
-fs::path pretrain_folder(const fs::path& out, std::uint64_t seed) {
-  return out / ("pretrain-seed" + std::to_string(seed));
+namespace {
+std::string fold_suffix(int fold) {
+  return fold > 0 ? "-fold" + std::to_string(fold) : "";
+}
+}  // namespace
+
+fs::path cell_folder(const fs::path& out, const std::string& model, double ratio,
+                     std::uint64_t seed, int fold) {
+  return out / (model + "-ratio" + ratio_text(ratio) + "-seed" + std::to_string(seed) +
+                fold_suffix(fold));
+}
+
+fs::path pretrain_folder(const fs::path& out, std::uint64_t seed, int fold) {
+  return out / ("pretrain-seed" + std::to_string(seed) + fold_suffix(fold));
 }
 
 namespace {
@@ -118,36 +144,51 @@ TrainOptions cell_options(const SweepOptions& options, const json& base_options,
   return o;
 }
 
-// Trains (or resumes) the cell in `dir` and scores its best checkpoint on the test images.
-SweepCell train_cell(const data::GraspDataset& dataset, const data::Split& split,
+// Trains (or resumes) the cell in `dir` on the fold's training images and scores its best
+// checkpoint on the fold's test images.
+SweepCell train_cell(const data::GraspDataset& dataset, const data::Split& fold, int fold_number,
                      const TrainOptions& o, const fs::path& dir) {
   const auto start = Clock::now();
-  const TrainingRun run = train_or_resume(dataset, split.train, o, dir);
+  const TrainingRun run = train_or_resume(dataset, fold.train, o, dir);
   const detect::GraspDetector detector(dir / kBestCheckpoint);
   const detect::Evaluation e =
-      detect::evaluate(dataset, split.test, [&](const data::Sample& sample) {
+      detect::evaluate(dataset, fold.test, [&](const data::Sample& sample) {
         return std::optional<detect::ImagePrediction>(detect::detect_sample(detector, sample));
       });
-  SweepCell cell{o.model,
-                 o.labelled_ratio,
-                 o.seed,
-                 e.summary.accuracy,
-                 e.summary.ci95.low,
-                 e.summary.ci95.high,
-                 static_cast<std::size_t>(e.summary.images),
-                 static_cast<std::size_t>(e.summary.successes),
-                 run.partition.labelled.size(),
-                 run.best_val_accuracy,
-                 seconds_since(start)};
+  SweepCell cell;
+  cell.model = o.model;
+  cell.ratio = o.labelled_ratio;
+  cell.seed = o.seed;
+  cell.fold = fold_number;
+  cell.accuracy = e.summary.accuracy;
+  cell.ci_low = e.summary.ci95.low;
+  cell.ci_high = e.summary.ci95.high;
+  cell.images = static_cast<std::size_t>(e.summary.images);
+  cell.successes = static_cast<std::size_t>(e.summary.successes);
+  cell.labelled_images = run.partition.labelled.size();
+  cell.best_val_accuracy = run.best_val_accuracy;
+  for (const EpochRecord& r : run.history) cell.grasp_epochs += r.phase == "grasp" ? 1 : 0;
+  for (const detect::ImageResult& image : e.images)
+    cell.per_image.push_back(
+        {image.folder.empty() ? image.id : image.folder + "/" + image.id, image.score.success});
+  cell.seconds = seconds_since(start);
   write_text_atomically(dir / kCellResult, sweep_cell_json(cell) + "\n");
   return cell;
 }
 
-// One cell of the sweep, in sweep order (seed, model, ratio).
+// One cell of the sweep, in sweep order (seed, fold, model, ratio).
 struct CellPlace {
   std::string model;
   double ratio;
   std::uint64_t seed;
+  int fold;  // 0 for the one split
+};
+
+// One phase 1 (seed, fold), in sweep order, and whether a cascade cell still needs it.
+struct PretrainPlace {
+  std::uint64_t seed;
+  int fold;
+  bool needed = false;
 };
 
 // Rank 0: every rank's cells, put back in sweep order (cell i was rank i % ranks' j-th).
@@ -166,24 +207,48 @@ std::vector<SweepCell> gather_cells(const std::vector<SweepCell>& mine, std::siz
         parse_cell(per_rank[i % n].at(i / n).get<std::string>(), "rank " + std::to_string(i % n)));
   return cells;
 }
+
+// Phase 1's wall time: its folder's result.json, written once it ends (from the checkpoint's
+// history, so that a resumed phase 1 counts every epoch).
+double pretrain_seconds(const fs::path& dir) {
+  const fs::path path = dir / kCellResult;
+  std::ifstream in(path);
+  try {
+    return json::parse(std::string(std::istreambuf_iterator<char>(in), {})).at("seconds");
+  } catch (const json::exception& e) {
+    throw FileError(path.string(), std::string("not a phase-1 result: ") + e.what());
+  }
+}
+
+void write_pretrain_result(const fs::path& dir, std::uint64_t seed, int fold) {
+  const fs::path vqvae = dir / kPretrainedCheckpoint;
+  const models::CheckpointInfo info = models::read_checkpoint_info(vqvae);
+  double seconds = 0;
+  const auto history = info.extra.find("history");
+  if (history != info.extra.end())
+    for (const EpochRecord& r : history_from_json(history->second, vqvae.string()))
+      seconds += r.seconds;
+  write_text_atomically(dir / kCellResult,
+                        json{{"seed", seed}, {"fold", fold}, {"seconds", seconds}}.dump() + "\n");
+}
 }  // namespace
 
-SweepResult run_sweep(const data::GraspDataset& dataset, const data::Split& split,
+SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data::Split>& folds,
                       const SweepOptions& options, const fs::path& out,
                       const SweepCallback& on_cell, const Communicator& ranks) {
-  bool any_cascade = false;
   for (const std::string& name : options.models) {
     const models::ModelEntry* entry = models::find_model(name);
     if (!entry || !entry->is_grasp_model)
       throw ValueError("sweep: '" + name + "' is not a grasp model (" +
                        models::join_names(models::model_names(true)) + ")");
-    any_cascade = any_cascade || entry->has_pretraining();
+    for (const double r : options.ratios_of(name))
+      if (!(r > 0 && r <= 1))
+        throw ValueError("sweep: labelled ratio " + std::to_string(r) + " is not in (0, 1]");
   }
-  for (const double r : options.ratios)
-    if (!(r > 0 && r <= 1))
-      throw ValueError("sweep: labelled ratio " + std::to_string(r) + " is not in (0, 1]");
   if (options.seeds < 1) throw ValueError("sweep: at least one seed");
-  if (split.test.empty()) throw ValueError("sweep: the split has no test images");
+  if (folds.empty()) throw ValueError("sweep: no split to train and test on");
+  for (const data::Split& fold : folds)
+    if (fold.test.empty()) throw ValueError("sweep: a split has no test images");
   const json base_options =
       json::parse(options.train.model_options.empty() ? "{}" : options.train.model_options);
   const json vqvae_options = base_options.value("vqvae", json::object());
@@ -191,62 +256,76 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const data::Split& spli
   const auto rank = static_cast<std::size_t>(ranks.rank());
   const auto rank_count = static_cast<std::size_t>(ranks.size());
   const std::string who = ranks.size() > 1 ? "sweep rank " + std::to_string(rank) : "sweep";
+  const bool cross_validation = folds.size() > 1;
+  const auto fold_split = [&](int fold) -> const data::Split& {
+    return folds[static_cast<std::size_t>(std::max(fold, 1) - 1)];
+  };
 
-  // Phase 1 once per seed, on every training image (seed s on rank (s - 1) % ranks), before
-  // any cell: every cascade cell of the seed starts from it.
+  // The cells, and the phase 1 runs their cascades start from.
+  std::vector<CellPlace> places;
+  std::vector<PretrainPlace> pretrains;
+  for (int s = 1; s <= options.seeds; ++s)
+    for (int f = cross_validation ? 1 : 0; f <= (cross_validation ? int(folds.size()) : 0); ++f) {
+      const auto seed = static_cast<std::uint64_t>(s);
+      PretrainPlace pretrain{seed, f};
+      for (const std::string& model : options.models)
+        for (const double ratio : options.ratios_of(model)) {
+          places.push_back({model, ratio, seed, f});
+          if (models::find_model(model)->has_pretraining() &&
+              !fs::exists(cell_folder(out, model, ratio, seed, f) / kCellResult))
+            pretrain.needed = true;
+        }
+      pretrains.push_back(pretrain);
+    }
+
+  // Phase 1 once per seed and fold, on every training image (phase 1 j on rank j % ranks), before
+  // any cell: every cascade cell of the seed and fold starts from it.
   SweepResult result;
-  for (int s = 1; s <= options.seeds && any_cascade; ++s) {
-    const auto seed = static_cast<std::uint64_t>(s);
-    const fs::path dir = pretrain_folder(out, seed);
-    if ((seed - 1) % rank_count == rank && !fs::exists(dir / kPretrainedCheckpoint)) {
+  for (std::size_t j = rank; j < pretrains.size(); j += rank_count) {
+    const PretrainPlace& p = pretrains[j];
+    const fs::path dir = pretrain_folder(out, p.seed, p.fold);
+    if (!p.needed || fs::exists(dir / kCellResult)) continue;
+    if (!fs::exists(dir / kPretrainedCheckpoint)) {
       TrainOptions o = options.train;
       o.model = "rggcnn2";
       o.model_options = json{{"vqvae", vqvae_options}}.dump();
-      o.seed = seed;
+      o.seed = p.seed;
       o.pretrain_only = true;
       // Each line in one write: the ranks share stderr, and a line written piecewise can have
       // another rank's line land inside it.
-      std::cerr << who + ": phase 1 for seed " + std::to_string(seed) + " on " +
-                       std::to_string(split.train.size()) + " training images\n";
-      train_or_resume(dataset, split.train, o, dir);
+      std::cerr << who + ": phase 1 for seed " + std::to_string(p.seed) +
+                       (p.fold > 0 ? " fold " + std::to_string(p.fold) : "") + " on " +
+                       std::to_string(fold_split(p.fold).train.size()) + " training images\n";
+      train_or_resume(dataset, fold_split(p.fold).train, o, dir);
     }
+    write_pretrain_result(dir, p.seed, p.fold);
   }
   ranks.barrier();
-  for (int s = 1; s <= options.seeds && any_cascade; ++s) {
-    const auto seed = static_cast<std::uint64_t>(s);
-    const fs::path vqvae = pretrain_folder(out, seed) / kPretrainedCheckpoint;
-    const models::CheckpointInfo info = models::read_checkpoint_info(vqvae);
-    double seconds = 0;
-    const auto history = info.extra.find("history");
-    if (history != info.extra.end())
-      for (const EpochRecord& r : history_from_json(history->second, vqvae.string()))
-        seconds += r.seconds;
-    result.pretrain_seconds.emplace_back(seed, seconds);
+  for (const PretrainPlace& p : pretrains) {
+    const fs::path dir = pretrain_folder(out, p.seed, p.fold);
+    if (fs::exists(dir / kCellResult))
+      result.pretrain.push_back({p.seed, p.fold, pretrain_seconds(dir)});
   }
 
   // The cells, cell i on rank i % ranks.
-  std::vector<CellPlace> places;
-  for (int s = 1; s <= options.seeds; ++s)
-    for (const std::string& model : options.models)
-      for (const double ratio : options.ratios)
-        places.push_back({model, ratio, static_cast<std::uint64_t>(s)});
   const std::size_t total = places.size();
   const std::size_t mine = (total + rank_count - 1 - rank) / rank_count;
   std::size_t done = 0, trained_here = 0;
   double trained_seconds = 0;
   for (std::size_t i = rank; i < total; i += rank_count) {
     const CellPlace& place = places[i];
-    const fs::path dir = cell_folder(out, place.model, place.ratio, place.seed);
-    const std::string name =
-        place.model + " ratio " + ratio_text(place.ratio) + " seed " + std::to_string(place.seed);
+    const fs::path dir = cell_folder(out, place.model, place.ratio, place.seed, place.fold);
+    const std::string name = place.model + " ratio " + ratio_text(place.ratio) + " seed " +
+                             std::to_string(place.seed) +
+                             (place.fold > 0 ? " fold " + std::to_string(place.fold) : "");
     if (fs::exists(dir / kCellResult)) {
       result.cells.push_back(read_cell(dir / kCellResult));
     } else {
       std::cerr << who + ": cell " + std::to_string(i + 1) + "/" + std::to_string(total) + ": " +
                        name + "\n";
-      const fs::path vqvae = pretrain_folder(out, place.seed) / kPretrainedCheckpoint;
+      const fs::path vqvae = pretrain_folder(out, place.seed, place.fold) / kPretrainedCheckpoint;
       result.cells.push_back(train_cell(
-          dataset, split,
+          dataset, fold_split(place.fold), place.fold,
           cell_options(options, base_options, place.model, place.ratio, place.seed, vqvae), dir));
       trained_seconds += result.cells.back().seconds;
       ++trained_here;
@@ -255,7 +334,7 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const data::Split& spli
     const double eta = trained_here > 0 ? trained_seconds / static_cast<double>(trained_here) *
                                               static_cast<double>(mine - done)
                                         : 0;
-    char line[200];
+    char line[240];
     std::snprintf(line, sizeof line,
                   "%s: %zu/%zu cells done; %s: %.1f%% on %zu test images; sweep ETA %d:%02d\n",
                   who.c_str(), done, mine, name.c_str(), 100 * result.cells.back().accuracy,

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 
 #include <nlohmann/json.hpp>
 
@@ -96,6 +97,8 @@ struct PhaseContext {
   const EpochCallback& on_epoch;
   // The JSON object resuming needs besides the model and optimiser state.
   std::function<std::string()> resume_state;
+  // True when the phase is to stop before its next epoch (early stopping), or empty.
+  std::function<bool(const std::vector<EpochRecord>&)> converged = {};
 };
 
 // Runs epochs first_epoch..epochs of `step` over `loader`; each epoch's record holds the means,
@@ -105,6 +108,13 @@ bool run_phase(const std::string& phase, int first_epoch, int epochs, double lea
                const std::function<StepResult(const data::Batch&)>& step,
                const EpochMetrics& after_epoch, TrainingRun& run, const PhaseContext& context) {
   for (int epoch = first_epoch; epoch <= epochs; ++epoch) {
+    if (context.converged && context.converged(run.history)) {
+      if (context.ranks.is_root())
+        std::cerr << phase + ": stopped early before epoch " + std::to_string(epoch) + "/" +
+                         std::to_string(epochs) + " (no better validation for " +
+                         std::to_string(context.options.patience) + " epochs)\n";
+      break;
+    }
     const auto start = Clock::now();
     optimizer.set_learning_rate(learning_rate * context.options.lr_schedule.factor(epoch, epochs));
     loader.start_epoch(epoch);
@@ -208,6 +218,18 @@ double best_val_accuracy(const std::vector<EpochRecord>& history) {
       if (const std::optional<double> accuracy = r.metric("val_accuracy"))
         best = std::max(best, *accuracy);
   return best;
+}
+
+int epochs_since_best(const std::vector<EpochRecord>& history) {
+  double best = -1.0;
+  int since = 0;
+  for (const EpochRecord& r : history)
+    if (r.phase == "grasp")
+      if (const std::optional<double> accuracy = r.metric("val_accuracy")) {
+        since = *accuracy > best ? 0 : since + 1;
+        best = std::max(best, *accuracy);
+      }
+  return best > 0 ? since : 0;  // nothing learnt yet (a slow start): no count
 }
 
 namespace {
@@ -376,6 +398,10 @@ TrainingRun run_training(const data::GraspDataset& dataset, const std::vector<st
     models::load_checkpoint(resume->path, *run.model, &adam);
     first = resume->epoch + 1;
   }
+  if (options.patience > 0 && !run.validation.empty())
+    context.converged = [&](const std::vector<EpochRecord>& history) {
+      return epochs_since_best(history) >= options.patience;
+    };
   auto* scale_decoder = entry->has_pretraining() && options.match_decoder_scale && !resume_in_grasp
                             ? dynamic_cast<models::Cascade*>(run.model.get())
                             : nullptr;
@@ -387,7 +413,8 @@ TrainingRun run_training(const data::GraspDataset& dataset, const std::vector<st
           scale_decoder = nullptr;
         }
         adam.zero_grad();
-        const GraspLoss loss = grasp_loss(model.forward(batch.input), batch.targets);
+        const GraspLoss loss =
+            grasp_loss(model.forward(batch.input), batch.targets, options.width_loss);
         return finish_step(loss.total,
                            {{"quality", loss.quality},
                             {"cos2", loss.cos2},

@@ -127,6 +127,18 @@ TEST(WilsonInterval, KnownValues) {
   EXPECT_THROW(wilson_interval(3, 2), ValueError);
 }
 
+TEST(McNemarExactP, KnownValues) {
+  // Twice the smaller binomial tail of n = b + c fair coins: 1 of 7 -> 2 * 8 / 128; 0 of 12 ->
+  // 2 / 4096; 10 of 30 -> 0.0987371467 (sums of binomial coefficients, computed exactly).
+  EXPECT_NEAR(mcnemar_exact_p(1, 6), 0.125, 1e-12);
+  EXPECT_NEAR(mcnemar_exact_p(6, 1), 0.125, 1e-12);
+  EXPECT_NEAR(mcnemar_exact_p(0, 12), 2.0 / 4096, 1e-15);
+  EXPECT_NEAR(mcnemar_exact_p(10, 20), 0.09873714670538902, 1e-12);
+  EXPECT_EQ(mcnemar_exact_p(5, 5), 1.0);  // a tail above one half is capped
+  EXPECT_EQ(mcnemar_exact_p(0, 0), 1.0);  // no discordant image: no evidence either way
+  EXPECT_THROW(mcnemar_exact_p(-1, 3), ValueError);
+}
+
 TEST(Summarise, CountsSuccesses) {
   std::vector<ImageScore> scores(4);
   scores[1].success = scores[3].success = true;

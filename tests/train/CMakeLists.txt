@@ -1,5 +1,5 @@
 vqg_add_test(test_train SOURCES test_losses.cpp test_two_phase.cpp test_report.cpp
-             test_lr_schedule.cpp test_resume.cpp
+             test_lr_schedule.cpp test_resume.cpp test_ratio_sweep.cpp
              LIBS vqgrasp::vqgrasp opencv_imgcodecs nlohmann_json::nlohmann_json)
 
 # Faults: train_rggcnn2 killed at random moments, a full disk, one thread against two. They run

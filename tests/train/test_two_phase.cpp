@@ -7,11 +7,14 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "small_run.hpp"
 #include "vqgrasp/data/inputs.hpp"
+#include "vqgrasp/io/safetensors.hpp"
 #include "vqgrasp/models/cascade.hpp"
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/train/report.hpp"
 #include "vqgrasp/train/two_phase.hpp"
 
 namespace vqgrasp::train {
@@ -122,6 +125,62 @@ TEST(TwoPhase, ValidationImagesAreHeldBackAndScoredAfterEveryGraspEpoch) {
   EXPECT_TRUE(run.model->is_training());
   o.validation_share = 1.0;
   EXPECT_THROW(train_two_phase(small_dataset(), train, o), ValueError);
+}
+
+TEST(TwoPhase, EpochsSinceBestCountsTheGraspEpochsThatDidNotRaiseIt) {
+  const auto epoch = [](const std::string& phase, std::optional<double> accuracy) {
+    EpochRecord r;
+    r.phase = phase;
+    if (accuracy) r.metrics.emplace_back("val_accuracy", *accuracy);
+    return r;
+  };
+  std::vector<EpochRecord> history{epoch("pretrain", std::nullopt)};
+  EXPECT_EQ(epochs_since_best(history), 0);
+  for (int i = 0; i < 5; ++i) history.push_back(epoch("grasp", 0.0));
+  EXPECT_EQ(epochs_since_best(history), 0);  // nothing learnt yet: a slow start is not counted
+  for (const double a : {0.5, 0.5, 0.25}) history.push_back(epoch("grasp", a));
+  EXPECT_EQ(epochs_since_best(history), 2);  // a tie does not raise the best
+  history.push_back(epoch("grasp", 0.75));
+  EXPECT_EQ(epochs_since_best(history), 0);
+  history.push_back(epoch("grasp", std::nullopt));  // an epoch without validation is not counted
+  EXPECT_EQ(epochs_since_best(history), 0);
+}
+
+// Early stopping, through a resumed run whose history says what validation scored: phase 2's
+// first three epochs (val 0 on these tiny images) are rewritten in last.safetensors to score
+// 0.5, 0.5 and 0.25. With a patience of 2 the resumed run stops at once; with 3 it runs one more
+// epoch (which scores 0) and stops; without patience it runs to the end. All count as finished.
+TEST(TwoPhase, PatienceStopsPhaseTwoWhenValidationStopsImproving) {
+  TrainOptions o = small_options();
+  o.model = "ggcnn2";
+  o.validation_share = 0.25;
+  o.grasp_epochs = 6;
+  std::vector<std::size_t> train(8);
+  for (std::size_t i = 0; i < train.size(); ++i) train[i] = i;
+  const auto resumed_epochs = [&](int patience) {
+    o.patience = patience;
+    RunOutput output;
+    output.dir = testing::process_scratch_folder() / ("patience" + std::to_string(patience));
+    output.stop_after_epochs = 3;
+    EXPECT_FALSE(train_two_phase(small_dataset(), train, o, output).finished);
+    const std::filesystem::path last = output.dir / "last.safetensors";
+    io::SafetensorsContents file = io::load_safetensors(last);
+    std::vector<EpochRecord> history = history_from_json(file.metadata.at("history"), "test");
+    EXPECT_EQ(history.size(), 3u);
+    const double scores[] = {0.5, 0.5, 0.25};
+    for (std::size_t i = 0; i < history.size(); ++i)
+      for (auto& [name, value] : history[i].metrics)
+        if (name == "val_accuracy") value = scores[i];
+    file.metadata["history"] = history_json(history);
+    io::save_safetensors(last, file.tensors, file.metadata);
+    output.stop_after_epochs = 0;
+    const TrainingRun run = resume_two_phase(small_dataset(), train, output);
+    EXPECT_TRUE(run.finished);
+    return run.history.size();
+  };
+  EXPECT_EQ(resumed_epochs(2), 3u);
+  EXPECT_EQ(resumed_epochs(3), 4u);
+  EXPECT_EQ(resumed_epochs(0), 6u);
 }
 
 // Phase 1 on 8 synthetic images, 4 epochs of 2 batches, a VQ-VAE with K = 64 codes: with the

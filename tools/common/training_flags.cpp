@@ -47,6 +47,14 @@ std::vector<CLI::Option*> add_training_flags(CLI::App& app, train::TrainOptions&
                      "share of the training images held back and scored after every phase-2 "
                      "epoch (best.safetensors keeps the best); 0: none")
           ->check(CLI::Range(0.0, 0.9)),
+      app.add_option("--width-loss", flags.width_loss,
+                     "phase 2's width error: every-pixel (GGCNN's) or grasp-pixels (only where "
+                     "the quality target is positive, the widths detection reads)")
+          ->check(CLI::IsMember({"every-pixel", "grasp-pixels"})),
+      app.add_option("--patience", options.patience,
+                     "stop phase 2 once this many epochs in a row have not raised the best "
+                     "validation accuracy (default 0: run every epoch)")
+          ->check(at_least(0)),
   };
 }
 
@@ -61,6 +69,7 @@ data::Split split_for_flag(const data::GraspDataset& dataset, const std::string&
 void apply_training_flags(const TrainingFlags& flags, train::TrainOptions& options) {
   options.model_options = flags.model_options;
   options.sample.input = data::parse_input_kind(flags.input);
+  options.width_loss = train::parse_width_loss(flags.width_loss);
   options.sample.crop.random_rotate = options.sample.crop.random_zoom = flags.augment;
   try {
     options.lr_schedule = train::LrSchedule::parse(flags.lr_schedule);

@@ -1,6 +1,6 @@
 // The command-line options that define how a run trains, shared by train_rggcnn2 and
 // sweep_ratios: epochs, batches, learning rates and their schedule, crop and size, input kind,
-// augmentation, loader threads, validation share and model options.
+// augmentation, loader threads, validation share, width loss, early stopping and model options.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -18,6 +18,7 @@ struct TrainingFlags {
   std::string model_options = "{}";
   std::string input = "rgb";
   std::string lr_schedule = "constant";
+  std::string width_loss = "every-pixel";
   bool augment = false;
 };
 

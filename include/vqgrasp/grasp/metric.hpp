@@ -54,6 +54,12 @@ struct Interval {
 /// Wilson score interval for `successes` out of `trials` at z = 1.96 (95%); [0, 1] for no trials.
 Interval wilson_interval(int successes, int trials, double z = 1.959963984540054);
 
+/// McNemar's exact two-sided p-value for two detectors scored on the same images: `only_first`
+/// images only the first gets right, `only_second` only the second. Under "neither is better"
+/// the discordant images split as Binomial(only_first + only_second, 1/2); p = min(1, twice the
+/// smaller tail). 1 when there is no discordant image. Requires non-negative counts.
+double mcnemar_exact_p(int only_first, int only_second);
+
 struct AccuracySummary {
   int images = 0;
   int successes = 0;

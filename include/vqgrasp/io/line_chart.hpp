@@ -1,6 +1,9 @@
 // Line charts as images (loss curves, accuracy against the labelled ratio), drawn with OpenCV:
 // axes with rounded tick values, one coloured polyline with markers per series (or markers alone),
-// optional error bars, and a legend.
+// optional error bars, and a legend. Every text is measured before it is placed: the title and
+// the y-axis label each have a row of their own above the plot, the tick labels a margin as wide
+// as the widest of them, and the legend a column right of the plot, so no text overlaps another,
+// the plot or the image's edge (a title too wide for the image is drawn smaller).
 #pragma once
 
 #include <filesystem>
@@ -27,9 +30,16 @@ struct ChartOptions {
   bool log_y = false;  ///< a logarithmic y axis (values must be positive)
 };
 
+/// Where the chart put its parts: the plot area and the box of every text it drew.
+struct ChartLayout {
+  cv::Rect plot;
+  std::vector<cv::Rect> texts;  ///< title, axis labels, tick labels, legend entries
+};
+
 /// The chart as a BGR image. Throws ValueError when a series' x and y (or its error bars) differ
-/// in length or a log axis meets a value <= 0.
-cv::Mat draw_line_chart(const std::vector<Series>& series, const ChartOptions& options);
+/// in length or a log axis meets a value <= 0. With `layout`, also where each part went.
+cv::Mat draw_line_chart(const std::vector<Series>& series, const ChartOptions& options,
+                        ChartLayout* layout = nullptr);
 
 /// Draws and writes a PNG; FileError naming the path when it cannot be written.
 void save_line_chart(const std::filesystem::path& path, const std::vector<Series>& series,

@@ -1,7 +1,9 @@
 // The training objectives: the grasp loss of GGCNN/GGCNN2 (the sum of the mean squared errors of
-// the four maps, as dougsm/ggcnn's compute_loss) and the VQ-VAE's (reconstruction MSE plus the
-// quantizer's codebook and commitment terms).
+// the four maps, as dougsm/ggcnn's compute_loss, or with the width's error on the grasp pixels) and
+// the VQ-VAE's (reconstruction MSE plus the quantizer's codebook and commitment terms).
 #pragma once
+
+#include <string>
 
 #include "vqgrasp/models/model.hpp"
 #include "vqgrasp/models/vqvae.hpp"
@@ -14,9 +16,20 @@ struct GraspLoss {
   float quality = 0, cos2 = 0, sin2 = 0, width = 0;
 };
 
-/// mse(quality) + mse(cos2) + mse(sin2) + mse(width); each target [N, 1, H, W] like its prediction.
+/// Where the width map's error counts.
+enum class WidthLoss {
+  kEveryPixel,   ///< GGCNN's: the mean squared error over every pixel (width 0 off the grasps)
+  kGraspPixels,  ///< the mean squared error over the pixels whose quality target is positive
+                 ///< (0 for a batch without any): the only widths post-processing reads
+};
+std::string to_string(WidthLoss loss);                ///< "every-pixel", "grasp-pixels"
+WidthLoss parse_width_loss(const std::string& text);  ///< ValueError naming the text and choices
+
+/// mse(quality) + mse(cos2) + mse(sin2) + the width term `width_loss` names; each target
+/// [N, 1, H, W] like its prediction.
 GraspLoss grasp_loss(const grasp::NetworkMaps<Tensor>& prediction,
-                     const grasp::NetworkMaps<Tensor>& target);
+                     const grasp::NetworkMaps<Tensor>& target,
+                     WidthLoss width_loss = WidthLoss::kEveryPixel);
 
 struct VQVAELoss {
   Tensor total;                             ///< 0-d, differentiable

@@ -1,15 +1,18 @@
-// The paper's Table 1 protocol: models x labelled ratios x seeds on one split of one dataset.
-// Per seed, phase 1 runs once on every training image (labels unused) and its VQ-VAE is reused by
+// The paper's Table 1 protocol: models x labelled ratios x seeds on one split of one dataset, or
+// on every fold of a cross-validation (each image a test image exactly once per cell). Per seed
+// and fold, phase 1 runs once on every training image (labels unused) and its VQ-VAE is reused by
 // every cascade at every ratio; each cell trains phase 2 on its labelled share and is scored on
-// the split's test images, from its best-on-validation checkpoint, with evaluate_iou's detector
-// and metric (top-1, exact IoU). Every run has its own folder under the sweep's, so an
-// interrupted sweep resumes: finished cells are read back, a cell or phase 1 cut off mid-way is
-// resumed from its last checkpoint.
+// the fold's test images, from its best-on-validation checkpoint, with evaluate_iou's detector
+// and metric (top-1, exact IoU), keeping every image's outcome for paired tests. Every run has
+// its own folder under the sweep's, so an interrupted sweep resumes: finished cells are read
+// back (from their result.json alone), a cell or phase 1 cut off mid-way is resumed from its last
+// checkpoint, and a phase 1 whose cells are all finished is not needed again.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -22,51 +25,76 @@ namespace vqgrasp::train {
 struct SweepOptions {
   std::vector<std::string> models = {"ggcnn2", "rggcnn", "rggcnn2"};
   std::vector<double> ratios = {0.1, 0.3, 0.5, 0.7, 0.9};
+  /// Per model, the ratios it runs at instead of `ratios` (GGCNN at 1.0 alone, say).
+  std::map<std::string, std::vector<double>> model_ratios;
   int seeds = 1;  ///< seeds 1..seeds
   /// Everything else a run takes (epochs, batches, sizes, augmentation, learning rates); its
   /// model, ratio, seed, pretrained and pretrain_only are set per run. Its model_options'
   /// "vqvae" object (if any) configures the shared VQ-VAE.
   TrainOptions train;
+
+  /// The ratios `model` runs at: its model_ratios entry, else `ratios`.
+  const std::vector<double>& ratios_of(const std::string& model) const;
 };
 
-/// One finished cell.
+/// One test image's outcome in a cell.
+struct ImageOutcome {
+  std::string id;  ///< "<folder>/<sample name>" ("10/pcd1005"), or the name without a folder
+  bool success = false;
+};
+
+/// One finished cell: a model at a ratio, a seed and a fold.
 struct SweepCell {
   std::string model;
   double ratio = 0;
   std::uint64_t seed = 0;
-  double accuracy = 0, ci_low = 0, ci_high = 0;  ///< on the test images
+  int fold = 0;  ///< 0: the sweep's one split; 1..K: the cross-validation fold tested
+  double accuracy = 0, ci_low = 0, ci_high = 0;  ///< on the fold's test images
   std::size_t images = 0, successes = 0;
   std::size_t labelled_images = 0;
   double best_val_accuracy = -1;  ///< -1 without validation
-  double seconds = 0;             ///< phase 2 and scoring (phase 1 is the seed's, shared)
+  int grasp_epochs = 0;           ///< phase-2 epochs run (fewer than asked when stopped early)
+  double seconds = 0;             ///< phase 2 and scoring (phase 1 is the fold's, shared)
+  std::vector<ImageOutcome> per_image;  ///< in test order
 };
 
-/// {"model", "ratio", "seed", "accuracy", "ci95": [low, high], "images", "successes",
-///  "labelled_images", "best_val_accuracy", "seconds"}, compact.
+/// {"model", "ratio", "seed", "fold", "accuracy", "ci95": [low, high], "images", "successes",
+///  "labelled_images", "best_val_accuracy", "grasp_epochs", "seconds",
+///  "per_image": [{"id", "success"}]}, compact.
 std::string sweep_cell_json(const SweepCell& cell);
 
-struct SweepResult {
-  std::vector<SweepCell> cells;  ///< in sweep order: seed, model, ratio
-  /// Per seed: phase 1's wall time (from its checkpoint's history, also when read back).
-  std::vector<std::pair<std::uint64_t, double>> pretrain_seconds;
+/// One phase 1 of the sweep (a seed's and a fold's).
+struct PretrainRun {
+  std::uint64_t seed = 0;
+  int fold = 0;
+  double seconds = 0;  ///< its wall time (recorded in its folder's result.json)
 };
 
-/// The folder of a cell ("<model>-ratio<r>-seed<s>") and of a seed's phase 1 ("pretrain-seed<s>").
+struct SweepResult {
+  std::vector<SweepCell> cells;       ///< in sweep order: seed, fold, model, ratio
+  std::vector<PretrainRun> pretrain;  ///< the phase 1 runs that exist, in sweep order
+};
+
+/// The folder of a cell ("<model>-ratio<r>-seed<s>", with "-fold<f>" in a cross-validation) and
+/// of a phase 1 ("pretrain-seed<s>", "pretrain-seed<s>-fold<f>").
 std::filesystem::path cell_folder(const std::filesystem::path& out, const std::string& model,
-                                  double ratio, std::uint64_t seed);
-std::filesystem::path pretrain_folder(const std::filesystem::path& out, std::uint64_t seed);
+                                  double ratio, std::uint64_t seed, int fold = 0);
+std::filesystem::path pretrain_folder(const std::filesystem::path& out, std::uint64_t seed,
+                                      int fold = 0);
 
 /// Called after each finished cell (read back or trained) with the result so far; over several
 /// ranks, once on the root with every rank's cells.
 using SweepCallback = std::function<void(const SweepResult&)>;
 
-/// Runs (or resumes) the sweep into `out`. ValueError for an unknown model, a ratio outside
-/// (0, 1], fewer than one seed, or no test images.
+/// Runs (or resumes) the sweep into `out`: on `folds[0]` alone when there is one split (fold 0),
+/// else on each fold f = 1..K of the cross-validation `folds` (trained on folds[f - 1].train,
+/// scored on its test part). ValueError for an unknown model, a ratio outside (0, 1], fewer than
+/// one seed, no folds or a fold without test images.
 /// Over several `ranks` (every rank calls it alike, `out` on a file system they share), each run
-/// is one rank's alone: seed s's phase 1 on rank (s - 1) % ranks, all of them before any cell,
-/// then cell i (in sweep order) on rank i % ranks. The root gathers every cell and returns the
-/// whole result; another rank returns its own cells (and the phase-1 times).
-SweepResult run_sweep(const data::GraspDataset& dataset, const data::Split& split,
+/// is one rank's alone: phase 1 j (in sweep order: seed, fold) on rank j % ranks, all of them
+/// before any cell, then cell i (in sweep order) on rank i % ranks. The root gathers every cell
+/// and returns the whole result; another rank returns its own cells (and the phase-1 runs).
+SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data::Split>& folds,
                       const SweepOptions& options, const std::filesystem::path& out,
                       const SweepCallback& on_cell = {},
                       const Communicator& ranks = Communicator::self());

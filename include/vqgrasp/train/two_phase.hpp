@@ -22,6 +22,7 @@
 #include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/model.hpp"
 #include "vqgrasp/support/communicator.hpp"
+#include "vqgrasp/train/losses.hpp"
 #include "vqgrasp/train/lr_schedule.hpp"
 
 namespace vqgrasp::train {
@@ -38,6 +39,8 @@ struct TrainOptions {
   /// Phase 1 weighs the reconstruction by 1 / the batch's variance (see inverse_variance).
   bool normalise_reconstruction = true;
   double grasp_learning_rate = 1e-3;
+  /// Phase 2's width term: GGCNN's error over every pixel, or over the grasp pixels alone.
+  WidthLoss width_loss = WidthLoss::kEveryPixel;
   /// Phase 2 of a cascade: on the first batch, scale the re-initialised decoder's last layer so
   /// its output spreads like the input image (Cascade::match_decoder_output_scale). Off: the
   /// paper's plain re-initialisation.
@@ -54,6 +57,10 @@ struct TrainOptions {
   /// (top-1, exact IoU), recorded as the metrics val_accuracy, val_ci_low and val_ci_high.
   /// Rounded to a count; 0 images (or a share of 0) means no validation.
   double validation_share = 0.1;
+  /// Phase 2 stops early once this many epochs in a row have not raised the best validation
+  /// accuracy, counted from the first epoch that scores above 0 (0: never; needs validation
+  /// images). A resumed run stops at the same epoch.
+  int patience = 0;
   std::uint64_t seed = 0;
   /// Cascades: phase 2 starts from this phase-1 checkpoint (a "vqvae" model, e.g. an earlier
   /// run's vqvae.safetensors, or a cascade's) instead of running phase 1. ValueError naming the
@@ -101,6 +108,11 @@ struct TrainingRun {
 
 /// The highest val_accuracy among the phase-2 epochs of `history`, -1 when none has one.
 double best_val_accuracy(const std::vector<EpochRecord>& history);
+
+/// The phase-2 epochs of `history` with a val_accuracy after the first one that reached the
+/// best: the epochs that did not raise it, which `patience` counts. 0 while the best is 0 (a
+/// cascade's phase 2 can score nothing for its first epochs) or no epoch has a val_accuracy.
+int epochs_since_best(const std::vector<EpochRecord>& history);
 
 /// Where a run writes its files (see run_folder.hpp) and when it stops early.
 struct RunOutput {

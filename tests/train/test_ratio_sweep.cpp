@@ -1,0 +1,150 @@
+// The cross-validated ratio sweep on a small synthetic set: every image is a test image exactly
+// once per cell, the pooled and paired figures add up from the per-image outcomes, phase 1 runs
+// once per fold, and a second run finds every cell done and trains nothing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "small_run.hpp"
+#include "vqgrasp/data/splits.hpp"
+#include "vqgrasp/grasp/metric.hpp"
+#include "vqgrasp/train/ratio_sweep.hpp"
+#include "vqgrasp/train/sweep_report.hpp"
+
+namespace vqgrasp::train {
+namespace fs = std::filesystem;
+
+class CrossValidatedSweep : public OneThreadTest {};
+
+TEST_F(CrossValidatedSweep, ScoresEveryImageOncePerCellAndPairsThem) {
+  const data::GraspDataset& dataset = small_dataset();
+  const std::vector<data::Split> folds = data::k_fold(dataset.size(), 2);
+  SweepOptions options;
+  options.models = {"ggcnn2", "rggcnn2"};
+  options.ratios = {0.5};
+  options.model_ratios["ggcnn2"] = {0.5, 1.0};
+  options.train = small_options();
+  options.train.grasp_epochs = 1;
+  options.train.validation_share = 0.25;
+  const fs::path out = testing::process_scratch_folder() / "cv_sweep";
+  const SweepResult result = run_sweep(dataset, folds, options, out);
+
+  // 2 folds x (ggcnn2 at 0.5 and 1, rggcnn2 at 0.5), in sweep order; phase 1 once per fold.
+  ASSERT_EQ(result.cells.size(), 6u);
+  EXPECT_EQ(result.cells[0].fold, 1);
+  EXPECT_EQ(result.cells[5].fold, 2);
+  EXPECT_EQ(result.cells[2].model, "rggcnn2");
+  ASSERT_EQ(result.pretrain.size(), 2u);
+  EXPECT_EQ(result.pretrain[1].fold, 2);
+  EXPECT_TRUE(fs::exists(pretrain_folder(out, 1, 2) / "vqvae.safetensors"));
+  EXPECT_TRUE(fs::exists(cell_folder(out, "ggcnn2", 1.0, 1, 2) / "result.json"));
+
+  std::set<std::string> every_image;
+  for (std::size_t i = 0; i < dataset.size(); ++i)
+    every_image.insert(dataset[i].folder.empty() ? dataset[i].name
+                                                 : dataset[i].folder + "/" + dataset[i].name);
+  std::map<std::string, std::multiset<std::string>> scored;  // per model and ratio
+  for (const SweepCell& c : result.cells) {
+    EXPECT_EQ(c.per_image.size(), c.images);
+    std::size_t successes = 0;
+    for (const ImageOutcome& o : c.per_image) {
+      scored[c.model + std::to_string(c.ratio)].insert(o.id);
+      successes += o.success;
+    }
+    EXPECT_EQ(successes, c.successes);
+  }
+  ASSERT_EQ(scored.size(), 3u);
+  for (const auto& [cell, ids] : scored)
+    EXPECT_EQ(std::set<std::string>(ids.begin(), ids.end()), every_image) << cell;
+  for (const auto& [cell, ids] : scored) EXPECT_EQ(ids.size(), dataset.size()) << cell;
+
+  const std::vector<PooledCell> pooled = pool_folds(result);
+  ASSERT_EQ(pooled.size(), 3u);
+  for (const PooledCell& p : pooled) {
+    EXPECT_EQ(p.folds, 2u);
+    EXPECT_EQ(p.images, dataset.size());
+  }
+  // The pair at 0.5, recounted from the per-image outcomes.
+  const std::vector<PairedComparison> pairs = paired_comparisons(result);
+  ASSERT_EQ(pairs.size(), 1u);
+  const PairedComparison& pair = pairs[0];
+  EXPECT_EQ(pair.cascade, "rggcnn2");
+  EXPECT_EQ(pair.baseline, "ggcnn2");
+  std::map<std::string, bool> baseline, cascade;
+  for (const SweepCell& c : result.cells)
+    if (c.ratio == 0.5)
+      for (const ImageOutcome& o : c.per_image)
+        (c.model == "ggcnn2" ? baseline : cascade)[o.id] = o.success;
+  std::size_t only_cascade = 0, only_baseline = 0, both = 0, neither = 0;
+  for (const auto& [id, success] : cascade) {
+    only_cascade += success && !baseline.at(id);
+    only_baseline += !success && baseline.at(id);
+    both += success && baseline.at(id);
+    neither += !success && !baseline.at(id);
+  }
+  EXPECT_EQ(pair.images, dataset.size());
+  EXPECT_EQ(pair.both + pair.only_cascade + pair.only_baseline + pair.neither, pair.images);
+  EXPECT_EQ(pair.only_cascade, only_cascade);
+  EXPECT_EQ(pair.only_baseline, only_baseline);
+  EXPECT_EQ(pair.both, both);
+  EXPECT_EQ(pair.neither, neither);
+  EXPECT_EQ(pair.p_value, grasp::mcnemar_exact_p(static_cast<int>(only_cascade),
+                                                 static_cast<int>(only_baseline)));
+
+  // Run again: every cell is read back, phase 1 is not needed, nothing is written anew.
+  const fs::path checkpoint = pretrain_folder(out, 1, 1) / "vqvae.safetensors";
+  fs::remove(checkpoint);  // a finished fold no longer needs its phase 1
+  const auto written = fs::last_write_time(cell_folder(out, "rggcnn2", 0.5, 1, 1) / "result.json");
+  const SweepResult again = run_sweep(dataset, folds, options, out);
+  EXPECT_FALSE(fs::exists(checkpoint));
+  EXPECT_EQ(fs::last_write_time(cell_folder(out, "rggcnn2", 0.5, 1, 1) / "result.json"), written);
+  ASSERT_EQ(again.cells.size(), result.cells.size());
+  for (std::size_t i = 0; i < again.cells.size(); ++i)
+    EXPECT_EQ(sweep_cell_json(again.cells[i]), sweep_cell_json(result.cells[i]));
+  ASSERT_EQ(again.pretrain.size(), 2u);
+  EXPECT_EQ(again.pretrain[0].seconds, result.pretrain[0].seconds);
+
+  // The report: a pooled row per model, the paired row, the per-fold table.
+  write_sweep_report(out, result, options, {"synthetic", "kfold:2", 8, 10, 2});
+  std::ifstream in(out / "table1.md");
+  const std::string md(std::istreambuf_iterator<char>(in), {});
+  EXPECT_NE(md.find("2-fold cross-validation"), std::string::npos) << md;
+  EXPECT_NE(md.find("| rggcnn2 | ggcnn2 | 0.5 | 1 | 10 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("## Per fold"), std::string::npos) << md;
+  EXPECT_TRUE(fs::exists(out / "table1.png"));
+}
+
+TEST_F(CrossValidatedSweep, ACellMissingAFoldIsMarkedIncomplete) {
+  SweepResult result;
+  SweepCell c;
+  c.model = "ggcnn2";
+  c.ratio = 0.3;
+  c.seed = 1;
+  c.fold = 1;
+  c.images = 4;
+  c.successes = 3;
+  c.accuracy = 0.75;
+  c.per_image = {{"a", true}, {"b", true}, {"c", true}, {"d", false}};
+  result.cells.push_back(c);
+  const std::vector<SweepSummary> summary = summarise_sweep(result, 2);
+  ASSERT_EQ(summary.size(), 1u);
+  EXPECT_FALSE(summary[0].complete);
+  EXPECT_DOUBLE_EQ(summary[0].mean, 75.0);
+  c.fold = 2;
+  c.successes = 1;
+  c.accuracy = 0.25;
+  result.cells.push_back(c);
+  const std::vector<PooledCell> pooled = pool_folds(result);
+  ASSERT_EQ(pooled.size(), 1u);
+  EXPECT_EQ(pooled[0].images, 8u);
+  EXPECT_EQ(pooled[0].successes, 4u);
+  EXPECT_DOUBLE_EQ(pooled[0].fold_mean, 50.0);
+  EXPECT_NEAR(pooled[0].fold_sd, std::sqrt(2 * 25.0 * 25.0), 1e-9);
+  EXPECT_TRUE(summarise_sweep(result, 2)[0].complete);
+}
+
+}  // namespace vqgrasp::train
