@@ -117,8 +117,14 @@ int main(int argc, char** argv) {
     const tools::NewOutputFolder guard(out_dir);
     if (ranks.is_root()) {
       std::ostringstream opening;  // one write, so that no other rank's line lands inside it
-      opening << "sweep_ratios: " << sweep.models.size() << " models x " << sweep.ratios.size()
-              << " ratios x " << sweep.seeds << " seeds";
+      std::size_t cells = 0;
+      for (const std::string& m : sweep.models) cells += sweep.ratios_of(m).size();
+      opening << "sweep_ratios: ";
+      if (sweep.model_ratios.empty())
+        opening << sweep.models.size() << " models x " << sweep.ratios.size() << " ratios";
+      else
+        opening << cells << " model-ratio cells of " << sweep.models.size() << " models";
+      opening << " x " << sweep.seeds << " seeds";
       if (folds > 0) opening << " x " << folds << " folds";
       opening << " on " << context.train_images << " training and " << test_images << " test images"
               << (folds > 0 ? " per fold and in all" : "") << " into " << out_dir << " ("

@@ -1,6 +1,8 @@
 // Drawing grasps and heat maps.
 #include "vqgrasp/grasp/overlay.hpp"
 
+#include <algorithm>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 
 #include "vqgrasp/support/error.hpp"
@@ -44,17 +46,60 @@ cv::Mat heat_map(const cv::Mat& map, double low, double high, int colormap, cons
   return out;
 }
 
+cv::Mat colour_bar(int width, double low, double high, int colormap, double scale,
+                   const std::string& unit) {
+  if (width < 2) throw ValueError("colour_bar: the width must be at least 2 pixels");
+  const int bar_height = 12, height = 34;
+  cv::Mat ramp(1, width, CV_8U);
+  for (int x = 0; x < width; ++x)
+    ramp.at<unsigned char>(0, x) = cv::saturate_cast<unsigned char>(255.0 * x / (width - 1));
+  cv::Mat colours;
+  cv::applyColorMap(ramp, colours, colormap);
+  cv::Mat out(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::resize(colours, out(cv::Rect(0, 2, width, bar_height)), {width, bar_height}, 0, 0,
+             cv::INTER_NEAREST);
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  const double text_scale = 0.4;
+  const double values[] = {low, (low + high) / 2, high};
+  for (int i = 0; i < 3; ++i) {
+    char text[48];
+    std::snprintf(text, sizeof text, "%g%s%s", values[i] * scale + 0.0, i == 2 ? " " : "",
+                  i == 2 ? unit.c_str() : "");
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(text, font, text_scale, 1, &baseline);
+    const int x = i == 0 ? 8 : i == 1 ? (width - size.width) / 2 : width - size.width - 8;
+    cv::putText(out, text, {std::max(x, 0), bar_height + 6 + size.height}, font, text_scale,
+                {40, 40, 40}, 1, cv::LINE_AA);
+  }
+  return out;
+}
+
 cv::Mat overlay_panel(const cv::Mat& bgr, const std::vector<GraspRectangle>& truths,
                       const std::vector<GraspRectangle>& predictions, const DetectionMaps& maps) {
   cv::Mat panel = draw_grasps(bgr, truths, predictions);
   if (maps.quality.empty()) return panel;
-  const cv::Mat tiles[] = {heat_map(maps.quality, 0, 1, cv::COLORMAP_JET, "Q"),
-                           heat_map(maps.angle, -kPi / 2, kPi / 2, cv::COLORMAP_HSV, "angle"),
-                           heat_map(maps.width, 0, 150, cv::COLORMAP_JET, "width")};
-  for (const cv::Mat& tile : tiles) {
+  struct Tile {
+    const cv::Mat& map;
+    double low, high;
+    int colormap;
+    const char* title;
+    double scale;
+    const char* unit;
+  };
+  const Tile tiles[] = {
+      {maps.quality, 0, 1, cv::COLORMAP_JET, "Q", 1, ""},
+      {maps.angle, -kPi / 2, kPi / 2, cv::COLORMAP_HSV, "angle", 180 / kPi, "deg"},
+      {maps.width, 0, 150, cv::COLORMAP_JET, "width", 1, "px"}};
+  const int side = panel.rows;
+  cv::Mat strip;  // below the image: white, as tall as the colour bars
+  for (const Tile& t : tiles) {
+    const cv::Mat tile = heat_map(t.map, t.low, t.high, t.colormap, t.title);
     cv::Mat resized;
-    const int side = panel.rows;
     cv::resize(tile, resized, {side * tile.cols / tile.rows, side}, 0, 0, cv::INTER_NEAREST);
+    const cv::Mat bar = colour_bar(resized.cols, t.low, t.high, t.colormap, t.scale, t.unit);
+    if (strip.empty()) strip = cv::Mat(bar.rows, panel.cols, CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::vconcat(resized, bar, resized);
+    if (panel.rows == side) cv::vconcat(panel, strip, panel);
     cv::hconcat(panel, resized, panel);
   }
   return panel;
