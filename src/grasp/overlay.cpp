@@ -49,7 +49,7 @@ cv::Mat heat_map(const cv::Mat& map, double low, double high, int colormap, cons
 cv::Mat colour_bar(int width, double low, double high, int colormap, double scale,
                    const std::string& unit) {
   if (width < 2) throw ValueError("colour_bar: the width must be at least 2 pixels");
-  const int bar_height = 12, height = 34;
+  const int bar_height = 12, height = kColourBarHeight;
   cv::Mat ramp(1, width, CV_8U);
   for (int x = 0; x < width; ++x)
     ramp.at<unsigned char>(0, x) = cv::saturate_cast<unsigned char>(255.0 * x / (width - 1));

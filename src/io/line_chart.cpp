@@ -142,7 +142,7 @@ cv::Mat draw_line_chart(const std::vector<Series>& series, const ChartOptions& o
     cv::line(image, {x, plot.y + plot.height}, {x, plot.y + plot.height + 5}, black);
     const std::string text = number(t);
     const cv::Size size = text_size(text, tick_scale);
-    const int start = std::clamp(x - size.width / 2, 0, options.width - size.width);
+    const int start = std::max(0, std::min(x - size.width / 2, options.width - size.width));
     if (start <= last_x_text_end + 4) continue;
     put(text, {start, plot.y + plot.height + 10}, tick_scale, grey);
     last_x_text_end = start + size.width;

@@ -1,6 +1,7 @@
 // The ratio sweep: a seed's shared phase 1, the cells, resuming, and each cell's score.
 #include "vqgrasp/train/ratio_sweep.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -191,8 +192,25 @@ struct PretrainPlace {
   bool needed = false;
 };
 
-// Rank 0: every rank's cells, put back in sweep order (cell i was rank i % ranks' j-th).
-std::vector<SweepCell> gather_cells(const std::vector<SweepCell>& mine, std::size_t total,
+// The rank of each cell: in sweep order, each to the rank with the least work so far (ties to
+// the lowest), a cascade's cell counting twice a baseline's (its phase 2 trains decoder and grasp
+// network on top of the frozen encoder: about twice the step time, docs/accuracy.md §14). Every
+// rank computes the same list.
+std::vector<std::size_t> cell_ranks(const std::vector<CellPlace>& places, std::size_t rank_count) {
+  std::vector<double> work(rank_count, 0.0);
+  std::vector<std::size_t> owner;
+  for (const CellPlace& place : places) {
+    const std::size_t r =
+        static_cast<std::size_t>(std::min_element(work.begin(), work.end()) - work.begin());
+    work[r] += models::find_model(place.model)->has_pretraining() ? 2.0 : 1.0;
+    owner.push_back(r);
+  }
+  return owner;
+}
+
+// Rank 0: every rank's cells, put back in sweep order (each rank's in its own sweep order).
+std::vector<SweepCell> gather_cells(const std::vector<SweepCell>& mine,
+                                    const std::vector<std::size_t>& owner,
                                     const Communicator& ranks) {
   json texts = json::array();
   for (const SweepCell& c : mine) texts.push_back(sweep_cell_json(c));
@@ -201,10 +219,10 @@ std::vector<SweepCell> gather_cells(const std::vector<SweepCell>& mine, std::siz
   if (!ranks.is_root()) return cells;
   std::vector<json> per_rank;
   for (const std::string& text : gathered) per_rank.push_back(json::parse(text));
-  const auto n = static_cast<std::size_t>(ranks.size());
-  for (std::size_t i = 0; i < total; ++i)
+  std::vector<std::size_t> next(per_rank.size(), 0);
+  for (const std::size_t r : owner)
     cells.push_back(
-        parse_cell(per_rank[i % n].at(i / n).get<std::string>(), "rank " + std::to_string(i % n)));
+        parse_cell(per_rank[r].at(next[r]++).get<std::string>(), "rank " + std::to_string(r)));
   return cells;
 }
 
@@ -307,12 +325,14 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
       result.pretrain.push_back({p.seed, p.fold, pretrain_seconds(dir)});
   }
 
-  // The cells, cell i on rank i % ranks.
+  // The cells, each on the rank cell_ranks gives it.
   const std::size_t total = places.size();
-  const std::size_t mine = (total + rank_count - 1 - rank) / rank_count;
+  const std::vector<std::size_t> owner = cell_ranks(places, rank_count);
+  const auto mine = static_cast<std::size_t>(std::count(owner.begin(), owner.end(), rank));
   std::size_t done = 0, trained_here = 0;
   double trained_seconds = 0;
-  for (std::size_t i = rank; i < total; i += rank_count) {
+  for (std::size_t i = 0; i < total; ++i) {
+    if (owner[i] != rank) continue;
     const CellPlace& place = places[i];
     const fs::path dir = cell_folder(out, place.model, place.ratio, place.seed, place.fold);
     const std::string name = place.model + " ratio " + ratio_text(place.ratio) + " seed " +
@@ -344,7 +364,7 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
     if (on_cell && rank_count == 1) on_cell(result);
   }
   if (rank_count > 1) {
-    result.cells = gather_cells(result.cells, total, ranks);
+    result.cells = gather_cells(result.cells, owner, ranks);
     if (on_cell && ranks.is_root()) on_cell(result);
   }
   return result;

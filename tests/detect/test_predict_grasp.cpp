@@ -10,6 +10,7 @@
 #include "tool_runner.hpp"
 #include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
+#include "vqgrasp/grasp/overlay.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
 
 namespace vqgrasp {
@@ -36,7 +37,7 @@ TEST_F(CheckpointTools, PredictGraspReturnsWhatEvaluateIouDetects) {
   EXPECT_EQ(summary["missing"].size(), 0u);
   // Overlays carry the three heat maps beside the image.
   const cv::Mat overlay = cv::imread((dir_ / "out" / "overlays" / "pcd0100.png").string());
-  EXPECT_EQ(overlay.size(), cv::Size(640 + 3 * 480, 480));
+  EXPECT_EQ(overlay.size(), cv::Size(640 + 3 * 480, 480 + vqgrasp::grasp::kColourBarHeight));
 
   const data::GraspDataset dataset(kCornell);
   int compared = 0;

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "detect/tool_runner.hpp"
+#include "vqgrasp/grasp/overlay.hpp"
 
 namespace vqgrasp {
 namespace {
@@ -99,7 +100,7 @@ TEST_F(RobotTools, PlanGraspPlansTheGraspPredictGraspDetects) {
   EXPECT_EQ(rows, waypoints.size());
   // The overlay draws the chosen grasp in red beside the maps.
   const cv::Mat overlay = cv::imread((dir_ / "o.png").string());
-  EXPECT_EQ(overlay.size(), cv::Size(640 + 3 * 480, 480));
+  EXPECT_EQ(overlay.size(), cv::Size(640 + 3 * 480, 480 + vqgrasp::grasp::kColourBarHeight));
   const cv::Point2d a(j["grasp"]["corners"][1][0].get<double>(),
                       j["grasp"]["corners"][1][1].get<double>());
   const cv::Point2d b(j["grasp"]["corners"][2][0].get<double>(),

@@ -1,5 +1,5 @@
 # sweep_ratios over two ranks (${MPIRUN} -np 2): 2 models x 1 ratio x 2 seeds on 12 synthetic
-# images (fold 0 of 4), so each rank runs one seed's phase 1 and two cells. Its table1.json holds
+# images (fold 0 of 4), so each rank runs one seed's phase 1; rank 0 three cells, rank 1 one. Its table1.json holds
 # the cells of the same sweep run by one process, figure for figure; run again, it resumes: the
 # cells are read back, one whose result was lost is scored again, nothing is trained anew.
 include(${CMAKE_CURRENT_LIST_DIR}/synthetic_data.cmake)
@@ -42,9 +42,16 @@ list(LENGTH opening openings)
 if(NOT openings EQUAL 1)
   message(FATAL_ERROR "the opening line came ${openings} times, not once (rank 0): ${err}")
 endif()
+# The cells by work, a cascade's counting twice: seed 1's ggcnn2 to rank 0, its rggcnn2 to rank 1,
+# then seed 2's ggcnn2 and (at equal work) its rggcnn2 to rank 0.
 foreach(rank 0 1)
-  if(NOT err MATCHES "sweep rank ${rank}: 2/2 cells done")
-    message(FATAL_ERROR "rank ${rank} did not run two cells: ${err}")
+  if(rank EQUAL 0)
+    set(cells 3)
+  else()
+    set(cells 1)
+  endif()
+  if(NOT err MATCHES "sweep rank ${rank}: ${cells}/${cells} cells done")
+    message(FATAL_ERROR "rank ${rank} did not run ${cells} cells: ${err}")
   endif()
   math(EXPR seed "${rank} + 1")
   if(NOT err MATCHES "sweep rank ${rank}: phase 1 for seed ${seed}")

@@ -20,10 +20,13 @@ cv::Mat draw_grasps(const cv::Mat& bgr, const std::vector<GraspRectangle>& truth
 /// OpenCV's `colormap`, labelled with `title`.
 cv::Mat heat_map(const cv::Mat& map, double low, double high, int colormap, const char* title);
 
-/// A CV_8UC3 strip `width` wide: `colormap` from `low` (left) to `high` (right), and below it
-/// the values at both ends (set in by 8 pixels, so that bars side by side keep their labels
-/// apart) and the middle, `scale` times each value (radians shown in degrees, say), with `unit`
-/// after the last.
+/// The height of a colour bar (its ramp and labels), which overlay_panel adds below the image.
+inline constexpr int kColourBarHeight = 34;
+
+/// A CV_8UC3 strip `width` wide and kColourBarHeight tall: `colormap` from `low` (left) to `high`
+/// (right), and below it the values at both ends (set in by 8 pixels, so that bars side by side
+/// keep their labels apart) and the middle, `scale` times each value (radians shown in degrees,
+/// say), with `unit` after the last.
 cv::Mat colour_bar(int width, double low, double high, int colormap, double scale,
                    const std::string& unit);
 

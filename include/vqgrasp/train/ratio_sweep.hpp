@@ -92,8 +92,9 @@ using SweepCallback = std::function<void(const SweepResult&)>;
 /// one seed, no folds or a fold without test images.
 /// Over several `ranks` (every rank calls it alike, `out` on a file system they share), each run
 /// is one rank's alone: phase 1 j (in sweep order: seed, fold) on rank j % ranks, all of them
-/// before any cell, then cell i (in sweep order) on rank i % ranks. The root gathers every cell
-/// and returns the whole result; another rank returns its own cells (and the phase-1 runs).
+/// before any cell, then each cell (in sweep order) on the rank with the least work so far, a
+/// cascade's cell counting twice a baseline's. The root gathers every cell and returns the whole
+/// result; another rank returns its own cells (and the phase-1 runs).
 SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data::Split>& folds,
                       const SweepOptions& options, const std::filesystem::path& out,
                       const SweepCallback& on_cell = {},
