@@ -146,11 +146,12 @@ TrainOptions cell_options(const SweepOptions& options, const json& base_options,
 }
 
 // Trains (or resumes) the cell in `dir` on the fold's training images and scores its best
-// checkpoint on the fold's test images.
+// checkpoint on the fold's test images. Its wall time is its epochs' (those before a resumption
+// included) and the scoring's.
 SweepCell train_cell(const data::GraspDataset& dataset, const data::Split& fold, int fold_number,
                      const TrainOptions& o, const fs::path& dir) {
-  const auto start = Clock::now();
   const TrainingRun run = train_or_resume(dataset, fold.train, o, dir);
+  const auto start = Clock::now();
   const detect::GraspDetector detector(dir / kBestCheckpoint);
   const detect::Evaluation e =
       detect::evaluate(dataset, fold.test, [&](const data::Sample& sample) {
@@ -168,11 +169,14 @@ SweepCell train_cell(const data::GraspDataset& dataset, const data::Split& fold,
   cell.successes = static_cast<std::size_t>(e.summary.successes);
   cell.labelled_images = run.partition.labelled.size();
   cell.best_val_accuracy = run.best_val_accuracy;
-  for (const EpochRecord& r : run.history) cell.grasp_epochs += r.phase == "grasp" ? 1 : 0;
+  for (const EpochRecord& r : run.history) {
+    cell.grasp_epochs += r.phase == "grasp" ? 1 : 0;
+    cell.seconds += r.seconds;
+  }
   for (const detect::ImageResult& image : e.images)
     cell.per_image.push_back(
         {image.folder.empty() ? image.id : image.folder + "/" + image.id, image.score.success});
-  cell.seconds = seconds_since(start);
+  cell.seconds += seconds_since(start);
   write_text_atomically(dir / kCellResult, sweep_cell_json(cell) + "\n");
   return cell;
 }

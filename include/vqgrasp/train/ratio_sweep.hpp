@@ -54,7 +54,7 @@ struct SweepCell {
   std::size_t labelled_images = 0;
   double best_val_accuracy = -1;  ///< -1 without validation
   int grasp_epochs = 0;           ///< phase-2 epochs run (fewer than asked when stopped early)
-  double seconds = 0;             ///< phase 2 and scoring (phase 1 is the fold's, shared)
+  double seconds = 0;             ///< phase 2's epochs and scoring (phase 1 is the fold's, shared)
   std::vector<ImageOutcome> per_image;  ///< in test order
 };
 
