@@ -64,6 +64,9 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", sweep.seeds, "seeds 1..N per cell (mean ± sd when N > 1)")
       ->check(tools::at_least(1));
   app.add_option("--out", out_dir, "folder for every run and table1.md/json/png");
+  app.add_flag("--finished-only", sweep.finished_only,
+               "train nothing: write table1.md/json/png from the cells already finished in --out "
+               "(the report of a study still under way; one process)");
   return tools::run_tool(app, argc, argv, [&] {
     tools::apply_training_flags(flags, sweep.train);
     sweep.models.clear();
@@ -110,7 +113,7 @@ int main(int argc, char** argv) {
     }
     std::size_t test_images = 0;
     for (const data::Split& p : parts) test_images += p.test.size();
-    const train::SweepContext context{fs::absolute(data_path).string(), split,
+    const train::SweepContext context{fs::absolute(data_path).lexically_normal().string(), split,
                                       parts.front().train.size(), test_images,
                                       static_cast<int>(parts.size())};
     const Communicator& ranks = Communicator::world();

@@ -268,6 +268,9 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
         throw ValueError("sweep: labelled ratio " + std::to_string(r) + " is not in (0, 1]");
   }
   if (options.seeds < 1) throw ValueError("sweep: at least one seed");
+  if (options.finished_only && ranks.size() > 1)
+    throw ValueError("sweep: reading the finished cells alone needs one process, not " +
+                     std::to_string(ranks.size()));
   if (folds.empty()) throw ValueError("sweep: no split to train and test on");
   for (const data::Split& fold : folds)
     if (fold.test.empty()) throw ValueError("sweep: a split has no test images");
@@ -306,7 +309,7 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
   for (std::size_t j = rank; j < pretrains.size(); j += rank_count) {
     const PretrainPlace& p = pretrains[j];
     const fs::path dir = pretrain_folder(out, p.seed, p.fold);
-    if (!p.needed || fs::exists(dir / kCellResult)) continue;
+    if (!p.needed || fs::exists(dir / kCellResult) || options.finished_only) continue;
     if (!fs::exists(dir / kPretrainedCheckpoint)) {
       TrainOptions o = options.train;
       o.model = "rggcnn2";
@@ -344,6 +347,8 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
                              (place.fold > 0 ? " fold " + std::to_string(place.fold) : "");
     if (fs::exists(dir / kCellResult)) {
       result.cells.push_back(read_cell(dir / kCellResult));
+    } else if (options.finished_only) {
+      continue;
     } else {
       std::cerr << who + ": cell " + std::to_string(i + 1) + "/" + std::to_string(total) + ": " +
                        name + "\n";
@@ -367,6 +372,7 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
     std::cerr << line;
     if (on_cell && rank_count == 1) on_cell(result);
   }
+  if (options.finished_only && on_cell && rank_count == 1) on_cell(result);
   if (rank_count > 1) {
     result.cells = gather_cells(result.cells, owner, ranks);
     if (on_cell && ranks.is_root()) on_cell(result);

@@ -99,6 +99,17 @@ execute_process(COMMAND ${folds} RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIA
 if(NOT status EQUAL 0 OR err MATCHES "phase 1 for seed" OR err MATCHES "epoch 1/")
   message(FATAL_ERROR "the finished cross-validation ran again (${status}): ${err}")
 endif()
+# --finished-only on a study with one cell's result gone: the table holds the 7 others and
+# nothing is trained.
+file(REMOVE ${WORK_DIR}/folds/ggcnn2-ratio1-seed1-fold2/result.json)
+execute_process(COMMAND ${folds} --finished-only RESULT_VARIABLE status OUTPUT_QUIET
+                ERROR_VARIABLE err)
+file(READ ${WORK_DIR}/folds/table1.json table)
+string(JSON cells LENGTH "${table}" cells)
+if(NOT status EQUAL 0 OR NOT cells EQUAL 7 OR err MATCHES "epoch 1/"
+   OR EXISTS ${WORK_DIR}/folds/ggcnn2-ratio1-seed1-fold2/result.json)
+  message(FATAL_ERROR "--finished-only should report 7 cells and train none (${status}): ${err}")
+endif()
 execute_process(COMMAND ${SWEEP} --folds 2 --split image RESULT_VARIABLE status OUTPUT_QUIET
                 ERROR_VARIABLE err)
 if(NOT status EQUAL 2 OR NOT err MATCHES "--folds and --split")

@@ -28,6 +28,9 @@ struct SweepOptions {
   /// Per model, the ratios it runs at instead of `ratios` (GGCNN at 1.0 alone, say).
   std::map<std::string, std::vector<double>> model_ratios;
   int seeds = 1;  ///< seeds 1..seeds
+  /// Train nothing: read back the finished cells (and phase 1 runs) alone, so that the report of
+  /// a study still under way can be written.
+  bool finished_only = false;
   /// Everything else a run takes (epochs, batches, sizes, augmentation, learning rates); its
   /// model, ratio, seed, pretrained and pretrain_only are set per run. Its model_options'
   /// "vqvae" object (if any) configures the shared VQ-VAE.
