@@ -37,9 +37,39 @@ nlohmann::ordered_json number_or_null(double value) {
   return std::isnan(value) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(value);
 }
 
-std::string fixed(double value) {
+// The quartiles (linear interpolation between order statistics, as numpy's default).
+OpeningRatios quartiles(std::vector<double> values) {
+  OpeningRatios q;
+  q.images = values.size();
+  if (values.empty()) return q;
+  std::sort(values.begin(), values.end());
+  const auto at = [&](double p) {
+    const double position = p * static_cast<double>(values.size() - 1);
+    const auto below = static_cast<std::size_t>(std::floor(position));
+    const std::size_t above = std::min(below + 1, values.size() - 1);
+    return values[below] +
+           (position - static_cast<double>(below)) * (values[above] - values[below]);
+  };
+  q.q1 = at(0.25);
+  q.median = at(0.5);
+  q.q3 = at(0.75);
+  return q;
+}
+
+// The top-1 detection's opening over that of the true rectangle nearest it (by centre).
+double opening_ratio(const std::vector<grasp::GraspRectangle>& detections,
+                     const std::vector<grasp::GraspRectangle>& truths) {
+  if (detections.empty() || truths.empty()) return std::nan("");
+  const cv::Point2d centre = detections.front().centre();
+  const grasp::GraspRectangle* nearest = &truths.front();
+  for (const grasp::GraspRectangle& t : truths)
+    if (cv::norm(t.centre() - centre) < cv::norm(nearest->centre() - centre)) nearest = &t;
+  return nearest->opening() > 0 ? detections.front().opening() / nearest->opening() : std::nan("");
+}
+
+std::string fixed(double value, int decimals = 3) {
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3f", value);
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
   return buffer;
 }
 }  // namespace
@@ -61,7 +91,7 @@ Evaluation evaluate(const data::GraspDataset& dataset, const std::vector<std::si
   out.options = options;
   ProgressLine progress("evaluate", static_cast<std::int64_t>(indices.size()));
   std::vector<grasp::ImageScore> scores;
-  std::vector<double> peaks;
+  std::vector<double> peaks, ratios;
   for (std::size_t k = 0; k < indices.size(); ++k) {
     const data::Sample& sample = dataset[indices[k]];
     const std::optional<ImagePrediction> prediction = predict(sample);
@@ -75,6 +105,8 @@ Evaluation evaluate(const data::GraspDataset& dataset, const std::vector<std::si
     if (prediction) {
       result.detected = !prediction->grasps.empty();
       if (!result.detected) ++out.undetected;
+      result.opening_ratio = opening_ratio(prediction->grasps, sample.positives);
+      if (!std::isnan(result.opening_ratio)) ratios.push_back(result.opening_ratio);
       if (!prediction->maps.quality.empty()) {
         double peak = 0.0;
         cv::minMaxLoc(prediction->maps.quality, nullptr, &peak);
@@ -91,6 +123,7 @@ Evaluation evaluate(const data::GraspDataset& dataset, const std::vector<std::si
   progress.finish();
   out.summary = grasp::summarise(scores);
   out.quality_peaks = spread(peaks);
+  out.opening_ratios = quartiles(ratios);
   return out;
 }
 
@@ -106,6 +139,10 @@ std::string to_json(const Evaluation& e, int indent) {
                        {"min", number_or_null(e.quality_peaks.min)},
                        {"median", number_or_null(e.quality_peaks.median)},
                        {"max", number_or_null(e.quality_peaks.max)}};
+  j["opening_ratio"] = {{"images", e.opening_ratios.images},
+                        {"q1", number_or_null(e.opening_ratios.q1)},
+                        {"median", number_or_null(e.opening_ratios.median)},
+                        {"q3", number_or_null(e.opening_ratios.q3)}};
   j["top_n"] = e.options.top_n;
   j["iou"] = e.options.iou_method == grasp::IouMethod::kExact ? "exact" : "rasterised";
   j["per_image"] = nlohmann::ordered_json::array();
@@ -118,6 +155,7 @@ std::string to_json(const Evaluation& e, int indent) {
     row["missing"] = r.missing;
     row["detected"] = r.detected;
     row["quality_peak"] = number_or_null(r.quality_peak);
+    row["opening_ratio"] = number_or_null(r.opening_ratio);
     j["per_image"].push_back(row);
   }
   return j.dump(indent);
@@ -126,13 +164,15 @@ std::string to_json(const Evaluation& e, int indent) {
 std::string to_csv(const Evaluation& e) {
   std::ostringstream out;
   out.precision(17);
-  out << "id,folder,success,best_iou,angle_error_deg,missing,detected,quality_peak\n";
+  out << "id,folder,success,best_iou,angle_error_deg,missing,detected,quality_peak,opening_ratio\n";
   for (const ImageResult& r : e.images) {
     out << r.id << ',' << r.folder << ',' << (r.score.success ? 1 : 0) << ',' << r.score.best_iou
         << ',';
     if (!std::isnan(r.score.angle_error)) out << rad_to_deg(r.score.angle_error);
     out << ',' << (r.missing ? 1 : 0) << ',' << (r.detected ? 1 : 0) << ',';
     if (!std::isnan(r.quality_peak)) out << r.quality_peak;
+    out << ',';
+    if (!std::isnan(r.opening_ratio)) out << r.opening_ratio;
     out << '\n';
   }
   return out.str();
@@ -148,6 +188,9 @@ std::string describe(const Evaluation& e) {
   if (e.quality_peaks.images > 0)
     text += "; Q peak min " + fixed(e.quality_peaks.min) + ", median " +
             fixed(e.quality_peaks.median) + ", max " + fixed(e.quality_peaks.max);
+  if (e.opening_ratios.images > 0)
+    text += "; opening ratio median " + fixed(e.opening_ratios.median, 2) + " (quartiles " +
+            fixed(e.opening_ratios.q1, 2) + "-" + fixed(e.opening_ratios.q3, 2) + ")";
   if (!e.missing.empty()) {
     text += "; no prediction for " + std::to_string(e.missing.size()) + ":";
     for (const std::string& id : e.missing) text += " " + id;

@@ -214,6 +214,38 @@ TEST_F(EvaluateIou, CountsUndetectedImagesAndSpreadsTheQPeaks) {
   EXPECT_NEAR(j["per_image"][1]["quality_peak"].get<double>(), 0.3, 1e-6);
 }
 
+// Predictions that are each image's first positive widened by 1.5, 2 and 1 (then again 1.5): the
+// ratios are those factors (the nearest true rectangle is the one widened), their quartiles
+// 1.375 / 1.5 / 1.625, and an image without a detection has none.
+TEST_F(EvaluateIou, OpeningRatiosCompareTheTopDetectionWithTheNearestTruth) {
+  const data::GraspDataset dataset(kCornell);
+  const std::vector<std::size_t> first_five{0, 1, 2, 3, 4};
+  const double factors[] = {1.5, 2.0, 1.0, 1.5, 0.0};
+  const detect::Predictor predict = [&](const data::Sample& s) {
+    detect::ImagePrediction p;
+    const std::size_t i = static_cast<std::size_t>(&s - &dataset[0]);
+    if (factors[i] > 0) {
+      grasp::Grasp g = s.positives.front().as_grasp();
+      g.opening *= factors[i];
+      p.grasps.push_back(g.as_rectangle());
+    }
+    return std::optional<detect::ImagePrediction>(p);
+  };
+  const detect::Evaluation e = detect::evaluate(dataset, first_five, predict);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(e.images[i].opening_ratio, factors[i], 1e-9);
+  EXPECT_TRUE(std::isnan(e.images[4].opening_ratio));
+  EXPECT_EQ(e.opening_ratios.images, 4u);
+  EXPECT_NEAR(e.opening_ratios.q1, 1.375, 1e-9);
+  EXPECT_NEAR(e.opening_ratios.median, 1.5, 1e-9);
+  EXPECT_NEAR(e.opening_ratios.q3, 1.625, 1e-9);
+  EXPECT_NE(detect::describe(e).find("opening ratio median 1.50 (quartiles 1.3"),
+            std::string::npos)
+      << detect::describe(e);
+  const Json j = Json::parse(detect::to_json(e));
+  EXPECT_NEAR(j["opening_ratio"]["median"].get<double>(), 1.5, 1e-9);
+  EXPECT_TRUE(j["per_image"][4]["opening_ratio"].is_null());
+}
+
 TEST_F(EvaluateIou, PredictionFilesHaveNoQPeaks) {
   const data::GraspDataset dataset(kCornell);
   write_predictions(dataset, [](const GraspRectangle& r) { return r; });
@@ -237,7 +269,9 @@ TEST_F(EvaluateIou, OutWritesCsvJsonAndOverlays) {
   std::ifstream csv(dir_ / "out" / "results.csv");
   std::string header, line;
   std::getline(csv, header);
-  EXPECT_EQ(header, "id,folder,success,best_iou,angle_error_deg,missing,detected,quality_peak");
+  EXPECT_EQ(
+      header,
+      "id,folder,success,best_iou,angle_error_deg,missing,detected,quality_peak,opening_ratio");
   int rows = 0;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 4);  // fold 0 of 5 over 20 images
