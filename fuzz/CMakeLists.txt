@@ -11,7 +11,8 @@ function(vqg_add_fuzz_target name lib)
   vqg_configure_executable(fuzz_${name})
 endfunction()
 
-foreach(name IN ITEMS safetensors rectangle_file point_cloud prediction_file options)
+foreach(name IN ITEMS safetensors rectangle_file point_cloud prediction_file options
+                    torch_checkpoint)
   vqg_add_fuzz_target(${name} vqgrasp::vqgrasp)
 endforeach()
 foreach(name IN ITEMS camera mapping observations)

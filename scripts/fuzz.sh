@@ -28,6 +28,8 @@ scratch=$(mktemp -d "$([ -d /dev/shm ] && echo /dev/shm || echo "$PWD")/vqgrasp_
 trap 'rm -rf "$seeds" "$scratch"' EXIT
 ./make_kinematics_seed_corpora "$seeds"
 [ -x make_seed_corpora ] && ./make_seed_corpora "$seeds"
+mkdir -p "$seeds/torch_checkpoint"
+cp ../../tests/fixtures/torch/*.pt "$seeds/torch_checkpoint/"
 mkdir -p corpus findings
 export TMPDIR=$scratch
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1

@@ -1,1 +1,2 @@
-target_sources(vqgrasp PRIVATE line_chart.cpp png_file.cpp safetensors.cpp)
+target_sources(vqgrasp PRIVATE line_chart.cpp png_file.cpp safetensors.cpp torch_checkpoint.cpp
+                               torch_pickle.cpp)

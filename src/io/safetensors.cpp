@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "half_float.hpp"
 #include "vqgrasp/support/atomic_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -32,30 +33,6 @@ std::uint64_t read_u64_le(const unsigned char* bytes) {
   std::uint64_t v = 0;
   for (int i = 7; i >= 0; --i) v = (v << 8) | bytes[i];
   return v;
-}
-
-float half_to_float(std::uint16_t h) {
-  const std::uint32_t sign = (h & 0x8000u) << 16;
-  std::uint32_t exponent = (h >> 10) & 0x1f, mantissa = h & 0x3ffu, bits;
-  if (exponent == 0) {
-    if (mantissa == 0) {
-      bits = sign;
-    } else {  // subnormal
-      exponent = 127 - 15 + 1;
-      while ((mantissa & 0x400u) == 0) {
-        mantissa <<= 1;
-        --exponent;
-      }
-      bits = sign | (exponent << 23) | ((mantissa & 0x3ffu) << 13);
-    }
-  } else if (exponent == 31) {
-    bits = sign | 0x7f800000u | (mantissa << 13);
-  } else {
-    bits = sign | ((exponent - 15 + 127) << 23) | (mantissa << 13);
-  }
-  float f;
-  std::memcpy(&f, &bits, 4);
-  return f;
 }
 
 std::size_t dtype_bytes(const std::string& dtype) {
@@ -93,7 +70,7 @@ void convert(const std::string& dtype, const unsigned char* src, std::int64_t n,
     for (std::int64_t i = 0; i < n; ++i) {
       const std::uint16_t h = static_cast<std::uint16_t>(src[2 * i] | (src[2 * i + 1] << 8));
       if (dtype == "F16") {
-        dst[i] = half_to_float(h);
+        dst[i] = detail::half_to_float(h);
       } else {
         const std::uint32_t bits = static_cast<std::uint32_t>(h) << 16;
         std::memcpy(dst + i, &bits, 4);
