@@ -63,6 +63,7 @@ cv::Mat draw_line_chart(const std::vector<Series>& series, const ChartOptions& o
     }
   }
   if (!std::isfinite(x_min)) x_min = 0, x_max = 1, y_min = 0, y_max = 1;
+  if (options.x_low < options.x_high) x_min = options.x_low, x_max = options.x_high;
   if (x_max - x_min < 1e-12) x_min -= 0.5, x_max += 0.5;
   if (y_max - y_min < 1e-12) y_min -= 0.5, y_max += 0.5;
   const double pad = 0.05 * (y_max - y_min);

@@ -344,13 +344,17 @@ void write_sweep_report(const fs::path& out, const SweepResult& result, const Sw
 
   // table1.png
   std::vector<io::Series> series;
-  for (const std::string& model : options.models) {
+  for (std::size_t k = 0; k < options.models.size(); ++k) {
+    const std::string& model = options.models[k];
     io::Series s;
     s.label = model;
+    // Each model a little to the side of the ratio, so that error bars at one ratio stay apart.
+    const double dodge =
+        0.012 * (static_cast<double>(k) - static_cast<double>(options.models.size() - 1) / 2);
     for (double r : ratios) {
       const SweepSummary* m = find_row(summary, model, r);
       if (!m) continue;
-      s.x.push_back(r);
+      s.x.push_back(r + dodge);
       s.y.push_back(m->mean);
       double low = m->mean - m->sd, high = m->mean + m->sd;
       if (const PooledCell* c = several ? nullptr : find_row(pooled, model, r))
@@ -374,7 +378,7 @@ void write_sweep_report(const fs::path& out, const SweepResult& result, const Sw
   const cv::Mat chart = io::draw_line_chart(
       series, {"Cornell accuracy against the labelled ratio" +
                    std::string(several ? " (mean, error bars ±1 sd)" : " (95% Wilson CI)"),
-               "labelled ratio", "accuracy (%)", 800, 500});
+               "labelled ratio", "accuracy (%)", 800, 500, false, 0, 1.05});
   std::vector<unsigned char> png;
   if (!cv::imencode(".png", chart, png))
     throw FileError((out / "table1.png").string(), "cannot encode the chart");

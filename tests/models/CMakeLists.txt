@@ -1,4 +1,5 @@
 vqg_add_test(test_models SOURCES test_models.cpp test_pytorch_models.cpp test_checkpoint.cpp
+                         test_torch_import.cpp
              LIBS vqgrasp::vqgrasp)
 
 # The tool's model summary (training itself is tested in tests/train).

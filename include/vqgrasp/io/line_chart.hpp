@@ -28,6 +28,8 @@ struct ChartOptions {
   int width = 800;
   int height = 500;
   bool log_y = false;  ///< a logarithmic y axis (values must be positive)
+  /// The x axis' range; when low >= high (the default), the data's.
+  double x_low = 0, x_high = 0;
 };
 
 /// Where the chart put its parts: the plot area and the box of every text it drew.
