@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
     const auto model = models::import_torch_checkpoint(input, options);
     models::CheckpointInfo info;
     info.phase = "imported";
-    info.extra = data::preprocessing_metadata(models::dougsm_preprocessing());
+    info.extra = data::preprocessing_metadata(data::dougsm_ggcnn_preprocessing());
     info.extra["source"] = std::filesystem::path(input).filename().string();
     models::save_checkpoint(output, *model, info);
     std::size_t values = 0;

@@ -24,6 +24,14 @@ std::map<std::string, std::string> preprocessing_metadata(const SampleOptions& o
           {"normalisation", kNormalisation}};
 }
 
+SampleOptions dougsm_ggcnn_preprocessing() {
+  SampleOptions o;
+  o.input = InputKind::kDepth;
+  o.crop.crop_size = 300;
+  o.crop.output_size = 300;
+  return o;
+}
+
 StoredPreprocessing read_preprocessing(const std::map<std::string, std::string>& metadata,
                                        const std::string& file) {
   StoredPreprocessing stored;

@@ -61,12 +61,4 @@ std::shared_ptr<GraspModel> import_torch_checkpoint(const std::filesystem::path&
   return model;
 }
 
-data::SampleOptions dougsm_preprocessing() {
-  data::SampleOptions o;
-  o.input = data::InputKind::kDepth;
-  o.crop.crop_size = 300;
-  o.crop.output_size = 300;
-  return o;
-}
-
 }  // namespace vqgrasp::models

@@ -238,8 +238,7 @@ TEST_F(EvaluateIou, OpeningRatiosCompareTheTopDetectionWithTheNearestTruth) {
   EXPECT_NEAR(e.opening_ratios.q1, 1.375, 1e-9);
   EXPECT_NEAR(e.opening_ratios.median, 1.5, 1e-9);
   EXPECT_NEAR(e.opening_ratios.q3, 1.625, 1e-9);
-  EXPECT_NE(detect::describe(e).find("opening ratio median 1.50 (quartiles 1.3"),
-            std::string::npos)
+  EXPECT_NE(detect::describe(e).find("opening ratio median 1.50 (quartiles 1.3"), std::string::npos)
       << detect::describe(e);
   const Json j = Json::parse(detect::to_json(e));
   EXPECT_NEAR(j["opening_ratio"]["median"].get<double>(), 1.5, 1e-9);

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 
+#include "vqgrasp/data/preprocessing.hpp"
 #include "vqgrasp/io/torch_checkpoint.hpp"
 #include "vqgrasp/models/ggcnn2.hpp"
 #include "vqgrasp/models/torch_import.hpp"
@@ -52,8 +53,8 @@ TEST(TorchImport, DougsmsReleasedGgcnn2AndGgcnn) {
   } catch (const ValueError& e) {
     EXPECT_NE(std::string(e.what()).find(g1.string()), std::string::npos) << e.what();
   }
-  EXPECT_EQ(dougsm_preprocessing().input, data::InputKind::kDepth);
-  EXPECT_EQ(dougsm_preprocessing().crop.crop_size, 300);
+  EXPECT_EQ(data::dougsm_ggcnn_preprocessing().input, data::InputKind::kDepth);
+  EXPECT_EQ(data::dougsm_ggcnn_preprocessing().crop.crop_size, 300);
 }
 
 TEST(TorchImport, AStateDictOfAnotherNetworkNamesWhatIsMissing) {

@@ -97,6 +97,9 @@ class BadInput : public ::testing::Test {
         slurp(fs::path(VQG_SOURCE_DIR) / "data/cameras/realsense_d435_640x480.yaml");
     replace_all(camera, "data: [ 615.0,", "data: [ .nan,");
     dir_.write("nan_camera.yaml", camera);
+    const fs::path torch = fs::path(VQG_SOURCE_DIR) / "tests/fixtures/torch";
+    dir_.write("calls_os_system.pt", slurp(torch / "calls_os_system.pt"));
+    dir_.write("other_network.pt", slurp(torch / "state_dict_zip.pt"));
     const std::vector<std::string> rows = lines_of(slurp(w / "observations.csv"));
     dir_.write("header_only.csv", rows.at(0) + "\n");
     dir_.write("nan_observations.csv", rows.at(0) + "\n" + rows.at(1) + "\nnan" +
@@ -218,6 +221,14 @@ std::vector<Case> cases() {
       {"simulate_grasp_chain", "--checkpoint: corrupt header",
        "--scenes 2 --checkpoint W/corrupt.safetensors", "corrupt.safetensors"},
       {"simulate_grasp_chain", "--scenes 0", "--scenes 0", "--scenes"},
+      {"import_checkpoint", "input: a pickle that calls os.system",
+       "--model ggcnn2 W/calls_os_system.pt W/out.safetensors", "calls_os_system.pt"},
+      {"import_checkpoint", "input: a state dict of another network",
+       "--model ggcnn2 W/other_network.pt W/out.safetensors", "other_network.pt"},
+      {"import_checkpoint", "input: not a torch file", "--model ggcnn W/not_an_image.png W/o.st",
+       "not_an_image.png"},
+      {"import_checkpoint", "--dilations of one number",
+       "--model ggcnn2 --dilations 2 W/other_network.pt W/out.safetensors", "--dilations"},
   };
 }
 

@@ -29,6 +29,10 @@ struct StoredPreprocessing {
 /// samples prepared with `options`.
 std::map<std::string, std::string> preprocessing_metadata(const SampleOptions& options);
 
+/// What dougsm/ggcnn trained its released GG-CNN and GG-CNN2 on: depth, 300 x 300 crops fed as
+/// they are (the library's normalisation, as GGCNN's).
+SampleOptions dougsm_ggcnn_preprocessing();
+
 /// Reads those entries from `metadata` (other keys are ignored). FileError naming `file` and the
 /// key when a value is malformed: an unknown input kind, a size that is not a positive whole
 /// number, a width scale that is not a positive number.

@@ -11,7 +11,6 @@
 #include <memory>
 #include <string>
 
-#include "vqgrasp/data/sample_prep.hpp"
 #include "vqgrasp/models/model.hpp"
 
 namespace vqgrasp::models {
@@ -25,8 +24,5 @@ struct TorchImportOptions {
 /// file with every missing and unexpected name (or shape) when it does not hold that model.
 std::shared_ptr<GraspModel> import_torch_checkpoint(const std::filesystem::path& file,
                                                     const TorchImportOptions& options);
-
-/// What dougsm/ggcnn trained its released networks on: depth, 300 x 300 crops fed as they are.
-data::SampleOptions dougsm_preprocessing();
 
 }  // namespace vqgrasp::models
