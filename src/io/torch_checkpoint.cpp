@@ -108,7 +108,8 @@ Tensor gather(const PickleValue& view, Storages& storages, const std::string& na
   const StorageInfo& s = storages.at(view.storage->text);
   *type = s.type;
   const std::string where = source + ": " + name;
-  if (s.bytes.size() != static_cast<std::size_t>(s.numel) * element_size(s.type, source))
+  const std::size_t esize = element_size(s.type, source);
+  if (s.bytes.size() % esize != 0 || s.bytes.size() / esize != static_cast<std::size_t>(s.numel))
     throw FileError(source, name + ": storage " + s.key + " holds " +
                                 std::to_string(s.bytes.size()) + " bytes, not " +
                                 std::to_string(s.numel) + " elements");
@@ -238,9 +239,10 @@ TorchCheckpoint read_legacy(const std::string& bytes, const std::string& source)
     if (count != s.numel)
       throw FileError(source, "storage " + s.key + " holds " + std::to_string(count) +
                                   " elements where its tensors say " + std::to_string(s.numel));
-    const std::size_t size = static_cast<std::size_t>(count) * element_size(s.type, source);
-    if (count < 0 || bytes.size() - at < size)
+    const std::size_t esize = element_size(s.type, source);
+    if (count < 0 || static_cast<std::size_t>(count) > (bytes.size() - at) / esize)
       throw FileError(source, "truncated inside storage " + s.key);
+    const std::size_t size = static_cast<std::size_t>(count) * esize;
     s.bytes = data.substr(at, size);
     at += size;
   }
