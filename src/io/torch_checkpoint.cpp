@@ -113,6 +113,7 @@ Tensor gather(const PickleValue& view, Storages& storages, const std::string& na
     throw FileError(source, name + ": storage " + s.key + " holds " +
                                 std::to_string(s.bytes.size()) + " bytes, not " +
                                 std::to_string(s.numel) + " elements");
+  if (view.sizes.size() > 32) throw FileError(source, name + ": a view of more than 32 dimensions");
   // The furthest element the view reaches must lie inside the storage.
   std::int64_t numel = 1, last = view.storage_offset;
   for (std::size_t d = 0; d < view.sizes.size(); ++d) {
