@@ -20,13 +20,14 @@ add_test(NAME tools.train_rggcnn2_end_to_end
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_train_tool.cmake)
 set_tests_properties(tools.train_rggcnn2_end_to_end PROPERTIES TIMEOUT 600)
 
-# sweep_ratios: a 2-model x 2-ratio x 1-seed sweep on tiny synthetic data, then its resumption.
+# sweep_ratios: a 2-model x 2-ratio x 1-seed sweep on tiny synthetic data, its resumption, then a
+# 2-fold cross-validation of 8 more cells (hence the longer timeout, for the sanitized build).
 add_test(NAME tools.sweep_ratios_tiny
          COMMAND ${CMAKE_COMMAND} -DSWEEP=$<TARGET_FILE:sweep_ratios>
                  -DMAKE_DATA=$<TARGET_FILE:make_synthetic_cornell>
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_tool
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_sweep_tool.cmake)
-set_tests_properties(tools.sweep_ratios_tiny PROPERTIES TIMEOUT 300)
+set_tests_properties(tools.sweep_ratios_tiny PROPERTIES TIMEOUT 900)
 
 # Data parallelism and the distributed sweep under mpirun (builds with VQG_WITH_MPI): each test
 # launches its ranks with one thread each, also as root (Open MPI's documented variables).

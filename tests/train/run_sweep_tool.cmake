@@ -2,7 +2,8 @@
 # (fold 0 of 4 tested: 9 training, 3 test images). Checks table1.md (a row per model, the
 # paper's RGGCNN2 figure beside its cell), table1.json (4 cells, phase 1 once) and table1.png;
 # then that a second run resumes: every finished cell is read back, and a cell whose result was
-# lost is scored again from its run folder without training anew.
+# lost is scored again from its run folder without training anew; then a 2-fold cross-validation
+# (pooled and paired rows over all 12 images, --finished-only, --folds with --split refused).
 include(${CMAKE_CURRENT_LIST_DIR}/synthetic_data.cmake)
 make_synthetic_data(${WORK_DIR}/data 12 4)
 set(sweep ${SWEEP} --data ${WORK_DIR}/data --split kfold:4:0 --models ggcnn2,rggcnn2
