@@ -19,16 +19,24 @@ std::string percent(double fraction) {
   std::snprintf(buffer, sizeof buffer, "%.1f%%", 100 * fraction);
   return buffer;
 }
-// Minimum, median (the mean of the middle two for an even count) and maximum.
+// The p-quantile of sorted, non-empty `values`: linear interpolation between order statistics
+// (numpy's default), so the median of an even count is the mean of the middle two.
+double quantile(const std::vector<double>& values, double p) {
+  const double position = p * static_cast<double>(values.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(position));
+  const std::size_t above = std::min(below + 1, values.size() - 1);
+  return values[below] + (position - static_cast<double>(below)) * (values[above] - values[below]);
+}
+
+// Minimum, median and maximum.
 QualityPeaks spread(std::vector<double> values) {
   QualityPeaks q;
   q.images = values.size();
   if (values.empty()) return q;
   std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
   q.min = values.front();
   q.max = values.back();
-  q.median = n % 2 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2;
+  q.median = quantile(values, 0.5);
   return q;
 }
 
@@ -37,22 +45,15 @@ nlohmann::ordered_json number_or_null(double value) {
   return std::isnan(value) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(value);
 }
 
-// The quartiles (linear interpolation between order statistics, as numpy's default).
+// The quartiles.
 OpeningRatios quartiles(std::vector<double> values) {
   OpeningRatios q;
   q.images = values.size();
   if (values.empty()) return q;
   std::sort(values.begin(), values.end());
-  const auto at = [&](double p) {
-    const double position = p * static_cast<double>(values.size() - 1);
-    const auto below = static_cast<std::size_t>(std::floor(position));
-    const std::size_t above = std::min(below + 1, values.size() - 1);
-    return values[below] +
-           (position - static_cast<double>(below)) * (values[above] - values[below]);
-  };
-  q.q1 = at(0.25);
-  q.median = at(0.5);
-  q.q3 = at(0.75);
+  q.q1 = quantile(values, 0.25);
+  q.median = quantile(values, 0.5);
+  q.q3 = quantile(values, 0.75);
   return q;
 }
 
