@@ -309,8 +309,10 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
   for (std::size_t j = rank; j < pretrains.size(); j += rank_count) {
     const PretrainPlace& p = pretrains[j];
     const fs::path dir = pretrain_folder(out, p.seed, p.fold);
-    if (!p.needed || fs::exists(dir / kCellResult) || options.finished_only) continue;
-    if (!fs::exists(dir / kPretrainedCheckpoint)) {
+    if (!p.needed || options.finished_only) continue;
+    // A needed phase 1 whose VQ-VAE is gone (only its result.json kept) runs again.
+    const bool train = !fs::exists(dir / kPretrainedCheckpoint);
+    if (train) {
       TrainOptions o = options.train;
       o.model = "rggcnn2";
       o.model_options = json{{"vqvae", vqvae_options}}.dump();
@@ -323,7 +325,7 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
                        std::to_string(fold_split(p.fold).train.size()) + " training images\n";
       train_or_resume(dataset, fold_split(p.fold).train, o, dir);
     }
-    write_pretrain_result(dir, p.seed, p.fold);
+    if (train || !fs::exists(dir / kCellResult)) write_pretrain_result(dir, p.seed, p.fold);
   }
   ranks.barrier();
   for (const PretrainPlace& p : pretrains) {

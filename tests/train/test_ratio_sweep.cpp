@@ -108,6 +108,15 @@ TEST_F(CrossValidatedSweep, ScoresEveryImageOncePerCellAndPairsThem) {
   ASSERT_EQ(again.pretrain.size(), 2u);
   EXPECT_EQ(again.pretrain[0].seconds, result.pretrain[0].seconds);
 
+  // A cascade cell still to score whose fold's VQ-VAE is gone: phase 1 runs again, and the cell,
+  // finished in its folder, is scored again to the same result.
+  fs::remove(cell_folder(out, "rggcnn2", 0.5, 1, 1) / "result.json");
+  const SweepResult rescored = run_sweep(dataset, folds, options, out);
+  EXPECT_TRUE(fs::exists(checkpoint));
+  ASSERT_EQ(rescored.cells.size(), result.cells.size());
+  EXPECT_EQ(rescored.cells[2].successes, result.cells[2].successes);
+  EXPECT_EQ(rescored.cells[2].grasp_epochs, result.cells[2].grasp_epochs);
+
   // The report: a pooled row per model, the paired row, the per-fold table.
   write_sweep_report(out, result, options, {"synthetic", "kfold:2", 8, 10, 2});
   std::ifstream in(out / "table1.md");
