@@ -1,7 +1,8 @@
 // Every GGCNN2 convolution shape: the forward at batch 8 (training) and 1 (inference) by each
 // kernel, the im2col GEMM and the direct one, and the backward (input and weight gradients) at
-// batch 8, in GFLOP/s and as a fraction of the machine's Eigen float matrix-multiply rate,
-// measured first in the same run (a 2048^3 product at the same thread count).
+// batch 8; GGCNN's and the VQ-VAE's transposed convolutions by im2col + col2im and by output phase;
+// in GFLOP/s and as a fraction of the machine's Eigen float matrix-multiply rate, measured first in
+// the same run (a 2048^3 product at the same thread count).
 //
 //   build/bin/bench_conv_layers [--benchmark_min_time=1]   (VQG_THREADS sets the thread count)
 #include <benchmark/benchmark.h>
@@ -96,6 +97,49 @@ void BM_ConvForward(benchmark::State& state, Layer layer, std::int64_t batch,
   });
 }
 
+// The transposed convolutions of GGCNN and of the VQ-VAE's decoder at 300x300 (their forward is
+// backward_image, as is the input gradient of a strided conv2d).
+struct TransposedLayer {
+  const char* name;
+  std::int64_t in_channels, out_channels, in_size, out_size, kernel, stride, padding;
+};
+
+constexpr TransposedLayer kTransposedLayers[] = {
+    {"convt3x3_s2_8to8_25", 8, 8, 25, 50, 3, 2, 1},
+    {"convt5x5_s2_8to16_50", 8, 16, 50, 100, 5, 2, 2},
+    {"convt9x9_s3_16to32_100", 16, 32, 100, 301, 9, 3, 3},
+    {"convt4x4_s2_128to64_75", 128, 64, 75, 150, 4, 2, 1},
+    {"convt4x4_s2_64to3_150", 64, 3, 150, 300, 4, 2, 1},
+};
+
+ConvGeometry geometry(const TransposedLayer& l, std::int64_t batch) {
+  ConvGeometry g;
+  g.batch = batch;
+  g.column_channels = l.in_channels;
+  g.column_height = g.column_width = l.in_size;
+  g.image_channels = l.out_channels;
+  g.image_height = g.image_width = l.out_size;
+  g.kernel_height = g.kernel_width = l.kernel;
+  g.stride = l.stride;
+  g.padding = l.padding;
+  return g;
+}
+
+using ImageKernel = void (*)(const ConvGeometry&, const float*, const float*, float*);
+
+void BM_TransposedForward(benchmark::State& state, TransposedLayer layer, std::int64_t batch,
+                          ImageKernel kernel) {
+  const ConvGeometry g = geometry(layer, batch);
+  vqgrasp::Generator gen(3);
+  const auto input = random_buffer(g.batch * g.column_channels * g.column_plane(), gen);
+  const auto weight = random_buffer(g.column_channels * g.patch_size(), gen);
+  std::vector<float> out(static_cast<std::size_t>(g.batch * g.image_size()));
+  run_timed(state, 2.0 * g.macs(), [&] {
+    kernel(g, input.data(), weight.data(), out.data());
+    benchmark::DoNotOptimize(out.data());
+  });
+}
+
 void BM_ConvBackward(benchmark::State& state, Layer layer) {
   const ConvGeometry g = geometry(layer, 8);
   vqgrasp::Generator gen(2);
@@ -130,6 +174,16 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("backward/" + name).c_str(), BM_ConvBackward, l)
         ->Unit(benchmark::kMillisecond);
   }
+  for (const TransposedLayer& l : kTransposedLayers)
+    for (std::int64_t batch : {8, 1}) {
+      const std::string prefix = "transposed_b" + std::to_string(batch);
+      benchmark::RegisterBenchmark((prefix + "_im2col/" + l.name).c_str(), BM_TransposedForward, l,
+                                   batch, vqgrasp::kernels::im2col_backward_image)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark((prefix + "_phases/" + l.name).c_str(), BM_TransposedForward, l,
+                                   batch, vqgrasp::kernels::phase_backward_image)
+          ->Unit(benchmark::kMillisecond);
+    }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -2,6 +2,8 @@
 // stays in cache, with OpenMP over (image, tile) and single-threaded Eigen GEMM inside a tile;
 // the backward sums in a fixed order, so results do not depend on the thread count.
 // (Measured here: 30x faster than one im2col of the whole image followed by one product.)
+#include <omp.h>
+
 #include <algorithm>
 #include <cstring>
 #include <vector>
@@ -123,6 +125,10 @@ std::vector<Lane> make_lanes(std::size_t tiles) {
 }
 }  // namespace
 
+void keep_gemm_on_this_thread() {
+  omp_set_num_threads(1);  // this implicit task's own setting: it ends with the region
+}
+
 void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
              float* columns) {
   if (direct_forward_applies(g)) {
@@ -139,6 +145,7 @@ void im2col_forward(const ConvGeometry& g, const float* image, const float* weig
   const ConstMatrix w(weight, g.column_channels, K);
 #pragma omp parallel num_threads(num_threads())
   {
+    keep_gemm_on_this_thread();
     std::vector<float> col(static_cast<std::size_t>(K * rows_per_tile(g) * g.column_width));
 #pragma omp for schedule(dynamic)
     for (std::size_t k = 0; k < tiles.size(); ++k) {
@@ -154,6 +161,15 @@ void im2col_forward(const ConvGeometry& g, const float* image, const float* weig
 
 void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
                     float* image_grad) {
+  if (phase_backward_image_applies(g)) {
+    phase_backward_image(g, column_grad, weight, image_grad);
+  } else {
+    im2col_backward_image(g, column_grad, weight, image_grad);
+  }
+}
+
+void im2col_backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
+                           float* image_grad) {
   const std::vector<Tile> tiles = make_tiles(g);
   const std::int64_t K = g.patch_size();
   const ConstMatrix w(weight, g.column_channels, K);
@@ -166,6 +182,7 @@ void backward_image(const ConvGeometry& g, const float* column_grad, const float
   std::vector<std::vector<float>> privates(lanes.size(), std::vector<float>());
 #pragma omp parallel num_threads(num_threads())
   {
+    keep_gemm_on_this_thread();
     std::vector<float> col(static_cast<std::size_t>(K * rows_per_tile(g) * g.column_width));
     auto process = [&](const Tile& t, float* target) {
       ConstStridedMatrix grad(column_tile(g, column_grad, t), g.column_channels, t.size(g),
@@ -201,6 +218,7 @@ void backward_weight(const ConvGeometry& g, const float* image, const float* col
   std::vector<RowMatrixXf> partial(lanes.size(), RowMatrixXf::Zero(g.column_channels, K));
 #pragma omp parallel num_threads(num_threads())
   {
+    keep_gemm_on_this_thread();
     std::vector<float> col(static_cast<std::size_t>(K * rows_per_tile(g) * g.column_width));
 #pragma omp for schedule(dynamic)
     for (std::size_t l = 0; l < lanes.size(); ++l)

@@ -15,6 +15,12 @@
 
 namespace vqgrasp::kernels {
 
+/// Called first in each kernel's parallel region: Eigen's GEMM inside a task then stays on its
+/// thread, whatever team OpenMP gave. In a team of one (one thread asked for, or a call from
+/// inside another parallel region) Eigen would otherwise start threads of its own, with a
+/// blocking that depends on their count, and so give other bits.
+void keep_gemm_on_this_thread();
+
 struct ConvGeometry {
   std::int64_t batch = 1;
   std::int64_t image_channels = 1, image_height = 1, image_width = 1;
@@ -44,9 +50,21 @@ void im2col_forward(const ConvGeometry& g, const float* image, const float* weig
 bool direct_forward_applies(const ConvGeometry& g);
 void direct_forward(const ConvGeometry& g, const float* image, const float* weight,
                     const float* bias, float* columns);
-/// image_grad = col2im(weight^T * column_grad) (overwritten).
+/// image_grad = col2im(weight^T * column_grad) (overwritten): phase_backward_image where it
+/// applies, else im2col_backward_image.
 void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
                     float* image_grad);
+/// backward_image by tiles of output rows: weight^T times the column gradient into a column
+/// buffer of every tap, added back onto the image (col2im).
+void im2col_backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
+                           float* image_grad);
+/// backward_image split by output phase (conv_phases.cpp), for stride > 1, dilation 1 and at
+/// least 8 image channels: each
+/// of the stride^2 phases of image pixels is one stride-1 product with its own sub-kernel,
+/// written straight to its pixels.
+bool phase_backward_image_applies(const ConvGeometry& g);
+void phase_backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
+                          float* image_grad);
 /// weight_grad = column_grad * im2col(image)^T summed over the batch (overwritten).
 void backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
                      float* weight_grad);

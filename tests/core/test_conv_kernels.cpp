@@ -77,12 +77,28 @@ ConvGeometry tiled_geometry(std::int64_t batch) {
   return g;
 }
 
-// Batch 1 and 3 (fewer images than lanes) and 6; and 12 output channels, which the direct
-// forward takes (a full block of 8 and a part block of 4).
+// GGCNN's last transposed convolution, smaller: 9x9 windows at stride 3 between an 8-channel
+// 120x120 image and 16 channels of 40x40, so the phase-split backward_image has several tasks
+// per phase.
+ConvGeometry strided_geometry(std::int64_t batch) {
+  ConvGeometry g;
+  g.batch = batch;
+  g.image_channels = 8;
+  g.image_height = g.image_width = 120;
+  g.column_channels = 16;
+  g.kernel_height = g.kernel_width = 9;
+  g.stride = 3;
+  g.padding = 3;
+  g.column_height = g.column_width = 40;
+  return g;
+}
+
+// Batch 1 and 3 (fewer images than lanes) and 6; 12 output channels, which the direct forward
+// takes (a full block of 8 and a part block of 4); and a strided one.
 std::vector<ConvGeometry> tiled_geometries() {
   ConvGeometry direct = tiled_geometry(2);
   direct.column_channels = 12;
-  return {tiled_geometry(1), tiled_geometry(3), tiled_geometry(6), direct};
+  return {tiled_geometry(1), tiled_geometry(3), tiled_geometry(6), direct, strided_geometry(2)};
 }
 
 // A stride-1 geometry the direct forward takes: 8 to 20 output channels, windows of 25 taps or
@@ -203,6 +219,67 @@ TEST(ConvKernels, DirectForwardTakesStrideOneWithEightChannelsAndAWideWindow) {
   EXPECT_TRUE(direct_forward_applies(g));
   g.stride = 2;
   EXPECT_FALSE(direct_forward_applies(g));
+}
+
+// The phase-split backward_image against the naive one: strides 2 to 4, windows smaller than the
+// stride (phases without taps), paddings up to the window, image sizes that leave rows and
+// columns no tap reaches (a transposed convolution's output padding).
+TEST(ConvKernels, PhaseBackwardImageMatchesNaiveOnRandomGeometries) {
+  Generator gen(14);
+  int tested = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    ConvGeometry g = random_geometry(gen);
+    g.stride = 2 + static_cast<std::int64_t>(gen.uniform_int(3));
+    g.dilation = 1;
+    g.kernel_height = 1 + static_cast<std::int64_t>(gen.uniform_int(9));
+    g.kernel_width = 1 + static_cast<std::int64_t>(gen.uniform_int(9));
+    g.padding = static_cast<std::int64_t>(
+        gen.uniform_int(static_cast<std::uint64_t>(std::min(g.kernel_height, g.kernel_width))));
+    const auto out = [&](std::int64_t size, std::int64_t k) {
+      return (size + 2 * g.padding - (k - 1) - 1) / g.stride + 1;
+    };
+    g.column_height = out(g.image_height, g.kernel_height);
+    g.column_width = out(g.image_width, g.kernel_width);
+    if (g.column_height < 1 || g.column_width < 1) continue;
+    ++tested;
+    const auto weight = random_vector(g.column_channels * g.patch_size(), gen);
+    const auto column_grad = random_vector(g.batch * g.column_channels * g.column_plane(), gen);
+    std::vector<float> naive(static_cast<std::size_t>(g.batch * g.image_size()));
+    reference::backward_image(g, column_grad.data(), weight.data(), naive.data());
+    for (int threads : {1, 3}) {
+      set_num_threads(threads);
+      std::vector<float> fast(naive.size(), -7.0f);
+      phase_backward_image(g, column_grad.data(), weight.data(), fast.data());
+      SCOPED_TRACE("trial " + std::to_string(trial) + ": stride " + std::to_string(g.stride) +
+                   ", window " + std::to_string(g.kernel_height) + "x" +
+                   std::to_string(g.kernel_width) + ", padding " + std::to_string(g.padding) +
+                   ", " + std::to_string(threads) + " threads");
+      expect_close(fast, naive, "phase backward_image");
+    }
+  }
+  set_num_threads(0);
+  EXPECT_GT(tested, 60);
+  ConvGeometry g = strided_geometry(1);
+  EXPECT_TRUE(phase_backward_image_applies(g));
+  g.image_channels = 3;
+  EXPECT_FALSE(phase_backward_image_applies(g));
+  g.image_channels = 8;
+  g.dilation = 2;
+  EXPECT_FALSE(phase_backward_image_applies(g));
+  g.dilation = 1;
+  g.stride = 1;
+  EXPECT_FALSE(phase_backward_image_applies(g));
+}
+
+TEST(ConvKernels, StridedGeometryMatchesNaive) {
+  Generator gen(15);
+  const ConvGeometry g = strided_geometry(3);
+  const auto weight = random_vector(g.column_channels * g.patch_size(), gen);
+  const auto column_grad = random_vector(g.batch * g.column_channels * g.column_plane(), gen);
+  std::vector<float> fast(static_cast<std::size_t>(g.batch * g.image_size())), naive(fast.size());
+  backward_image(g, column_grad.data(), weight.data(), fast.data());
+  reference::backward_image(g, column_grad.data(), weight.data(), naive.data());
+  expect_close(fast, naive, "backward_image");
 }
 
 TEST(ConvKernels, LargeImageUsesSeveralTiles) {

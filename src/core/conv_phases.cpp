@@ -1,0 +1,160 @@
+// backward_image for strided windows, split by output phase. With stride s (dilation 1), the
+// image pixels whose (row mod s, column mod s) are the same take their sums from the same taps:
+// row Y gets the taps i = r, r + s, r + 2s, ... with r = (Y + padding) mod s. Each of the s x s
+// phases is therefore a stride-1 product with a sub-kernel of about (k / s)^2 taps, whose result
+// goes straight to its own pixels: no column buffer of every tap, no scatter-add, no two tasks
+// writing the same pixel (so the result does not depend on the thread count). For GGCNN's
+// 9x9 stride-3 transposed convolution, the inner dimension of each product grows from its 16
+// input channels to 16 x 9, and the buffer per output pixel shrinks from 32 x 81 values to 144.
+#include <algorithm>
+#include <cstring>
+#include <vector>
+
+#include "conv_kernels.hpp"
+#include "vqgrasp/core/tensor.hpp"
+#include "vqgrasp/support/threads.hpp"
+
+namespace vqgrasp::kernels {
+namespace {
+using ConstMatrix = Eigen::Map<const RowMatrixXf>;
+using Matrix = Eigen::Map<RowMatrixXf>;
+
+constexpr std::int64_t kGatherBufferBytes = 384 * 1024;
+
+// One phase along one axis: image positions a, a + s, a + 2s, ... (count of them), which take
+// the taps first_tap + m s for m < taps, tap m reading column position q + offset - m for the
+// phase's q-th position.
+struct AxisPhase {
+  std::int64_t a = 0, count = 0, first_tap = 0, taps = 0, offset = 0;
+};
+
+AxisPhase axis_phase(std::int64_t a, std::int64_t stride, std::int64_t padding, std::int64_t kernel,
+                     std::int64_t image_size) {
+  AxisPhase p;
+  p.a = a;
+  p.count = a < image_size ? (image_size - a + stride - 1) / stride : 0;
+  p.first_tap = (a + padding) % stride;
+  p.taps = p.first_tap < kernel ? (kernel - p.first_tap + stride - 1) / stride : 0;
+  p.offset = (a + padding - p.first_tap) / stride;
+  return p;
+}
+
+// One (row phase, column phase): its sub-kernel [image channels, column channels x taps].
+struct Phase {
+  AxisPhase row, col;
+  RowMatrixXf weight;
+  std::int64_t depth() const { return weight.cols(); }
+};
+
+std::vector<Phase> make_phases(const ConvGeometry& g, const float* weight) {
+  std::vector<Phase> phases;
+  for (std::int64_t a = 0; a < g.stride; ++a)
+    for (std::int64_t b = 0; b < g.stride; ++b) {
+      Phase p;
+      p.row = axis_phase(a, g.stride, g.padding, g.kernel_height, g.image_height);
+      p.col = axis_phase(b, g.stride, g.padding, g.kernel_width, g.image_width);
+      if (p.row.count == 0 || p.col.count == 0) continue;
+      const std::int64_t taps = p.row.taps * p.col.taps;
+      p.weight.resize(g.image_channels, g.column_channels * taps);
+      for (std::int64_t c = 0; c < g.image_channels; ++c)
+        for (std::int64_t o = 0; o < g.column_channels; ++o)
+          for (std::int64_t m = 0; m < p.row.taps; ++m)
+            for (std::int64_t l = 0; l < p.col.taps; ++l) {
+              const std::int64_t i = p.row.first_tap + m * g.stride;
+              const std::int64_t j = p.col.first_tap + l * g.stride;
+              p.weight(c, (o * p.row.taps + m) * p.col.taps + l) =
+                  weight[((o * g.image_channels + c) * g.kernel_height + i) * g.kernel_width + j];
+            }
+      phases.push_back(std::move(p));
+    }
+  return phases;
+}
+
+struct Task {
+  std::size_t phase;
+  std::int64_t n, q_begin, q_end;
+};
+
+std::int64_t rows_per_task(const Phase& p) {
+  const std::int64_t row_bytes = std::max<std::int64_t>(p.depth(), 1) * p.col.count * 4;
+  return std::clamp<std::int64_t>(kGatherBufferBytes / row_bytes, 1, p.row.count);
+}
+
+// gathered [column channels x taps, (q_end - q_begin) x col.count]: the column values each tap
+// of the phase reads, 0 outside.
+void gather(const ConvGeometry& g, const float* columns, const Phase& p, const Task& t,
+            float* gathered) {
+  const std::int64_t width = p.col.count, size = (t.q_end - t.q_begin) * width;
+  const float* image_columns = columns + t.n * g.column_channels * g.column_plane();
+  for (std::int64_t o = 0; o < g.column_channels; ++o)
+    for (std::int64_t m = 0; m < p.row.taps; ++m)
+      for (std::int64_t l = 0; l < p.col.taps; ++l) {
+        float* dst = gathered + ((o * p.row.taps + m) * p.col.taps + l) * size;
+        // Positions x of the phase reading column x + shift, inside [0, column_width).
+        const std::int64_t shift = p.col.offset - l;
+        const std::int64_t x_begin = std::clamp<std::int64_t>(-shift, 0, width);
+        const std::int64_t x_end = std::clamp<std::int64_t>(g.column_width - shift, x_begin, width);
+        for (std::int64_t q = t.q_begin; q < t.q_end; ++q, dst += width) {
+          const std::int64_t y = q + p.row.offset - m;
+          if (y < 0 || y >= g.column_height) {
+            std::fill(dst, dst + width, 0.0f);
+            continue;
+          }
+          const float* src = image_columns + (o * g.column_height + y) * g.column_width + shift;
+          std::fill(dst, dst + x_begin, 0.0f);
+          std::memcpy(dst + x_begin, src + x_begin, sizeof(float) * (x_end - x_begin));
+          std::fill(dst + x_end, dst + width, 0.0f);
+        }
+      }
+}
+}  // namespace
+
+bool phase_backward_image_applies(const ConvGeometry& g) {
+  // With fewer image channels the phases' products have too few rows: the VQ-VAE's last
+  // transposed convolution (64 -> 3 channels) measured 3x slower than im2col's.
+  return g.stride > 1 && g.dilation == 1 && g.image_channels >= 8;
+}
+
+void phase_backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
+                          float* image_grad) {
+  const std::vector<Phase> phases = make_phases(g, weight);
+  std::vector<Task> tasks;
+  std::int64_t largest = 0;  // of a task's gathered buffer
+  for (std::size_t k = 0; k < phases.size(); ++k) {
+    const Phase& p = phases[k];
+    if (p.depth() == 0) continue;
+    const std::int64_t rows = rows_per_task(p);
+    largest = std::max(largest, p.depth() * rows * p.col.count);
+    for (std::int64_t n = 0; n < g.batch; ++n)
+      for (std::int64_t q = 0; q < p.row.count; q += rows)
+        tasks.push_back({k, n, q, std::min(q + rows, p.row.count)});
+  }
+  // A phase without taps (a kernel smaller than the stride) leaves its pixels at 0.
+  std::fill(image_grad, image_grad + g.batch * g.image_size(), 0.0f);
+#pragma omp parallel num_threads(num_threads())
+  {
+    keep_gemm_on_this_thread();
+    std::vector<float> gathered(static_cast<std::size_t>(largest));
+    std::vector<float> sums;
+#pragma omp for schedule(dynamic)
+    for (std::size_t k = 0; k < tasks.size(); ++k) {
+      const Task& t = tasks[k];
+      const Phase& p = phases[t.phase];
+      const std::int64_t size = (t.q_end - t.q_begin) * p.col.count;
+      gather(g, column_grad, p, t, gathered.data());
+      sums.resize(static_cast<std::size_t>(g.image_channels * size));
+      Matrix(sums.data(), g.image_channels, size).noalias() =
+          p.weight * ConstMatrix(gathered.data(), p.depth(), size);
+      for (std::int64_t c = 0; c < g.image_channels; ++c) {
+        const float* src = sums.data() + c * size;
+        float* plane = image_grad + (t.n * g.image_channels + c) * g.image_height * g.image_width;
+        for (std::int64_t q = t.q_begin; q < t.q_end; ++q) {
+          float* row = plane + (p.row.a + q * g.stride) * g.image_width + p.col.a;
+          for (std::int64_t x = 0; x < p.col.count; ++x) row[x * g.stride] = *src++;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace vqgrasp::kernels
