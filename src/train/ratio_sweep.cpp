@@ -13,6 +13,7 @@
 #include "vqgrasp/models/registry.hpp"
 #include "vqgrasp/support/atomic_file.hpp"
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/train/options_json.hpp"
 #include "vqgrasp/train/report.hpp"
 #include "vqgrasp/train/run_folder.hpp"
 
@@ -27,26 +28,83 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// The options that decide a run's result: all but its worker count and where its VQ-VAE lies
+// (a sweep's folder may move).
+json deciding_options(const TrainOptions& o) {
+  json j = json::parse(options_json(o));
+  j.erase("workers");
+  j.erase("pretrained");
+  return j;
+}
+
+// Of those, the ones phase 1 uses: phase 2's and the grasp network's are left out, so that cells
+// trained with other phase-2 settings can still share it.
+json phase1_options(const TrainOptions& o) {
+  json j = deciding_options(o);
+  for (const char* key : {"model", "labelled_ratio", "grasp_epochs", "grasp_learning_rate",
+                          "width_loss", "patience", "match_decoder_scale", "pretrain_only"})
+    j.erase(key);
+  j["model_options"] = json{{"vqvae", j.at("model_options").value("vqvae", json::object())}};
+  return j;
+}
+
+// FileError naming `file` when the options it recorded differ from those asked for now.
+void check_options(const json& recorded, const json& requested, const fs::path& file) {
+  if (recorded == requested) return;
+  for (auto it = requested.begin(); it != requested.end(); ++it) {
+    const auto there = recorded.find(it.key());
+    if (there == recorded.end() || *there != it.value())
+      throw FileError(file.string(), "finished with other options: '" + it.key() + "' is " +
+                                         (there == recorded.end() ? "missing" : there->dump()) +
+                                         " there and " + it.value().dump() +
+                                         " now; use another --out, or remove the folder to "
+                                         "train it again");
+  }
+  for (auto it = recorded.begin(); it != recorded.end(); ++it)
+    if (!requested.contains(it.key()))
+      throw FileError(file.string(), "finished with other options: it has '" + it.key() +
+                                         "', which is not asked for now");
+}
+
+// The id a cell's result gives a sample: "<folder>/<name>", or the name without a folder.
+std::string image_id(const data::Sample& sample) {
+  return sample.folder.empty() ? sample.name : sample.folder + "/" + sample.name;
+}
+
+// FileError naming `file` when the finished cell was scored on other images than the fold's test
+// images (another dataset, or another number of folds).
+void check_test_images(const SweepCell& cell, const data::GraspDataset& dataset,
+                       const std::vector<std::size_t>& test, const fs::path& file) {
+  bool same = cell.per_image.size() == test.size();
+  for (std::size_t k = 0; same && k < test.size(); ++k)
+    same = cell.per_image[k].id == image_id(dataset[test[k]]);
+  if (!same)
+    throw FileError(file.string(), "was scored on other test images than this fold's " +
+                                       std::to_string(test.size()) +
+                                       " (another dataset or number of folds); use another --out");
+}
+
 }  // namespace
 
 std::string sweep_cell_json(const SweepCell& c) {
   json images = json::array();
   for (const ImageOutcome& o : c.per_image)
     images.push_back({{"id", o.id}, {"success", o.success}});
-  return json{{"model", c.model},
-              {"ratio", c.ratio},
-              {"seed", c.seed},
-              {"fold", c.fold},
-              {"accuracy", c.accuracy},
-              {"ci95", {c.ci_low, c.ci_high}},
-              {"images", c.images},
-              {"successes", c.successes},
-              {"labelled_images", c.labelled_images},
-              {"best_val_accuracy", c.best_val_accuracy},
-              {"grasp_epochs", c.grasp_epochs},
-              {"seconds", c.seconds},
-              {"per_image", images}}
-      .dump();
+  json j{{"model", c.model},
+         {"ratio", c.ratio},
+         {"seed", c.seed},
+         {"fold", c.fold},
+         {"accuracy", c.accuracy},
+         {"ci95", {c.ci_low, c.ci_high}},
+         {"images", c.images},
+         {"successes", c.successes},
+         {"labelled_images", c.labelled_images},
+         {"best_val_accuracy", c.best_val_accuracy},
+         {"grasp_epochs", c.grasp_epochs},
+         {"seconds", c.seconds},
+         {"per_image", images}};
+  if (!c.options.empty()) j["options"] = json::parse(c.options);
+  return j.dump();
 }
 
 namespace {
@@ -69,6 +127,7 @@ SweepCell parse_cell(const std::string& text, const std::string& source) {
     c.seconds = j.at("seconds").get<double>();
     for (const json& o : j.at("per_image"))
       c.per_image.push_back({o.at("id").get<std::string>(), o.at("success").get<bool>()});
+    if (j.contains("options")) c.options = j.at("options").dump();
     if (c.per_image.size() != c.images)
       throw FileError(source, "not a sweep cell result: " + std::to_string(c.images) +
                                   " images but " + std::to_string(c.per_image.size()) +
@@ -84,14 +143,24 @@ SweepCell read_cell(const fs::path& path) {
   return parse_cell(std::string(std::istreambuf_iterator<char>(in), {}), path.string());
 }
 
-// Trains into `dir`, or resumes the run cut off there.
+using OptionsView = json (*)(const TrainOptions&);
+
+// Trains into `dir`, or resumes the run cut off there: FileError naming its last checkpoint when
+// that run's options, seen through `deciding`, differ from `options`.
 TrainingRun train_or_resume(const data::GraspDataset& dataset,
                             const std::vector<std::size_t>& train, const TrainOptions& options,
-                            const fs::path& dir) {
+                            const fs::path& dir, OptionsView deciding) {
   RunOutput output;
   output.dir = dir;
-  if (fs::exists(dir / kLastCheckpoint)) return resume_two_phase(dataset, train, output);
-  return train_two_phase(dataset, train, options, output);
+  const fs::path last = dir / kLastCheckpoint;
+  if (!fs::exists(last)) return train_two_phase(dataset, train, options, output);
+  const models::CheckpointInfo info = models::read_checkpoint_info(last);
+  const auto recorded = info.extra.find("train_options");
+  if (recorded == info.extra.end())
+    throw FileError(last.string(), "was not written by a training run (no 'train_options')");
+  check_options(deciding(options_from_json(recorded->second, last.string())), deciding(options),
+                last);
+  return resume_two_phase(dataset, train, output);
 }
 
 std::string ratio_text(double ratio) {
@@ -150,7 +219,7 @@ TrainOptions cell_options(const SweepOptions& options, const json& base_options,
 // included) and the scoring's.
 SweepCell train_cell(const data::GraspDataset& dataset, const data::Split& fold, int fold_number,
                      const TrainOptions& o, const fs::path& dir) {
-  const TrainingRun run = train_or_resume(dataset, fold.train, o, dir);
+  const TrainingRun run = train_or_resume(dataset, fold.train, o, dir, deciding_options);
   const auto start = Clock::now();
   const detect::GraspDetector detector(dir / kBestCheckpoint);
   const detect::Evaluation e =
@@ -162,6 +231,7 @@ SweepCell train_cell(const data::GraspDataset& dataset, const data::Split& fold,
   cell.ratio = o.labelled_ratio;
   cell.seed = o.seed;
   cell.fold = fold_number;
+  cell.options = deciding_options(o).dump();
   cell.accuracy = e.summary.accuracy;
   cell.ci_low = e.summary.ci95.low;
   cell.ci_high = e.summary.ci95.high;
@@ -230,19 +300,26 @@ std::vector<SweepCell> gather_cells(const std::vector<SweepCell>& mine,
   return cells;
 }
 
-// Phase 1's wall time: its folder's result.json, written once it ends (from the checkpoint's
-// history, so that a resumed phase 1 counts every epoch).
-double pretrain_seconds(const fs::path& dir) {
+// A phase 1's result.json, written once it ends: its wall time (from the checkpoint's history,
+// so that a resumed phase 1 counts every epoch) and its options (null when written before they
+// were recorded).
+struct PretrainResult {
+  double seconds = 0;
+  json options;
+};
+
+PretrainResult read_pretrain_result(const fs::path& dir) {
   const fs::path path = dir / kCellResult;
   std::ifstream in(path);
   try {
-    return json::parse(std::string(std::istreambuf_iterator<char>(in), {})).at("seconds");
+    const json j = json::parse(std::string(std::istreambuf_iterator<char>(in), {}));
+    return {j.at("seconds").get<double>(), j.value("options", json())};
   } catch (const json::exception& e) {
     throw FileError(path.string(), std::string("not a phase-1 result: ") + e.what());
   }
 }
 
-void write_pretrain_result(const fs::path& dir, std::uint64_t seed, int fold) {
+void write_pretrain_result(const fs::path& dir, std::uint64_t seed, int fold, const json& options) {
   const fs::path vqvae = dir / kPretrainedCheckpoint;
   const models::CheckpointInfo info = models::read_checkpoint_info(vqvae);
   double seconds = 0;
@@ -250,8 +327,10 @@ void write_pretrain_result(const fs::path& dir, std::uint64_t seed, int fold) {
   if (history != info.extra.end())
     for (const EpochRecord& r : history_from_json(history->second, vqvae.string()))
       seconds += r.seconds;
-  write_text_atomically(dir / kCellResult,
-                        json{{"seed", seed}, {"fold", fold}, {"seconds", seconds}}.dump() + "\n");
+  write_text_atomically(
+      dir / kCellResult,
+      json{{"seed", seed}, {"fold", fold}, {"seconds", seconds}, {"options", options}}.dump() +
+          "\n");
 }
 }  // namespace
 
@@ -303,6 +382,9 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
       pretrains.push_back(pretrain);
     }
 
+  // Finished runs whose result.json predates the recorded options, so were not checked.
+  std::size_t unchecked = 0;
+
   // Phase 1 once per seed and fold, on every training image (phase 1 j on rank j % ranks), before
   // any cell: every cascade cell of the seed and fold starts from it.
   SweepResult result;
@@ -310,28 +392,36 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
     const PretrainPlace& p = pretrains[j];
     const fs::path dir = pretrain_folder(out, p.seed, p.fold);
     if (!p.needed || options.finished_only) continue;
+    TrainOptions o = options.train;
+    o.model = "rggcnn2";
+    o.model_options = json{{"vqvae", vqvae_options}}.dump();
+    o.seed = p.seed;
+    o.pretrain_only = true;
+    const bool recorded = fs::exists(dir / kCellResult);
+    if (recorded) {
+      const json options_there = read_pretrain_result(dir).options;
+      if (options_there.is_null())
+        ++unchecked;
+      else
+        check_options(options_there, phase1_options(o), dir / kCellResult);
+    }
     // A needed phase 1 whose VQ-VAE is gone (only its result.json kept) runs again.
     const bool train = !fs::exists(dir / kPretrainedCheckpoint);
     if (train) {
-      TrainOptions o = options.train;
-      o.model = "rggcnn2";
-      o.model_options = json{{"vqvae", vqvae_options}}.dump();
-      o.seed = p.seed;
-      o.pretrain_only = true;
       // Each line in one write: the ranks share stderr, and a line written piecewise can have
       // another rank's line land inside it.
       std::cerr << who + ": phase 1 for seed " + std::to_string(p.seed) +
                        (p.fold > 0 ? " fold " + std::to_string(p.fold) : "") + " on " +
                        std::to_string(fold_split(p.fold).train.size()) + " training images\n";
-      train_or_resume(dataset, fold_split(p.fold).train, o, dir);
+      train_or_resume(dataset, fold_split(p.fold).train, o, dir, phase1_options);
     }
-    if (train || !fs::exists(dir / kCellResult)) write_pretrain_result(dir, p.seed, p.fold);
+    if (train || !recorded) write_pretrain_result(dir, p.seed, p.fold, phase1_options(o));
   }
   ranks.barrier();
   for (const PretrainPlace& p : pretrains) {
     const fs::path dir = pretrain_folder(out, p.seed, p.fold);
     if (fs::exists(dir / kCellResult))
-      result.pretrain.push_back({p.seed, p.fold, pretrain_seconds(dir)});
+      result.pretrain.push_back({p.seed, p.fold, read_pretrain_result(dir).seconds});
   }
 
   // The cells, each on the rank cell_ranks gives it.
@@ -347,17 +437,24 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
     const std::string name = place.model + " ratio " + ratio_text(place.ratio) + " seed " +
                              std::to_string(place.seed) +
                              (place.fold > 0 ? " fold " + std::to_string(place.fold) : "");
+    const fs::path vqvae = pretrain_folder(out, place.seed, place.fold) / kPretrainedCheckpoint;
+    const TrainOptions o =
+        cell_options(options, base_options, place.model, place.ratio, place.seed, vqvae);
     if (fs::exists(dir / kCellResult)) {
       result.cells.push_back(read_cell(dir / kCellResult));
+      check_test_images(result.cells.back(), dataset, fold_split(place.fold).test,
+                        dir / kCellResult);
+      if (result.cells.back().options.empty())
+        ++unchecked;
+      else
+        check_options(json::parse(result.cells.back().options), deciding_options(o),
+                      dir / kCellResult);
     } else if (options.finished_only) {
       continue;
     } else {
       std::cerr << who + ": cell " + std::to_string(i + 1) + "/" + std::to_string(total) + ": " +
                        name + "\n";
-      const fs::path vqvae = pretrain_folder(out, place.seed, place.fold) / kPretrainedCheckpoint;
-      result.cells.push_back(train_cell(
-          dataset, fold_split(place.fold), place.fold,
-          cell_options(options, base_options, place.model, place.ratio, place.seed, vqvae), dir));
+      result.cells.push_back(train_cell(dataset, fold_split(place.fold), place.fold, o, dir));
       trained_seconds += result.cells.back().seconds;
       ++trained_here;
     }
@@ -374,6 +471,10 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
     std::cerr << line;
     if (on_cell && rank_count == 1) on_cell(result);
   }
+  if (unchecked > 0)
+    std::cerr << who + ": " + std::to_string(unchecked) +
+                     " finished runs were written before their options were recorded; their "
+                     "options were not checked\n";
   if (options.finished_only && on_cell && rank_count == 1) on_cell(result);
   if (rank_count > 1) {
     result.cells = gather_cells(result.cells, owner, ranks);

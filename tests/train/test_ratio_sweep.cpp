@@ -1,6 +1,7 @@
 // The cross-validated ratio sweep on a small synthetic set: every image is a test image exactly
 // once per cell, the pooled and paired figures add up from the per-image outcomes, phase 1 runs
-// once per fold, and a second run finds every cell done and trains nothing.
+// once per fold, a second run finds every cell done and trains nothing, and a finished run asked
+// for with other options is refused.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "small_run.hpp"
 #include "vqgrasp/data/splits.hpp"
 #include "vqgrasp/grasp/metric.hpp"
+#include "vqgrasp/support/error.hpp"
 #include "vqgrasp/train/ratio_sweep.hpp"
 #include "vqgrasp/train/sweep_report.hpp"
 
@@ -116,6 +118,44 @@ TEST_F(CrossValidatedSweep, ScoresEveryImageOncePerCellAndPairsThem) {
   ASSERT_EQ(rescored.cells.size(), result.cells.size());
   EXPECT_EQ(rescored.cells[2].successes, result.cells[2].successes);
   EXPECT_EQ(rescored.cells[2].grasp_epochs, result.cells[2].grasp_epochs);
+
+  // Finished runs asked for with other options: an error naming the file and the option, never
+  // a reuse; another worker count is the same run.
+  const auto expect_refused = [&](const SweepOptions& other, const fs::path& file,
+                                  const std::string& option) {
+    try {
+      run_sweep(dataset, folds, other, out);
+      ADD_FAILURE() << "reused " << file << " with another " << option;
+    } catch (const FileError& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("'" + option + "'"), std::string::npos) << e.what();
+    }
+  };
+  SweepOptions more_epochs = options;
+  more_epochs.train.grasp_epochs = 2;
+  expect_refused(more_epochs, cell_folder(out, "ggcnn2", 0.5, 1, 1) / "result.json",
+                 "grasp_epochs");
+  SweepOptions more_workers = options;
+  more_workers.train.workers = options.train.workers + 1;
+  EXPECT_EQ(run_sweep(dataset, folds, more_workers, out).cells.size(), result.cells.size());
+  // A cell to score again from its folder's last checkpoint, asked for with another patience.
+  fs::remove(cell_folder(out, "ggcnn2", 0.5, 1, 1) / "result.json");
+  SweepOptions patient = options;
+  patient.train.patience = 3;
+  expect_refused(patient, cell_folder(out, "ggcnn2", 0.5, 1, 1) / "last.safetensors", "patience");
+  // A cascade cell still to train on a phase 1 run with fewer epochs than asked for now.
+  fs::remove(cell_folder(out, "rggcnn2", 0.5, 1, 1) / "result.json");
+  SweepOptions longer_phase1 = options;
+  longer_phase1.train.pretrain_epochs = options.train.pretrain_epochs + 1;
+  expect_refused(longer_phase1, pretrain_folder(out, 1, 1) / "result.json", "pretrain_epochs");
+  EXPECT_EQ(run_sweep(dataset, folds, options, out).cells.size(), result.cells.size());
+  // Three folds into the folder of two: fold 1's test images are others.
+  try {
+    run_sweep(dataset, data::k_fold(dataset.size(), 3), options, out);
+    ADD_FAILURE() << "read back cells of a 2-fold sweep as a 3-fold one";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("other test images"), std::string::npos) << e.what();
+  }
 
   // The report: a pooled row per model, the paired row, the per-fold table.
   write_sweep_report(out, result, options, {"synthetic", "kfold:2", 8, 10, 2});

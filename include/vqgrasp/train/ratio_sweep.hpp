@@ -6,7 +6,9 @@
 // and metric (top-1, exact IoU), keeping every image's outcome for paired tests. Every run has
 // its own folder under the sweep's, so an interrupted sweep resumes: finished cells are read
 // back (from their result.json alone), a cell or phase 1 cut off mid-way is resumed from its last
-// checkpoint, and a phase 1 whose cells are all finished is not needed again.
+// checkpoint, and a phase 1 whose cells are all finished is not needed again. Each result.json
+// records the options its run was trained with; a finished run asked for with other options is an
+// error naming the file and the first option that differs, never a silent reuse.
 #pragma once
 
 #include <cstdint>
@@ -59,11 +61,14 @@ struct SweepCell {
   int grasp_epochs = 0;           ///< phase-2 epochs run (fewer than asked when stopped early)
   double seconds = 0;             ///< phase 2's epochs and scoring (phase 1 is the fold's, shared)
   std::vector<ImageOutcome> per_image;  ///< in test order
+  /// The options it was trained with (compact JSON of every TrainOptions field but the worker
+  /// count and the VQ-VAE's path); empty for a cell written before they were recorded.
+  std::string options;
 };
 
 /// {"model", "ratio", "seed", "fold", "accuracy", "ci95": [low, high], "images", "successes",
 ///  "labelled_images", "best_val_accuracy", "grasp_epochs", "seconds",
-///  "per_image": [{"id", "success"}]}, compact.
+///  "per_image": [{"id", "success"}], "options": {...}}, compact ("options" only when known).
 std::string sweep_cell_json(const SweepCell& cell);
 
 /// One phase 1 of the sweep (a seed's and a fold's).
@@ -97,7 +102,8 @@ using SweepCallback = std::function<void(const SweepResult&)>;
 /// is one rank's alone: phase 1 j (in sweep order: seed, fold) on rank j % ranks, all of them
 /// before any cell, then each cell (in sweep order) on the rank with the least work so far, a
 /// cascade's cell counting twice a baseline's. The root gathers every cell and returns the whole
-/// result; another rank returns its own cells (and the phase-1 runs).
+/// result; another rank returns its own cells (and the phase-1 runs). FileError naming the
+/// result.json when a finished cell or phase 1 was trained with other options than asked.
 SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data::Split>& folds,
                       const SweepOptions& options, const std::filesystem::path& out,
                       const SweepCallback& on_cell = {},
