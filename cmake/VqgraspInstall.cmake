@@ -1,5 +1,6 @@
 # Installation: headers, libraries, tools, data under share/vqgrasp, a CMake package with a version
-# file (find_package(vqgrasp CONFIG)), the SuiteSparse find module it relies on, and pkg-config.
+# file (find_package(vqgrasp CONFIG)), the SuiteSparse and OpenCV finders it relies on, and
+# pkg-config.
 include(CMakePackageConfigHelpers)
 set(VQG_CMAKE_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/vqgrasp")
 
@@ -23,6 +24,7 @@ write_basic_package_version_file("${PROJECT_BINARY_DIR}/vqgraspConfigVersion.cma
 install(FILES "${PROJECT_BINARY_DIR}/vqgraspConfig.cmake"
               "${PROJECT_BINARY_DIR}/vqgraspConfigVersion.cmake"
               cmake/FindSuiteSparse.cmake
+              cmake/VqgraspOpenCV.cmake
         DESTINATION ${VQG_CMAKE_INSTALL_DIR})
 
 set(VQG_PC_SPQR_LIBS "")

@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages vqgrasp needs to build, test and benchmark (as root, or via sudo).
 # Only what is missing is installed; a second run does nothing.
 set -euo pipefail
-packages=(build-essential cmake pkg-config libeigen3-dev libopencv-dev libsuitesparse-dev
+packages=(build-essential cmake pkg-config libeigen3-dev libopencv-core-dev libopencv-imgproc-dev
+          libopencv-imgcodecs-dev libopencv-photo-dev libsuitesparse-dev
           libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
           libopenmpi-dev openmpi-bin)
 if [ "${VQG_WITH_PYTORCH:-0}" = 1 ]; then packages+=(python3-torch python3-numpy); fi
