@@ -188,6 +188,8 @@ Json measure(const Settings& s, double matmul) {
     profiler::enable(false);
     std::cerr << "profile of one " << s.model << " " << s.workload << " (batch " << batch << "):\n"
               << profiler::table() << "\n";
+    if (!profiler::part_snapshot().empty())
+      std::cerr << "by part of the network:\n" << profiler::parts_table() << "\n";
   }
   const StorageStatistics storage = storage_statistics();
   return {{"model", s.model},

@@ -64,6 +64,7 @@ Tensor record(Tensor output, std::string op, const std::vector<Tensor>& inputs,
   if (!any_requires_grad(inputs)) return output;
   auto node = std::make_shared<Node>();
   node->op = std::move(op);
+  node->part = profiler::current_part();
   for (const Tensor& t : inputs) node->inputs.push_back(t.defined() ? t.impl() : nullptr);
   node->backward = std::move(backward);
   output.impl()->grad_fn = std::move(node);
@@ -100,6 +101,7 @@ void run_backward(const Tensor& root, const Tensor& grad_root) {
     for (const auto& input : node->inputs) needed.push_back(input && input->requires_grad);
     std::vector<Tensor> grads;
     {
+      const profiler::Part part(node->part, true);
       profiler::Scope scope(profiler::enabled() ? node->op + " backward" : std::string());
       grads = node->backward(grad_output, needed);
     }

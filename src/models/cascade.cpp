@@ -5,6 +5,7 @@
 
 #include "options_json.hpp"
 #include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/profiler.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::models {
@@ -21,7 +22,17 @@ Cascade::Cascade(const VQVAEOptions& vqvae, std::shared_ptr<GraspModel> grasp, G
 }
 
 grasp::NetworkMaps<Tensor> Cascade::forward(const Tensor& x) {
-  return grasp_->forward(vqvae_->decoder()(vqvae_->encode(x).quantized));
+  Tensor quantized, decoded;
+  {
+    const profiler::Part part("encoder and quantizer");
+    quantized = vqvae_->encode(x).quantized;
+  }
+  {
+    const profiler::Part part("decoder");
+    decoded = vqvae_->decoder()(quantized);
+  }
+  const profiler::Part part("grasp network");
+  return grasp_->forward(decoded);
 }
 
 std::string Cascade::options_json() const {

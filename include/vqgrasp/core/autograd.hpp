@@ -18,6 +18,7 @@ using BackwardFn =
 
 struct Node {
   std::string op;
+  const char* part = nullptr;  ///< the profiler part it was recorded in, if any
   std::vector<std::shared_ptr<TensorImpl>> inputs;
   BackwardFn backward;  ///< empty for an op without a backward: using it throws, naming the op
   /// Set once a backward pass has run this node; it then holds neither its inputs nor the
