@@ -1,8 +1,9 @@
 // Every GGCNN2 convolution shape: the forward at batch 8 (training) and 1 (inference) by each
 // kernel, the im2col GEMM and the direct one, and the backward (input and weight gradients) at
-// batch 8; GGCNN's and the VQ-VAE's transposed convolutions by im2col + col2im and by output phase;
-// in GFLOP/s and as a fraction of the machine's Eigen float matrix-multiply rate, measured first in
-// the same run (a 2048^3 product at the same thread count).
+// batch 8 (and the input gradient alone by im2col and by the direct kernel); GGCNN's and the
+// VQ-VAE's transposed convolutions by im2col + col2im and by output phase; in GFLOP/s and as a
+// fraction of the machine's Eigen float matrix-multiply rate, measured first in the same run (a
+// 2048^3 product at the same thread count).
 //
 //   build/bin/bench_conv_layers [--benchmark_min_time=1]   (VQG_THREADS sets the thread count)
 #include <benchmark/benchmark.h>
@@ -140,6 +141,18 @@ void BM_TransposedForward(benchmark::State& state, TransposedLayer layer, std::i
   });
 }
 
+void BM_InputGradient(benchmark::State& state, Layer layer, ImageKernel kernel) {
+  const ConvGeometry g = geometry(layer, 8);
+  vqgrasp::Generator gen(4);
+  const auto weight = random_buffer(g.column_channels * g.patch_size(), gen);
+  const auto grad = random_buffer(g.batch * g.column_channels * g.column_plane(), gen);
+  std::vector<float> image_grad(static_cast<std::size_t>(g.batch * g.image_size()));
+  run_timed(state, 2.0 * g.macs(), [&] {
+    kernel(g, grad.data(), weight.data(), image_grad.data());
+    benchmark::DoNotOptimize(image_grad.data());
+  });
+}
+
 void BM_ConvBackward(benchmark::State& state, Layer layer) {
   const ConvGeometry g = geometry(layer, 8);
   vqgrasp::Generator gen(2);
@@ -173,6 +186,14 @@ int main(int argc, char** argv) {
     }
     benchmark::RegisterBenchmark(("backward/" + name).c_str(), BM_ConvBackward, l)
         ->Unit(benchmark::kMillisecond);
+    if (vqgrasp::kernels::direct_backward_image_applies(geometry(l, 8))) {
+      benchmark::RegisterBenchmark(("input_grad_b8_im2col/" + name).c_str(), BM_InputGradient, l,
+                                   vqgrasp::kernels::im2col_backward_image)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("input_grad_b8_direct/" + name).c_str(), BM_InputGradient, l,
+                                   vqgrasp::kernels::direct_backward_image)
+          ->Unit(benchmark::kMillisecond);
+    }
   }
   for (const TransposedLayer& l : kTransposedLayers)
     for (std::int64_t batch : {8, 1}) {

@@ -161,4 +161,45 @@ void direct_forward(const ConvGeometry& g, const float* image, const float* weig
   }
 }
 
+namespace {
+// The adjoint geometry of a stride-1 convolution with a square window: its input gradient is the
+// forward of the output gradient through the same window flipped and transposed, padded by
+// dilation x (window - 1) - padding.
+ConvGeometry adjoint_geometry(const ConvGeometry& g) {
+  ConvGeometry a = g;
+  a.image_channels = g.column_channels;
+  a.image_height = g.column_height;
+  a.image_width = g.column_width;
+  a.column_channels = g.image_channels;
+  a.column_height = g.image_height;
+  a.column_width = g.image_width;
+  a.padding = g.dilation * (g.kernel_height - 1) - g.padding;
+  return a;
+}
+}  // namespace
+
+bool direct_backward_image_applies(const ConvGeometry& g) {
+  // The adjoint's output is the image only when the image is exactly the size the window reaches
+  // (a transposed convolution's output padding makes it larger).
+  return g.stride == 1 && g.kernel_height == g.kernel_width &&
+         g.padding <= g.dilation * (g.kernel_height - 1) &&
+         g.column_height == g.image_height + 2 * g.padding - g.dilation * (g.kernel_height - 1) &&
+         g.column_width == g.image_width + 2 * g.padding - g.dilation * (g.kernel_width - 1) &&
+         direct_forward_applies(adjoint_geometry(g));
+}
+
+void direct_backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
+                           float* image_grad) {
+  const ConvGeometry a = adjoint_geometry(g);
+  // adjoint weight [C][O][KH][KW]: weight[o][c][KH - 1 - i][KW - 1 - j].
+  const std::int64_t K = g.kernel_height, taps = K * K;
+  std::vector<float> flipped(static_cast<std::size_t>(g.image_channels * g.column_channels * taps));
+  for (std::int64_t o = 0; o < g.column_channels; ++o)
+    for (std::int64_t c = 0; c < g.image_channels; ++c)
+      for (std::int64_t t = 0; t < taps; ++t)
+        flipped[static_cast<std::size_t>((c * g.column_channels + o) * taps + (taps - 1 - t))] =
+            weight[(o * g.image_channels + c) * taps + t];
+  direct_forward(a, column_grad, flipped.data(), nullptr, image_grad);
+}
+
 }  // namespace vqgrasp::kernels

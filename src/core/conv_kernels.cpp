@@ -163,6 +163,8 @@ void backward_image(const ConvGeometry& g, const float* column_grad, const float
                     float* image_grad) {
   if (phase_backward_image_applies(g)) {
     phase_backward_image(g, column_grad, weight, image_grad);
+  } else if (direct_backward_image_applies(g)) {
+    direct_backward_image(g, column_grad, weight, image_grad);
   } else {
     im2col_backward_image(g, column_grad, weight, image_grad);
   }

@@ -50,8 +50,15 @@ void im2col_forward(const ConvGeometry& g, const float* image, const float* weig
 bool direct_forward_applies(const ConvGeometry& g);
 void direct_forward(const ConvGeometry& g, const float* image, const float* weight,
                     const float* bias, float* columns);
-/// image_grad = col2im(weight^T * column_grad) (overwritten): phase_backward_image where it
-/// applies, else im2col_backward_image.
+/// backward_image of a stride-1 convolution with a square window whose output covers the whole
+/// input (the "same" and "valid" layers here), as direct_forward of the output gradient through
+/// the flipped, transposed window, where that forward applies (at least 8 image channels, 25
+/// taps).
+bool direct_backward_image_applies(const ConvGeometry& g);
+void direct_backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
+                           float* image_grad);
+/// image_grad = col2im(weight^T * column_grad) (overwritten): phase_backward_image or
+/// direct_backward_image where one applies, else im2col_backward_image.
 void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
                     float* image_grad);
 /// backward_image by tiles of output rows: weight^T times the column gradient into a column

@@ -94,11 +94,18 @@ ConvGeometry strided_geometry(std::int64_t batch) {
 }
 
 // Batch 1 and 3 (fewer images than lanes) and 6; 12 output channels, which the direct forward
-// takes (a full block of 8 and a part block of 4); and a strided one.
+// takes (a full block of 8 and a part block of 4); 5x5 between 8 and 16 channels, whose input
+// gradient is direct too; and a strided one.
 std::vector<ConvGeometry> tiled_geometries() {
   ConvGeometry direct = tiled_geometry(2);
   direct.column_channels = 12;
-  return {tiled_geometry(1), tiled_geometry(3), tiled_geometry(6), direct, strided_geometry(2)};
+  ConvGeometry both_direct = tiled_geometry(2);
+  both_direct.image_channels = 8;
+  both_direct.column_channels = 16;
+  both_direct.kernel_height = both_direct.kernel_width = 5;
+  both_direct.padding = 2;
+  return {tiled_geometry(1), tiled_geometry(3),  tiled_geometry(6), direct,
+          both_direct,       strided_geometry(2)};
 }
 
 // A stride-1 geometry the direct forward takes: 8 to 20 output channels, windows of 25 taps or
@@ -269,6 +276,52 @@ TEST(ConvKernels, PhaseBackwardImageMatchesNaiveOnRandomGeometries) {
   g.dilation = 1;
   g.stride = 1;
   EXPECT_FALSE(phase_backward_image_applies(g));
+}
+
+// The direct input gradient of stride-1 convolutions against the naive one: square windows of
+// 5 to 7 (dilated up to 3), paddings from 0 to the window's reach, 8 to 20 image channels.
+TEST(ConvKernels, DirectBackwardImageMatchesNaiveOnRandomGeometries) {
+  Generator gen(16);
+  int tested = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    ConvGeometry g = random_geometry(gen);
+    g.stride = 1;
+    g.image_channels = 8 + static_cast<std::int64_t>(gen.uniform_int(13));
+    g.kernel_height = g.kernel_width = 5 + static_cast<std::int64_t>(gen.uniform_int(3));
+    g.padding = static_cast<std::int64_t>(
+        gen.uniform_int(static_cast<std::uint64_t>(g.dilation * (g.kernel_height - 1) + 1)));
+    g.column_height = g.image_height + 2 * g.padding - g.dilation * (g.kernel_height - 1);
+    g.column_width = g.image_width + 2 * g.padding - g.dilation * (g.kernel_width - 1);
+    if (g.column_height < 1 || g.column_width < 1) continue;
+    ASSERT_TRUE(direct_backward_image_applies(g));
+    ++tested;
+    const auto weight = random_vector(g.column_channels * g.patch_size(), gen);
+    const auto column_grad = random_vector(g.batch * g.column_channels * g.column_plane(), gen);
+    std::vector<float> naive(static_cast<std::size_t>(g.batch * g.image_size()));
+    reference::backward_image(g, column_grad.data(), weight.data(), naive.data());
+    for (int threads : {1, 3}) {
+      set_num_threads(threads);
+      std::vector<float> fast(naive.size(), -7.0f);
+      direct_backward_image(g, column_grad.data(), weight.data(), fast.data());
+      SCOPED_TRACE("trial " + std::to_string(trial) + ": window " +
+                   std::to_string(g.kernel_height) + ", dilation " + std::to_string(g.dilation) +
+                   ", padding " + std::to_string(g.padding) + ", " + std::to_string(threads) +
+                   " threads");
+      expect_close(fast, naive, "direct backward_image");
+    }
+  }
+  set_num_threads(0);
+  EXPECT_GT(tested, 30);
+  ConvGeometry g = tiled_geometry(1);  // 3 image channels: too few for the direct forward
+  EXPECT_FALSE(direct_backward_image_applies(g));
+  g.image_channels = 8;
+  EXPECT_TRUE(direct_backward_image_applies(g));
+  g.image_height += 1;  // an image larger than the window's reach (output padding)
+  EXPECT_FALSE(direct_backward_image_applies(g));
+  g.image_height -= 1;
+  g.kernel_width = 9;  // not square
+  g.column_width = g.image_width + 2 * g.padding - (g.kernel_width - 1);
+  EXPECT_FALSE(direct_backward_image_applies(g));
 }
 
 TEST(ConvKernels, StridedGeometryMatchesNaive) {
