@@ -30,7 +30,8 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/lib")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 include(VqgraspOpenCV)
-vqg_find_opencv(core imgproc imgcodecs photo)
+set(VQG_OPENCV_MODULES core imgproc imgcodecs photo)  # the library's
+vqg_find_opencv(${VQG_OPENCV_MODULES})
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3.10 REQUIRED)
 if(VQG_WITH_SPQR)

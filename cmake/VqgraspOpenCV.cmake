@@ -6,8 +6,8 @@
 #
 #   vqg_find_opencv(core imgproc imgcodecs photo)
 #
-# Sets VQG_OPENCV_PC_CFLAGS and VQG_OPENCV_PC_LIBS for the pkg-config file. FATAL_ERROR naming
-# the Debian package of a module that is missing.
+# FATAL_ERROR naming the Debian package of a module that is missing. Call it again for more
+# modules (the tests' dnn).
 macro(vqg_find_opencv)
   set(vqg_modules ${ARGN})
   find_package(OpenCV QUIET COMPONENTS ${ARGN})
@@ -37,13 +37,4 @@ macro(vqg_find_opencv)
     message(STATUS "OpenCV: the modules ${vqg_module_list} from ${VQG_OPENCV_INCLUDE_DIR} (no OpenCV "
                    "CMake package)")
   endif()
-  get_target_property(vqg_opencv_include opencv_core INTERFACE_INCLUDE_DIRECTORIES)
-  set(VQG_OPENCV_PC_CFLAGS "")
-  foreach(vqg_dir IN LISTS vqg_opencv_include)
-    string(APPEND VQG_OPENCV_PC_CFLAGS " -I${vqg_dir}")
-  endforeach()
-  set(VQG_OPENCV_PC_LIBS "")
-  foreach(vqg_module IN ITEMS ${ARGN})
-    string(APPEND VQG_OPENCV_PC_LIBS " -lopencv_${vqg_module}")
-  endforeach()
 endmacro()

@@ -3,7 +3,7 @@
 # Only what is missing is installed; a second run does nothing.
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libopencv-core-dev libopencv-imgproc-dev
-          libopencv-imgcodecs-dev libopencv-photo-dev libsuitesparse-dev
+          libopencv-imgcodecs-dev libopencv-photo-dev libopencv-dnn-dev libsuitesparse-dev
           libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
           libopenmpi-dev openmpi-bin)
 if [ "${VQG_WITH_PYTORCH:-0}" = 1 ]; then packages+=(python3-torch python3-numpy); fi

@@ -3,6 +3,7 @@
 
 #include "conv_kernels.hpp"
 #include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/op_trace.hpp"
 #include "vqgrasp/core/profiler.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -57,6 +58,23 @@ std::string geometry_text(const Tensor& x, const Tensor& w) {
   return "input " + shape_string(x.shape()) + ", weight " + shape_string(w.shape());
 }
 
+// Adds the op to an open op trace: ONNX's Conv or ConvTranspose with the same geometry.
+void trace_conv(const char* onnx_type, const Tensor& x, const Tensor& weight, const Tensor& bias,
+                const Tensor& out, const ConvGeometry& g, std::int64_t output_padding) {
+  if (!op_trace::active()) return;
+  using op_trace::Attribute;
+  op_trace::Node node{onnx_type, {{x}, {weight}}, out, {}};
+  if (bias.defined()) node.inputs.push_back({bias});
+  node.attributes = {Attribute::of_ints("kernel_shape", {g.kernel_height, g.kernel_width}),
+                     Attribute::of_ints("strides", {g.stride, g.stride}),
+                     Attribute::of_ints("pads", {g.padding, g.padding, g.padding, g.padding}),
+                     Attribute::of_ints("dilations", {g.dilation, g.dilation})};
+  if (output_padding > 0)
+    node.attributes.push_back(
+        Attribute::of_ints("output_padding", {output_padding, output_padding}));
+  op_trace::record(std::move(node));
+}
+
 // Records the backward function both ops share: the input's gradient by `input_grad` and the
 // weight's by `weight_grad` (the kernels with the op's roles of image and columns), the bias's by
 // channel sums of the output gradient.
@@ -108,6 +126,7 @@ Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
   Tensor out = Tensor::empty({g.batch, g.column_channels, g.column_height, g.column_width});
   kernels::forward(g, x.data(), weight.data(), bias.defined() ? bias.data() : nullptr, out.data());
   profiler::count_flops(2 * g.macs());
+  trace_conv("Conv", x, weight, bias, out, g, 0);
   // conv2d's adjoint: the input gradient is the image side, the weight gradient as usual.
   return record_conv(out, "conv2d", x, weight, bias, g, kernels::backward_image,
                      kernels::backward_weight);
@@ -151,6 +170,7 @@ Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bia
         for (std::int64_t e = 0; e < plane; ++e) p[e] += b;
       }
   }
+  trace_conv("ConvTranspose", x, weight, bias, out, g, options.output_padding);
   // The roles swapped: x is the columns side, so its gradient is conv2d's forward of the output
   // gradient, and the weight gradient takes the output gradient as the image.
   return record_conv(

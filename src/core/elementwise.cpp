@@ -5,6 +5,7 @@
 
 #include "shape_helpers.hpp"
 #include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/op_trace.hpp"
 #include "vqgrasp/core/profiler.hpp"
 #include "vqgrasp/core/reduce.hpp"
 #include "vqgrasp/support/error.hpp"
@@ -75,6 +76,7 @@ Shape broadcast_shapes(const Shape& a, const Shape& b, const char* op) {
 
 Tensor add(const Tensor& a, const Tensor& b) {
   Tensor out = binary_map(a, b, "add", [](float x, float y) { return x + y; });
+  if (op_trace::active()) op_trace::record({"Add", {{a}, {b}}, out, {}});
   return autograd::record(out, "add", {a, b},
                           [sa = a.shape(), sb = b.shape()](const Tensor& g, const auto& need) {
                             return std::vector<Tensor>{need[0] ? sum_to(g, sa) : Tensor(),
@@ -133,6 +135,7 @@ Tensor neg(const Tensor& x) {
 
 Tensor relu(const Tensor& x) {
   Tensor out = unary_map(x, "relu", [](float v) { return v > 0.0f ? v : 0.0f; });
+  if (op_trace::active()) op_trace::record({"Relu", {{x}}, out, {}});
   return autograd::record(out, "relu", {x}, [od = out.detach()](const Tensor& g, const auto&) {
     return std::vector<Tensor>{grad_map(g, od, [](float y) { return y > 0.0f ? 1.0f : 0.0f; })};
   });

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/op_trace.hpp"
 #include "vqgrasp/core/profiler.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -114,6 +115,15 @@ Tensor max_pool2d(const Tensor& x, const MaxPool2dOptions& options) {
         po[o] = best;
         if (tracked) pw[o] = plane * H * W + best_index;
       }
+  }
+  if (op_trace::active()) {
+    using op_trace::Attribute;
+    op_trace::record(
+        {"MaxPool",
+         {{x}},
+         out,
+         {Attribute::of_ints("kernel_shape", {k, k}), Attribute::of_ints("strides", {s, s}),
+          Attribute::of_ints("pads", {p, p, p, p}), Attribute::of_ints("dilations", {d, d})}});
   }
   return autograd::record(out, "max_pool2d", {x},
                           [winners, in_shape = x.shape()](const Tensor& g, const auto&) {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/op_trace.hpp"
 #include "vqgrasp/core/profiler.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -65,6 +66,24 @@ Tensor upsample(const Tensor& x, std::int64_t oh, std::int64_t ow, bool align_co
             (1 - wy) * ((1 - wx) * r0[c0] + wx * r0[c1]) + wy * ((1 - wx) * r1[c0] + wx * r1[c1]);
       }
     }
+  }
+  if (op_trace::active()) {
+    // ONNX's Resize to the output size maps coordinates by the size ratio; a scale factor whose
+    // output size was rounded down maps them by the factor, which the sizes cannot say.
+    if (!align_corners &&
+        (scale_h != static_cast<double>(H) / oh || scale_w != static_cast<double>(W) / ow))
+      throw Error(
+          "ONNX export: upsample_bilinear2d by a scale factor that is not the ratio of "
+          "the sizes (" +
+          shape_string(x.shape()) + " to " + std::to_string(oh) + "x" + std::to_string(ow) + ")");
+    using op_trace::Attribute;
+    op_trace::record({"Resize",
+                      {x, op_trace::Input::left_out(), op_trace::Input::left_out(),
+                       op_trace::Input::int64s({x.size(0), x.size(1), oh, ow})},
+                      out,
+                      {Attribute::of_string("mode", "linear"),
+                       Attribute::of_string("coordinate_transformation_mode",
+                                            align_corners ? "align_corners" : "half_pixel")}});
   }
   return autograd::record(
       out, "upsample_bilinear2d", {x},

@@ -1,2 +1,2 @@
-target_sources(vqgrasp PRIVATE line_chart.cpp png_file.cpp safetensors.cpp torch_checkpoint.cpp
+target_sources(vqgrasp PRIVATE line_chart.cpp onnx_file.cpp png_file.cpp safetensors.cpp torch_checkpoint.cpp
                                torch_pickle.cpp)

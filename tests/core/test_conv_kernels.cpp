@@ -125,6 +125,26 @@ ConvGeometry random_direct_geometry(Generator& gen) {
   } while (g.column_height < 1 || g.column_width < 1);
   return g;
 }
+using ImageKernel = void (*)(const ConvGeometry&, const float*, const float*, float*);
+
+// `kernel` against the naive backward_image on random data for `g`, at 1 and 3 threads.
+void expect_backward_image_matches_naive(const ConvGeometry& g, Generator& gen,
+                                         ImageKernel kernel) {
+  const auto weight = random_vector(g.column_channels * g.patch_size(), gen);
+  const auto column_grad = random_vector(g.batch * g.column_channels * g.column_plane(), gen);
+  std::vector<float> naive(static_cast<std::size_t>(g.batch * g.image_size()));
+  reference::backward_image(g, column_grad.data(), weight.data(), naive.data());
+  for (int threads : {1, 3}) {
+    set_num_threads(threads);
+    std::vector<float> fast(naive.size(), -7.0f);
+    kernel(g, column_grad.data(), weight.data(), fast.data());
+    SCOPED_TRACE("stride " + std::to_string(g.stride) + ", window " +
+                 std::to_string(g.kernel_height) + "x" + std::to_string(g.kernel_width) +
+                 ", dilation " + std::to_string(g.dilation) + ", padding " +
+                 std::to_string(g.padding) + ", " + std::to_string(threads) + " threads");
+    expect_close(fast, naive, "backward_image");
+  }
+}
 }  // namespace
 
 TEST(ConvKernels, SameBitsWhateverTheThreadCount) {
@@ -249,20 +269,8 @@ TEST(ConvKernels, PhaseBackwardImageMatchesNaiveOnRandomGeometries) {
     g.column_width = out(g.image_width, g.kernel_width);
     if (g.column_height < 1 || g.column_width < 1) continue;
     ++tested;
-    const auto weight = random_vector(g.column_channels * g.patch_size(), gen);
-    const auto column_grad = random_vector(g.batch * g.column_channels * g.column_plane(), gen);
-    std::vector<float> naive(static_cast<std::size_t>(g.batch * g.image_size()));
-    reference::backward_image(g, column_grad.data(), weight.data(), naive.data());
-    for (int threads : {1, 3}) {
-      set_num_threads(threads);
-      std::vector<float> fast(naive.size(), -7.0f);
-      phase_backward_image(g, column_grad.data(), weight.data(), fast.data());
-      SCOPED_TRACE("trial " + std::to_string(trial) + ": stride " + std::to_string(g.stride) +
-                   ", window " + std::to_string(g.kernel_height) + "x" +
-                   std::to_string(g.kernel_width) + ", padding " + std::to_string(g.padding) +
-                   ", " + std::to_string(threads) + " threads");
-      expect_close(fast, naive, "phase backward_image");
-    }
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    expect_backward_image_matches_naive(g, gen, phase_backward_image);
   }
   set_num_threads(0);
   EXPECT_GT(tested, 60);
@@ -295,20 +303,8 @@ TEST(ConvKernels, DirectBackwardImageMatchesNaiveOnRandomGeometries) {
     if (g.column_height < 1 || g.column_width < 1) continue;
     ASSERT_TRUE(direct_backward_image_applies(g));
     ++tested;
-    const auto weight = random_vector(g.column_channels * g.patch_size(), gen);
-    const auto column_grad = random_vector(g.batch * g.column_channels * g.column_plane(), gen);
-    std::vector<float> naive(static_cast<std::size_t>(g.batch * g.image_size()));
-    reference::backward_image(g, column_grad.data(), weight.data(), naive.data());
-    for (int threads : {1, 3}) {
-      set_num_threads(threads);
-      std::vector<float> fast(naive.size(), -7.0f);
-      direct_backward_image(g, column_grad.data(), weight.data(), fast.data());
-      SCOPED_TRACE("trial " + std::to_string(trial) + ": window " +
-                   std::to_string(g.kernel_height) + ", dilation " + std::to_string(g.dilation) +
-                   ", padding " + std::to_string(g.padding) + ", " + std::to_string(threads) +
-                   " threads");
-      expect_close(fast, naive, "direct backward_image");
-    }
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    expect_backward_image_matches_naive(g, gen, direct_backward_image);
   }
   set_num_threads(0);
   EXPECT_GT(tested, 30);

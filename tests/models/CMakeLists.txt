@@ -1,6 +1,20 @@
 vqg_add_test(test_models SOURCES test_models.cpp test_pytorch_models.cpp test_checkpoint.cpp
                          test_torch_import.cpp
              LIBS vqgrasp::vqgrasp)
+# ONNX export, checked by OpenCV's DNN module (the tests' one use of it).
+vqg_find_opencv(dnn)
+vqg_add_test(test_onnx_export SOURCES test_onnx_export.cpp
+             LIBS vqgrasp::vqgrasp opencv_dnn opencv_imgcodecs)
+# The tool on dougsm's released GG-CNN2, imported first.
+set(vqg_released "${VQG_SHARED_DATA_DIR}/pretrained/dougsm_ggcnn/ggcnn2_epoch_50_cornell_statedict.pt")
+if(EXISTS "${vqg_released}")
+  add_test(NAME tools.export_onnx
+           COMMAND sh -c "$<TARGET_FILE:import_checkpoint> --model ggcnn2 '${vqg_released}' \
+$1/ggcnn2.safetensors && $<TARGET_FILE:export_onnx> $1/ggcnn2.safetensors $1/ggcnn2.onnx && \
+test -s $1/ggcnn2.onnx" sh ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(tools.export_onnx PROPERTIES
+                       PASS_REGULAR_EXPRESSION "export_onnx: ggcnn2 on \\[1, 1, 300, 300\\] -> ")
+endif()
 
 # The tool's model summary (training itself is tested in tests/train).
 add_test(NAME tools.train_rggcnn2_describe_ggcnn

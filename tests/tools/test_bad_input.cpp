@@ -229,6 +229,9 @@ std::vector<Case> cases() {
        "not_an_image.png"},
       {"import_checkpoint", "--dilations of one number",
        "--model ggcnn2 --dilations 2 W/other_network.pt W/out.safetensors", "--dilations"},
+      {"export_onnx", "checkpoint: truncated file", "W/truncated.safetensors W/out.onnx",
+       "truncated.safetensors"},
+      {"export_onnx", "--size too small", "--size 8 W/run/last.safetensors W/out.onnx", "--size"},
   };
 }
 
