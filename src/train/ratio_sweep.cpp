@@ -428,6 +428,12 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
   const std::size_t total = places.size();
   const std::vector<std::size_t> owner = cell_ranks(places, rank_count);
   const auto mine = static_cast<std::size_t>(std::count(owner.begin(), owner.end(), rank));
+  // This rank's cells still to train, for the ETA (finished ones are only read back).
+  std::size_t to_train = 0;
+  for (std::size_t i = 0; i < total; ++i)
+    to_train += owner[i] == rank && !fs::exists(cell_folder(out, places[i].model, places[i].ratio,
+                                                            places[i].seed, places[i].fold) /
+                                                kCellResult);
   std::size_t done = 0, trained_here = 0;
   double trained_seconds = 0;
   for (std::size_t i = 0; i < total; ++i) {
@@ -459,15 +465,15 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
       ++trained_here;
     }
     ++done;
-    const double eta = trained_here > 0 ? trained_seconds / static_cast<double>(trained_here) *
-                                              static_cast<double>(mine - done)
-                                        : 0;
+    const auto eta = static_cast<int>(
+        trained_here > 0 ? trained_seconds / static_cast<double>(trained_here) *
+                               static_cast<double>(to_train - std::min(trained_here, to_train))
+                         : 0);
     char line[240];
     std::snprintf(line, sizeof line,
-                  "%s: %zu/%zu cells done; %s: %.1f%% on %zu test images; sweep ETA %d:%02d\n",
+                  "%s: %zu/%zu cells done; %s: %.1f%% on %zu test images; sweep ETA %d:%02d:%02d\n",
                   who.c_str(), done, mine, name.c_str(), 100 * result.cells.back().accuracy,
-                  result.cells.back().images, static_cast<int>(eta) / 60,
-                  static_cast<int>(eta) % 60);
+                  result.cells.back().images, eta / 3600, eta / 60 % 60, eta % 60);
     std::cerr << line;
     if (on_cell && rank_count == 1) on_cell(result);
   }
