@@ -3,7 +3,8 @@
 // trains decoder + grasp network on the labelled share of them (--labelled-ratio). Writes the run
 // folder of train/run_folder.hpp into --out after every epoch (last and best checkpoints with the
 // split, held-out ids and preprocessing, for evaluate_iou; history.json; loss.png); --resume
-// continues an interrupted run, --phase pretrain / --pretrained split the phases between runs.
+// continues an interrupted run, --phase pretrain / --pretrained split the phases between runs,
+// --init fine-tunes a GGCNN or GGCNN2 from a checkpoint (an imported one of dougsm's, say).
 // `--describe NAME` prints a model's summary instead. Under `mpirun -np N` (a build with
 // VQG_WITH_MPI) the ranks train data-parallel: each its shard of every batch, rank 0 writes.
 #include <filesystem>
@@ -55,7 +56,7 @@ struct RunData {
 int main(int argc, char** argv) {
   CLI::App app{"Train RGGCNN2 and its baselines on Cornell or Jacquard data", "train_rggcnn2"};
   std::string describe_name, data_dir, out_dir = "runs/rggcnn2", split, phase = "both", resume_dir,
-                                       pretrained;
+                                       pretrained, init;
   bool json = false;
   train::TrainOptions options;
   tools::TrainingFlags flags;
@@ -84,6 +85,11 @@ int main(int argc, char** argv) {
            app.add_option("--pretrained", pretrained,
                           "start phase 2 from this phase-1 VQ-VAE (vqvae.safetensors of a "
                           "--phase pretrain run, or a cascade's checkpoint) instead of phase 1"),
+           app.add_option("--init", init,
+                          "GGCNN, GGCNN2: fine-tune from this checkpoint's weights (trained, or "
+                          "imported by import_checkpoint; its model options unless --options "
+                          "gives others; --input must match its input)")
+               ->check(CLI::ExistingFile),
            app.add_option("--seed", options.seed,
                           "seed of the partition, initialisation and order"),
            app.add_option("--out", out_dir, "folder for the checkpoints, history and pictures")})
@@ -122,6 +128,15 @@ int main(int argc, char** argv) {
       tools::apply_training_flags(flags, options);
       options.pretrain_only = phase == "pretrain";
       options.pretrained = pretrained;
+      options.init = init;
+      if (!init.empty()) {
+        const models::CheckpointInfo info = models::read_checkpoint_info(init);
+        if (info.model != options.model)
+          throw UsageError("--init: " + init + " holds a '" + info.model + "' model, not the '" +
+                           options.model + "' of --model");
+        if (Json::parse(options.model_options, nullptr, false) == Json::object())
+          options.model_options = info.options;
+      }
       source = {data_dir.empty() ? data::default_dataset() : fs::path(data_dir), split,
                 dataset_args};
     }

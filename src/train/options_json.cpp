@@ -19,35 +19,37 @@ T get(const json& j, const char* key) {
 
 std::string options_json(const TrainOptions& o) {
   const data::CropOptions& c = o.sample.crop;
-  return json{{"model", o.model},
-              {"model_options", json::parse(o.model_options.empty() ? "{}" : o.model_options)},
-              {"labelled_ratio", o.labelled_ratio},
-              {"pretrain_epochs", o.pretrain_epochs},
-              {"grasp_epochs", o.grasp_epochs},
-              {"pretrain_learning_rate", o.pretrain_learning_rate},
-              {"normalise_reconstruction", o.normalise_reconstruction},
-              {"match_decoder_scale", o.match_decoder_scale},
-              {"grasp_learning_rate", o.grasp_learning_rate},
-              {"width_loss", to_string(o.width_loss)},
-              {"lr_schedule", o.lr_schedule.to_string()},
-              {"batch_size", o.batch_size},
-              {"grasp_batches_per_epoch", o.grasp_batches_per_epoch},
-              {"workers", o.workers},
-              {"input", data::to_string(o.sample.input)},
-              {"crop",
-               {{"crop_size", c.crop_size},
-                {"output_size", c.output_size},
-                {"random_rotate", c.random_rotate},
-                {"random_zoom", c.random_zoom},
-                {"zoom_min", c.zoom_min},
-                {"zoom_max", c.zoom_max}}},
-              {"width_scale", o.sample.width_scale},
-              {"validation_share", o.validation_share},
-              {"patience", o.patience},
-              {"seed", o.seed},
-              {"pretrained", o.pretrained.string()},
-              {"pretrain_only", o.pretrain_only}}
-      .dump();
+  json j{{"model", o.model},
+         {"model_options", json::parse(o.model_options.empty() ? "{}" : o.model_options)},
+         {"labelled_ratio", o.labelled_ratio},
+         {"pretrain_epochs", o.pretrain_epochs},
+         {"grasp_epochs", o.grasp_epochs},
+         {"pretrain_learning_rate", o.pretrain_learning_rate},
+         {"normalise_reconstruction", o.normalise_reconstruction},
+         {"match_decoder_scale", o.match_decoder_scale},
+         {"grasp_learning_rate", o.grasp_learning_rate},
+         {"width_loss", to_string(o.width_loss)},
+         {"lr_schedule", o.lr_schedule.to_string()},
+         {"batch_size", o.batch_size},
+         {"grasp_batches_per_epoch", o.grasp_batches_per_epoch},
+         {"workers", o.workers},
+         {"input", data::to_string(o.sample.input)},
+         {"crop",
+          {{"crop_size", c.crop_size},
+           {"output_size", c.output_size},
+           {"random_rotate", c.random_rotate},
+           {"random_zoom", c.random_zoom},
+           {"zoom_min", c.zoom_min},
+           {"zoom_max", c.zoom_max}}},
+         {"width_scale", o.sample.width_scale},
+         {"validation_share", o.validation_share},
+         {"patience", o.patience},
+         {"seed", o.seed},
+         {"pretrained", o.pretrained.string()},
+         {"pretrain_only", o.pretrain_only}};
+  // Only when given, so that the options of runs from before it read back the same.
+  if (!o.init.empty()) j["init"] = o.init.string();
+  return j.dump();
 }
 
 TrainOptions options_from_json(const std::string& text, const std::string& source) {
@@ -86,6 +88,7 @@ TrainOptions options_from_json(const std::string& text, const std::string& sourc
     o.seed = get<std::uint64_t>(j, "seed");
     o.pretrained = get<std::string>(j, "pretrained");
     o.pretrain_only = get<bool>(j, "pretrain_only");
+    if (j.contains("init")) o.init = get<std::string>(j, "init");
     return o;
   } catch (const json::exception& e) {
     throw ValueError(source + ": the training options are not readable: " + e.what());

@@ -313,6 +313,10 @@ TrainingRun run_training(const data::GraspDataset& dataset, const std::vector<st
                      "' has no phase 1 to run alone or to start from a pretrained VQ-VAE");
   if (options.pretrain_only && !options.pretrained.empty())
     throw ValueError("train: phase 1 alone and a pretrained VQ-VAE exclude each other");
+  if (entry->has_pretraining() && !options.init.empty())
+    throw ValueError("train: '" + options.model +
+                     "' starts phase 2 from a pretrained VQ-VAE (--pretrained), not from the "
+                     "weights of an initial checkpoint");
   TrainingRun run;
   const auto held = static_cast<std::size_t>(
       std::lround(options.validation_share * static_cast<double>(train.size())));
@@ -389,6 +393,13 @@ TrainingRun run_training(const data::GraspDataset& dataset, const std::vector<st
 
   // Phase 2: the labelled images only.
   auto& model = dynamic_cast<models::GraspModel&>(*run.model);
+  if (!options.init.empty() && !resume_in_grasp) {
+    try {
+      models::load_checkpoint(options.init, model);
+    } catch (const ValueError& e) {
+      throw FileError(options.init.string(), std::string("cannot start from it: ") + e.what());
+    }
+  }
   data::LoaderOptions grasp_loader = loader_options(options, options.seed + 3, ranks);
   grasp_loader.batches_per_epoch = options.grasp_batches_per_epoch;
   data::BatchLoader labelled(dataset, run.partition.labelled, true, grasp_loader);

@@ -14,6 +14,13 @@ $1/ggcnn2.safetensors && $<TARGET_FILE:export_onnx> $1/ggcnn2.safetensors $1/ggc
 test -s $1/ggcnn2.onnx" sh ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(tools.export_onnx PROPERTIES
                        PASS_REGULAR_EXPRESSION "export_onnx: ggcnn2 on \\[1, 1, 300, 300\\] -> ")
+  # train_rggcnn2 --init fine-tunes the imported network on real depth images.
+  add_test(NAME tools.train_rggcnn2_init_from_released
+           COMMAND sh -c "$<TARGET_FILE:import_checkpoint> --model ggcnn2 '${vqg_released}' \
+$1/released.safetensors && $<TARGET_FILE:train_rggcnn2> --model ggcnn2 --init \
+$1/released.safetensors --input depth --data '${VQG_SHARED_DATA_DIR}/cornell/01' --epochs 1 \
+--batches-per-epoch 2 --batch 2 --crop 300 --size 96 --threads 1 --out $1/init_run && \
+test -s $1/init_run/last.safetensors" sh ${CMAKE_CURRENT_BINARY_DIR})
 endif()
 
 # The tool's model summary (training itself is tested in tests/train).

@@ -153,6 +153,8 @@ std::vector<Case> cases() {
        "--model rggcnn2 --epochs 1 --batch 2 --crop 240 --size 32 " + data +
            "--pretrained W/truncated.safetensors --out W/out",
        "truncated.safetensors"},
+      {"train_rggcnn2", "--init: a checkpoint of another model",
+       "--model ggcnn --init W/run/last.safetensors " + data + "--out W/out", "--init"},
       {"train_rggcnn2", "--resume: a folder without a run", "--resume W/empty", "last.safetensors"},
       {"train_rggcnn2", "--resume: corrupt checkpoint", "--resume W/corrupt_run",
        "last.safetensors"},

@@ -59,6 +59,7 @@ TEST(TrainOptionsJson, EveryFieldReadsBack) {
   o.seed = 0xfedcba9876543210ULL;
   o.pretrained = "runs/p/vqvae.safetensors";
   o.pretrain_only = true;
+  o.init = "runs/g/best.safetensors";
   const std::string text = options_json(o);
   const TrainOptions back = options_from_json(text, "x");
   EXPECT_EQ(options_json(back), text);
@@ -69,6 +70,10 @@ TEST(TrainOptionsJson, EveryFieldReadsBack) {
   EXPECT_EQ(back.lr_schedule.to_string(), "step:5:0.3");
   EXPECT_EQ(back.pretrained, o.pretrained);
   EXPECT_TRUE(back.match_decoder_scale);
+  EXPECT_EQ(back.init, o.init);
+  // Without --init the options say nothing of it, as those written before it existed.
+  o.init.clear();
+  EXPECT_FALSE(nlohmann::json::parse(options_json(o)).contains("init"));
   // A run folder written before the option existed had the plain re-initialisation.
   nlohmann::json older = nlohmann::json::parse(text);
   older.erase("match_decoder_scale");

@@ -13,6 +13,8 @@
 #include "vqgrasp/data/inputs.hpp"
 #include "vqgrasp/io/safetensors.hpp"
 #include "vqgrasp/models/cascade.hpp"
+#include "vqgrasp/models/checkpoint.hpp"
+#include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/train/report.hpp"
 #include "vqgrasp/train/two_phase.hpp"
@@ -54,6 +56,42 @@ TEST(TwoPhase, BaselinesSkipPretrainingAndUnknownModelsAreRefused) {
   EXPECT_EQ(run.history[0].phase, "grasp");
   o.model = "vqvae";
   EXPECT_THROW(train_two_phase(small_dataset(), {0, 1}, o), Error);
+}
+
+// --init: phase 2 starts from a checkpoint's weights (so with a learning rate of 0 it ends on
+// them exactly, and with training it moves from them); a cascade, and weights of another shape,
+// are refused naming the file.
+TEST(TwoPhase, InitStartsPhaseTwoFromACheckpointsWeights) {
+  TrainOptions o = small_options();
+  o.model = "ggcnn2";
+  o.grasp_epochs = 1;
+  const std::shared_ptr<models::Model> start = models::make_model("ggcnn2", "{}", 99);
+  const auto file = testing::process_scratch_folder() / "init_ggcnn2.safetensors";
+  models::save_checkpoint(file, *start, {});
+  o.init = file;
+  o.grasp_learning_rate = 0;
+  EXPECT_EQ(values_of(*train_two_phase(small_dataset(), {0, 1, 2, 3}, o).model), values_of(*start));
+  o.grasp_learning_rate = 3e-3;
+  const std::vector<float> trained =
+      values_of(*train_two_phase(small_dataset(), {0, 1, 2, 3}, o).model);
+  EXPECT_NE(trained, values_of(*start));
+  o.init.clear();
+  EXPECT_NE(values_of(*train_two_phase(small_dataset(), {0, 1, 2, 3}, o).model), trained);
+
+  o.init = file;
+  o.model = "rggcnn2";
+  EXPECT_THROW(train_two_phase(small_dataset(), {0, 1, 2, 3}, o), ValueError);
+  o.model = "ggcnn2";
+  const auto other = testing::process_scratch_folder() / "init_narrow_ggcnn2.safetensors";
+  models::save_checkpoint(other, *models::make_model("ggcnn2", R"({"filters": [8, 8, 16, 8]})", 1),
+                          {});
+  o.init = other;
+  try {
+    train_two_phase(small_dataset(), {0, 1, 2, 3}, o);
+    ADD_FAILURE() << "started from weights of another shape";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find(other.string()), std::string::npos) << e.what();
+  }
 }
 
 // --input depth and rgbd set every network's input channels (a cascade's VQ-VAE and grasp

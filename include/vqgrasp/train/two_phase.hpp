@@ -68,6 +68,11 @@ struct TrainOptions {
   std::filesystem::path pretrained;
   /// Cascades: run phase 1 alone (its result is the run's vqvae.safetensors).
   bool pretrain_only = false;
+  /// GGCNN and GGCNN2: phase 2 starts from this checkpoint's weights (a trained or imported one
+  /// of the same model and options) instead of a fresh initialisation: fine-tuning. ValueError
+  /// for a cascade (whose phase 2 starts from --pretrained), FileError naming the file when its
+  /// weights do not fit the model.
+  std::filesystem::path init;
 };
 
 /// Named figures of one batch (or their means over an epoch): the loss's parts, and in phase 1
