@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "vqgrasp/detect/detector.hpp"
 #include "vqgrasp/detect/evaluation.hpp"
@@ -428,40 +429,52 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
   const std::size_t total = places.size();
   const std::vector<std::size_t> owner = cell_ranks(places, rank_count);
   const auto mine = static_cast<std::size_t>(std::count(owner.begin(), owner.end(), rank));
-  // This rank's cells still to train, for the ETA (finished ones are only read back).
+  // This rank's finished cells, read back (and checked) first, so that the report written after
+  // each cell holds every finished cell, not only those this run has reached.
+  std::vector<std::optional<SweepCell>> known(total);
+  const auto cell_options_of = [&](const CellPlace& place) {
+    const fs::path vqvae = pretrain_folder(out, place.seed, place.fold) / kPretrainedCheckpoint;
+    return cell_options(options, base_options, place.model, place.ratio, place.seed, vqvae);
+  };
   std::size_t to_train = 0;
-  for (std::size_t i = 0; i < total; ++i)
-    to_train += owner[i] == rank && !fs::exists(cell_folder(out, places[i].model, places[i].ratio,
-                                                            places[i].seed, places[i].fold) /
-                                                kCellResult);
+  for (std::size_t i = 0; i < total; ++i) {
+    if (owner[i] != rank) continue;
+    const CellPlace& place = places[i];
+    const fs::path file =
+        cell_folder(out, place.model, place.ratio, place.seed, place.fold) / kCellResult;
+    if (!fs::exists(file)) {
+      to_train += options.finished_only ? 0 : 1;
+      continue;
+    }
+    SweepCell cell = read_cell(file);
+    check_test_images(cell, dataset, fold_split(place.fold).test, file);
+    if (cell.options.empty())
+      ++unchecked;
+    else
+      check_options(json::parse(cell.options), deciding_options(cell_options_of(place)), file);
+    known[i] = std::move(cell);
+  }
+  const auto known_cells = [&] {
+    std::vector<SweepCell> cells;
+    for (const std::optional<SweepCell>& c : known)
+      if (c) cells.push_back(*c);
+    return cells;
+  };
   std::size_t done = 0, trained_here = 0;
   double trained_seconds = 0;
   for (std::size_t i = 0; i < total; ++i) {
     if (owner[i] != rank) continue;
     const CellPlace& place = places[i];
-    const fs::path dir = cell_folder(out, place.model, place.ratio, place.seed, place.fold);
     const std::string name = place.model + " ratio " + ratio_text(place.ratio) + " seed " +
                              std::to_string(place.seed) +
                              (place.fold > 0 ? " fold " + std::to_string(place.fold) : "");
-    const fs::path vqvae = pretrain_folder(out, place.seed, place.fold) / kPretrainedCheckpoint;
-    const TrainOptions o =
-        cell_options(options, base_options, place.model, place.ratio, place.seed, vqvae);
-    if (fs::exists(dir / kCellResult)) {
-      result.cells.push_back(read_cell(dir / kCellResult));
-      check_test_images(result.cells.back(), dataset, fold_split(place.fold).test,
-                        dir / kCellResult);
-      if (result.cells.back().options.empty())
-        ++unchecked;
-      else
-        check_options(json::parse(result.cells.back().options), deciding_options(o),
-                      dir / kCellResult);
-    } else if (options.finished_only) {
-      continue;
-    } else {
+    if (!known[i]) {
+      if (options.finished_only) continue;
       std::cerr << who + ": cell " + std::to_string(i + 1) + "/" + std::to_string(total) + ": " +
                        name + "\n";
-      result.cells.push_back(train_cell(dataset, fold_split(place.fold), place.fold, o, dir));
-      trained_seconds += result.cells.back().seconds;
+      known[i] = train_cell(dataset, fold_split(place.fold), place.fold, cell_options_of(place),
+                            cell_folder(out, place.model, place.ratio, place.seed, place.fold));
+      trained_seconds += known[i]->seconds;
       ++trained_here;
     }
     ++done;
@@ -472,11 +485,15 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
     char line[240];
     std::snprintf(line, sizeof line,
                   "%s: %zu/%zu cells done; %s: %.1f%% on %zu test images; sweep ETA %d:%02d:%02d\n",
-                  who.c_str(), done, mine, name.c_str(), 100 * result.cells.back().accuracy,
-                  result.cells.back().images, eta / 3600, eta / 60 % 60, eta % 60);
+                  who.c_str(), done, mine, name.c_str(), 100 * known[i]->accuracy, known[i]->images,
+                  eta / 3600, eta / 60 % 60, eta % 60);
     std::cerr << line;
-    if (on_cell && rank_count == 1) on_cell(result);
+    if (on_cell && rank_count == 1) {
+      result.cells = known_cells();
+      on_cell(result);
+    }
   }
+  result.cells = known_cells();
   if (unchecked > 0)
     std::cerr << who + ": " + std::to_string(unchecked) +
                      " finished runs were written before their options were recorded; their "

@@ -138,8 +138,10 @@ TEST_F(CrossValidatedSweep, ScoresEveryImageOncePerCellAndPairsThem) {
   SweepOptions more_workers = options;
   more_workers.train.workers = options.train.workers + 1;
   EXPECT_EQ(run_sweep(dataset, folds, more_workers, out).cells.size(), result.cells.size());
-  // A cell to score again from its folder's last checkpoint, asked for with another patience.
-  fs::remove(cell_folder(out, "ggcnn2", 0.5, 1, 1) / "result.json");
+  // Cells to score again from their folders' last checkpoints (every result.json removed, so no
+  // finished cell is checked first), asked for with another patience: the first one's refused.
+  for (const SweepCell& c : result.cells)
+    fs::remove(cell_folder(out, c.model, c.ratio, c.seed, c.fold) / "result.json");
   SweepOptions patient = options;
   patient.train.patience = 3;
   expect_refused(patient, cell_folder(out, "ggcnn2", 0.5, 1, 1) / "last.safetensors", "patience");
@@ -149,6 +151,13 @@ TEST_F(CrossValidatedSweep, ScoresEveryImageOncePerCellAndPairsThem) {
   longer_phase1.train.pretrain_epochs = options.train.pretrain_epochs + 1;
   expect_refused(longer_phase1, pretrain_folder(out, 1, 1) / "result.json", "pretrain_epochs");
   EXPECT_EQ(run_sweep(dataset, folds, options, out).cells.size(), result.cells.size());
+  // The report after the first cell holds every finished cell, not only those reached so far.
+  fs::remove(cell_folder(out, "ggcnn2", 0.5, 1, 1) / "result.json");
+  std::vector<std::size_t> reported;
+  run_sweep(dataset, folds, options, out,
+            [&](const SweepResult& so_far) { reported.push_back(so_far.cells.size()); });
+  ASSERT_FALSE(reported.empty());
+  EXPECT_EQ(reported.front(), result.cells.size());
   // Three folds into the folder of two: fold 1's test images are others.
   try {
     run_sweep(dataset, data::k_fold(dataset.size(), 3), options, out);
