@@ -67,9 +67,9 @@ void check_options(const json& recorded, const json& requested, const fs::path& 
                                          "', which is not asked for now");
 }
 
-// The id a cell's result gives a sample: "<folder>/<name>", or the name without a folder.
-std::string image_id(const data::Sample& sample) {
-  return sample.folder.empty() ? sample.name : sample.folder + "/" + sample.name;
+// The id a cell's result gives an image: "<folder>/<name>", or the name without a folder.
+std::string image_id(const std::string& folder, const std::string& name) {
+  return folder.empty() ? name : folder + "/" + name;
 }
 
 // FileError naming `file` when the finished cell was scored on other images than the fold's test
@@ -78,7 +78,7 @@ void check_test_images(const SweepCell& cell, const data::GraspDataset& dataset,
                        const std::vector<std::size_t>& test, const fs::path& file) {
   bool same = cell.per_image.size() == test.size();
   for (std::size_t k = 0; same && k < test.size(); ++k)
-    same = cell.per_image[k].id == image_id(dataset[test[k]]);
+    same = cell.per_image[k].id == image_id(dataset[test[k]].folder, dataset[test[k]].name);
   if (!same)
     throw FileError(file.string(), "was scored on other test images than this fold's " +
                                        std::to_string(test.size()) +
@@ -245,8 +245,7 @@ SweepCell train_cell(const data::GraspDataset& dataset, const data::Split& fold,
     cell.seconds += r.seconds;
   }
   for (const detect::ImageResult& image : e.images)
-    cell.per_image.push_back(
-        {image.folder.empty() ? image.id : image.folder + "/" + image.id, image.score.success});
+    cell.per_image.push_back({image_id(image.folder, image.id), image.score.success});
   cell.seconds += seconds_since(start);
   write_text_atomically(dir / kCellResult, sweep_cell_json(cell) + "\n");
   return cell;
