@@ -1,6 +1,7 @@
 // import_checkpoint: a PyTorch checkpoint of dougsm/ggcnn's GG-CNN or GG-CNN2 (a state dict, in
-// either of torch.save's formats) as a vqgrasp checkpoint, with the preprocessing those networks
-// were trained with (depth, 300 x 300), read without PyTorch and without running the file's code.
+// either of torch.save's formats) or skumra/robotic-grasping's GR-ConvNet3 (a pickled module) as
+// a vqgrasp checkpoint, with the preprocessing those networks were trained with (depth 300 x 300;
+// RGB-D 224 x 224), read without PyTorch and without running the file's code.
 // evaluate_iou, predict_grasp and plan_grasp then use it like any trained checkpoint.
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -14,14 +15,16 @@
 using namespace vqgrasp;
 
 int main(int argc, char** argv) {
-  CLI::App app{"Import a PyTorch checkpoint of dougsm/ggcnn's GG-CNN or GG-CNN2",
-               "import_checkpoint"};
+  CLI::App app{
+      "Import a PyTorch checkpoint of dougsm/ggcnn's GG-CNN or GG-CNN2 or "
+      "skumra/robotic-grasping's GR-ConvNet3",
+      "import_checkpoint"};
   models::TorchImportOptions options;
   std::string input, output, dilations = "2,4";
   bool json = false;
-  app.add_option("--model", options.model, "ggcnn or ggcnn2")
+  app.add_option("--model", options.model, "ggcnn, ggcnn2 or grconvnet3")
       ->required()
-      ->check(CLI::IsMember({"ggcnn", "ggcnn2"}));
+      ->check(CLI::IsMember({"ggcnn", "ggcnn2", "grconvnet3"}));
   app.add_option("--dilations", dilations, "GGCNN2's two dilations (not stored in the weights)");
   app.add_option("input", input, "the PyTorch file (.pt, legacy or zip format)")
       ->required()
@@ -37,7 +40,9 @@ int main(int argc, char** argv) {
     const auto model = models::import_torch_checkpoint(input, options);
     models::CheckpointInfo info;
     info.phase = "imported";
-    info.extra = data::preprocessing_metadata(data::dougsm_ggcnn_preprocessing());
+    info.extra = data::preprocessing_metadata(options.model == "grconvnet3"
+                                                  ? data::skumra_grconvnet_preprocessing()
+                                                  : data::dougsm_ggcnn_preprocessing());
     info.extra["source"] = std::filesystem::path(input).filename().string();
     models::save_checkpoint(output, *model, info);
     std::size_t values = 0;

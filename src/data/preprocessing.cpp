@@ -32,6 +32,14 @@ SampleOptions dougsm_ggcnn_preprocessing() {
   return o;
 }
 
+SampleOptions skumra_grconvnet_preprocessing() {
+  SampleOptions o;
+  o.input = InputKind::kRgbd;
+  o.crop.crop_size = 224;
+  o.crop.output_size = 224;
+  return o;
+}
+
 StoredPreprocessing read_preprocessing(const std::map<std::string, std::string>& metadata,
                                        const std::string& file) {
   StoredPreprocessing stored;

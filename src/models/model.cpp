@@ -21,7 +21,11 @@ void GraspModel::register_heads(std::int64_t channels, std::int64_t kernel, nn::
 }
 
 grasp::NetworkMaps<Tensor> GraspModel::apply_heads(const Tensor& features) {
-  return {(*pos_)(features), (*cos_)(features), (*sin_)(features), (*width_)(features)};
+  return apply_heads({features, features, features, features});
+}
+
+grasp::NetworkMaps<Tensor> GraspModel::apply_heads(const std::array<Tensor, 4>& features) {
+  return {(*pos_)(features[0]), (*cos_)(features[1]), (*sin_)(features[2]), (*width_)(features[3])};
 }
 
 }  // namespace vqgrasp::models

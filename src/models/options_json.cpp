@@ -97,4 +97,20 @@ VQVAEOptions vqvae_options(const json& j, const std::string& what) {
   return o;
 }
 
+json to_json(const GRConvNet3Options& o) {
+  return {{"input_channels", o.input_channels}, {"channels", o.channels}, {"dropout", o.dropout}};
+}
+
+GRConvNet3Options grconvnet3_options(const json& j, const std::string& what) {
+  detail::check_keys(j, {"input_channels", "channels", "dropout"}, what);
+  GRConvNet3Options o;
+  read_size_option(j, "input_channels", o.input_channels, 1, kMaxInputChannels, what);
+  // The residual blocks have 4 x channels.
+  read_size_option(j, "channels", o.channels, 1, kMaxChannels / 4, what);
+  read_option(j, "dropout", o.dropout, what);
+  if (!(o.dropout >= 0.0 && o.dropout < 1.0))
+    throw ValueError(what + ": dropout must be in [0, 1), not " + std::to_string(o.dropout));
+  return o;
+}
+
 }  // namespace vqgrasp::models

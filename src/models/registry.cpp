@@ -1,4 +1,4 @@
-// The model registry: names, kinds and factories of the five models.
+// The model registry: names, kinds and factories of the six models.
 #include "vqgrasp/models/registry.hpp"
 
 #include "../nn/json_options.hpp"
@@ -43,6 +43,11 @@ const std::vector<ModelEntry>& model_registry() {
       {"ggcnn2", true, "",
        [](const std::string& o, Generator& gen) -> std::shared_ptr<Model> {
          return make_ggcnn2(parse("ggcnn2", o), gen);
+       }},
+      {"grconvnet3", true, "",
+       [](const std::string& o, Generator& gen) -> std::shared_ptr<Model> {
+         return std::make_shared<GRConvNet3>(
+             grconvnet3_options(parse("grconvnet3", o), "grconvnet3 options"), gen);
        }},
       {"vqvae", false, "",
        [](const std::string& o, Generator& gen) -> std::shared_ptr<Model> {

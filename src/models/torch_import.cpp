@@ -1,4 +1,5 @@
-// dougsm/ggcnn's state dicts as vqgrasp models: options from the shapes, names checked one by one.
+// The released PyTorch networks as vqgrasp models: options from the shapes, names checked one by
+// one.
 #include "vqgrasp/models/torch_import.hpp"
 
 #include <nlohmann/json.hpp>
@@ -20,7 +21,7 @@ std::int64_t dim(const io::NamedTensors& tensors, const std::string& name, std::
                  const std::string& source) {
   const Tensor* t = find(tensors, name);
   if (!t || t->shape().size() <= d)
-    throw ValueError(source + ": not a dougsm/ggcnn state dict of this model (no " + name + ")");
+    throw ValueError(source + ": not a PyTorch checkpoint of this model (no " + name + ")");
   return t->shape()[d];
 }
 
@@ -33,8 +34,14 @@ nlohmann::json options_from(const io::NamedTensors& t, const TorchImportOptions&
              {dim(t, "conv1.weight", 0, source), dim(t, "conv2.weight", 0, source),
               dim(t, "conv3.weight", 0, source), dim(t, "convt1.weight", 1, source),
               dim(t, "convt2.weight", 1, source), dim(t, "convt3.weight", 1, source)}}};
+  if (o.model == "grconvnet3")
+    // The dropout probability is not in the file; skumra's training default.
+    return {{"input_channels", dim(t, "conv1.weight", 1, source)},
+            {"channels", dim(t, "conv1.weight", 0, source)},
+            {"dropout", 0.1}};
   if (o.model != "ggcnn2")
-    throw ValueError("import: '" + o.model + "' is not a dougsm/ggcnn network (ggcnn, ggcnn2)");
+    throw ValueError("import: '" + o.model +
+                     "' is not a released network this reads (ggcnn, ggcnn2, grconvnet3)");
   // Released: bilinear upsampling before convs features.15 and .18; the variant with transposed
   // convolutions has them at features.14 and .16.
   const bool bilinear = find(t, "features.15.weight") != nullptr;

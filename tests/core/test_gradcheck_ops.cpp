@@ -1,5 +1,6 @@
 // gradcheck of every differentiable op with respect to every input, including broadcasting,
-// odd sizes, stride > 1, dilation > 1, output_padding > 0 and both align_corners.
+// odd sizes, stride > 1, dilation > 1, output_padding > 0, both align_corners and both kinds of
+// batch-norm statistics.
 // Float32 throughout: see gradcheck.hpp for why a 1e-2 step with rtol 1e-2 / atol 1e-3 is sound.
 #include <gtest/gtest.h>
 
@@ -136,6 +137,35 @@ TEST(Gradcheck, LossesBothArguments) {
   expect_gradients([](const auto& in) { return mse_loss(in[0], in[1]); }, {a, b});
   expect_gradients([](const auto& in) { return smooth_l1_loss(in[0], in[1]); }, {a, b});
   expect_gradients([](const auto& in) { return smooth_l1_loss(in[0], in[1], 0.5f); }, {a, b});
+}
+
+TEST(Gradcheck, BatchNormBothStatisticsAllInputs) {
+  Generator gen(11);
+  Tensor x = leaf({2, 3, 3, 4}, gen), w = leaf({3}, gen, 0.5f, 2.0f), b = leaf({3}, gen);
+  const Tensor running_mean = Tensor::uniform({3}, -0.5f, 0.5f, gen);
+  const Tensor running_var = Tensor::uniform({3}, 0.5f, 2.0f, gen);
+  for (const bool batch : {true, false}) {
+    BatchNormOptions o;
+    o.batch_statistics = batch;
+    o.update_running = false;  // the same function at every evaluation
+    expect_gradients(
+        [&](const auto& in) {
+          return batch_norm2d(in[0], in[1], in[2], running_mean, running_var, o);
+        },
+        {x, w, b});
+  }
+}
+
+TEST(Gradcheck, DropoutThroughItsMask) {
+  Generator gen(12);
+  Tensor x = leaf({4, 5, 6}, gen);
+  // A fresh generator of the same seed at every evaluation: the same mask each time.
+  expect_gradients(
+      [](const auto& in) {
+        Generator masks(99);
+        return dropout(in[0], 0.3f, masks);
+      },
+      {x});
 }
 
 TEST(Gradcheck, DetectsAWrongGradient) {

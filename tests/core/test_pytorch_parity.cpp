@@ -1,5 +1,7 @@
 // The ops against PyTorch: fixtures written by tests/fixtures/generate_fixtures.py (inputs,
-// weights, outputs and every gradient), compared with rtol 1e-4 plus atol 1e-5.
+// weights, outputs and every gradient), compared with rtol 1e-4 plus atol 1e-5. Inputs named
+// running_* are state an op updates in place (batch norm's statistics): they take no gradient
+// and are compared with the fixture's <name>_after.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,13 +49,21 @@ Tensor run(const std::string& op, const nlohmann::json& p, const std::vector<Ten
     return upsample_bilinear2d(in[0], p["scale_factor"].get<double>(), p["align_corners"]);
   if (op == "mse_loss") return mse_loss(in[0], in[1]);
   if (op == "smooth_l1_loss") return smooth_l1_loss(in[0], in[1], p["beta"].get<float>());
+  if (op == "batch_norm2d") {
+    BatchNormOptions o;
+    o.batch_statistics = p["training"].get<bool>();
+    o.update_running = o.batch_statistics;
+    o.momentum = p["momentum"].get<float>();
+    o.eps = p["eps"].get<float>();
+    return batch_norm2d(in[0], in[1], in[2], in[3], in[4], o);
+  }
   throw std::runtime_error("fixture names an unknown op " + op);
 }
 }  // namespace
 
 TEST(PytorchParity, EveryFixtureMatches) {
   const auto paths = fixtures();
-  ASSERT_GE(paths.size(), 15u) << "fixtures missing in " << VQG_FIXTURE_DIR;
+  ASSERT_GE(paths.size(), 17u) << "fixtures missing in " << VQG_FIXTURE_DIR;
   for (const fs::path& path : paths) {
     SCOPED_TRACE(path.filename().string());
     const io::SafetensorsContents file = io::load_safetensors(path);
@@ -61,16 +71,27 @@ TEST(PytorchParity, EveryFixtureMatches) {
     const auto params = nlohmann::json::parse(file.metadata.at("params"));
     std::vector<std::string> names;
     std::vector<Tensor> inputs;
+    const auto is_state = [](const std::string& name) { return name.rfind("running_", 0) == 0; };
+    const auto ends_with = [](const std::string& name, const std::string& tail) {
+      return name.size() >= tail.size() &&
+             name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+    };
     for (const auto& [name, tensor] : file.tensors) {
-      if (name == "out" || name == "grad_out" || name.rfind("grad_", 0) == 0) continue;
+      if (name == "out" || name == "grad_out" || name.rfind("grad_", 0) == 0 ||
+          ends_with(name, "_after"))
+        continue;
       names.push_back(name);
-      inputs.push_back(tensor.clone().set_requires_grad(true));
+      inputs.push_back(tensor.clone().set_requires_grad(!is_state(name)));
     }
     const Tensor out = run(op, params, inputs);
     expect_allclose(out, file.find("out"), "out");
     out.backward(file.find("grad_out"));
-    for (std::size_t i = 0; i < names.size(); ++i)
-      expect_allclose(inputs[i].grad(), file.find("grad_" + names[i]), "grad_" + names[i]);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (is_state(names[i]))
+        expect_allclose(inputs[i], file.find(names[i] + "_after"), names[i] + "_after");
+      else
+        expect_allclose(inputs[i].grad(), file.find("grad_" + names[i]), "grad_" + names[i]);
+    }
   }
 }
 

@@ -23,6 +23,23 @@ $1/released.safetensors --input depth --data '${VQG_SHARED_DATA_DIR}/cornell/01'
 test -s $1/init_run/last.safetensors" sh ${CMAKE_CURRENT_BINARY_DIR})
 endif()
 
+# skumra's released GR-ConvNet3, imported and scored on the 20 real images of cornell/01 with its
+# own preprocessing (RGB-D, 224 x 224): 16 of 20 here; at least 14 on any machine's rounding.
+set(vqg_grconvnet "${VQG_SHARED_DATA_DIR}/pretrained/skumra_grconvnet/cornell-randsplit-rgbd-grconvnet3-drop1-ch16_epoch_30_iou_0.97")
+if(EXISTS "${vqg_grconvnet}")
+  add_test(NAME tools.grconvnet3_released_scores_cornell
+           COMMAND sh -c "$<TARGET_FILE:import_checkpoint> --model grconvnet3 '${vqg_grconvnet}' $1/grconvnet3.safetensors >/dev/null && $<TARGET_FILE:evaluate_iou> --checkpoint $1/grconvnet3.safetensors --data '${VQG_SHARED_DATA_DIR}/cornell/01' --split all --json" sh
+                   ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(tools.grconvnet3_released_scores_cornell PROPERTIES
+                       PASS_REGULAR_EXPRESSION "\"images\":20,.*\"successes\":(1[4-9]|20),")
+endif()
+# GR-ConvNet3 trains with train_rggcnn2 on RGB-D like the other models, and its checkpoint scores.
+add_test(NAME tools.train_rggcnn2_grconvnet3
+         COMMAND sh -c "$<TARGET_FILE:train_rggcnn2> --model grconvnet3 --input rgbd --data '${VQG_SHARED_DATA_DIR}/cornell/01' --epochs 1 --batches-per-epoch 2 --batch 2 --crop 224 --size 64 --threads 1 --out $1/grconvnet3_run && $<TARGET_FILE:evaluate_iou> --checkpoint $1/grconvnet3_run/last.safetensors --data '${VQG_SHARED_DATA_DIR}/cornell/01'" sh
+                 ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(tools.train_rggcnn2_grconvnet3 PROPERTIES
+                     PASS_REGULAR_EXPRESSION "accuracy [0-9.]+% \\(95% CI")
+
 # The tool's model summary (training itself is tested in tests/train).
 add_test(NAME tools.train_rggcnn2_describe_ggcnn
          COMMAND train_rggcnn2 --describe ggcnn)

@@ -1,4 +1,4 @@
-// The five models: parameter counts, 300x300 output shapes, the factory and its options, and the
+// The six models: parameter counts, 300x300 output shapes, the factory and its options, and the
 // cascade's phase-2 operations (freezing the representation, re-initialising the decoder).
 #include <gtest/gtest.h>
 
@@ -41,6 +41,24 @@ TEST(Models, GgcnnKeeps300x300) {
   EXPECT_EQ(traced(s, "convt3").output_shape, (Shape{1, 32, 301, 301}));
   EXPECT_EQ(traced(s, "width_output").output_shape, (Shape{1, 1, 300, 300}));
   EXPECT_EQ(s.total_parameters, 67604);
+}
+
+TEST(Models, GrConvNet3At224AsSkumrasNetwork) {
+  // skumra's released Cornell network (channel_size 16): 479,156 parameters, and 1,615 buffer
+  // values (15 batch norms' statistics and batch counters) make the file's 480,771.
+  auto released = make_model("grconvnet3", R"({"channels": 16})");
+  EXPECT_EQ(released->parameter_count(), 479156);
+  std::int64_t buffers = 0;
+  for (const auto& [name, b] : released->named_buffers()) buffers += b.numel();
+  EXPECT_EQ(buffers, 1615);
+  const ModelSummary s = summarize(*released, 224, 224);
+  EXPECT_EQ(traced(s, "conv3").output_shape, (Shape{1, 64, 56, 56}));
+  EXPECT_EQ(traced(s, "res5").output_shape, (Shape{1, 64, 56, 56}));
+  EXPECT_EQ(traced(s, "conv4").output_shape, (Shape{1, 32, 113, 113}));
+  EXPECT_EQ(traced(s, "conv5").output_shape, (Shape{1, 16, 225, 225}));
+  EXPECT_EQ(traced(s, "width_output").output_shape, (Shape{1, 1, 224, 224}));
+  EXPECT_EQ(make_model("grconvnet3")->input_channels(), 4);
+  EXPECT_THROW(make_model("grconvnet3", R"({"dropout": 1.0})"), ValueError);
 }
 
 TEST(Models, Rggcnn2LatentAndMaps) {

@@ -1,7 +1,7 @@
-// ONNX export checked by a second runtime: GGCNN and GGCNN2 (freshly built, and dougsm's released
-// ones) exported, read by OpenCV's DNN module and run on a real Cornell image, give vqgrasp's four
-// maps to 1e-4; the file carries the
-// metadata it was given; a model with an op ONNX export does not know is refused, naming it.
+// ONNX export checked by a second runtime: GGCNN, GGCNN2 and GR-ConvNet3 (freshly built, and the
+// authors' released ones) exported, read by OpenCV's DNN module and run on a real Cornell image,
+// give vqgrasp's four maps to 1e-4; the file carries the metadata it was given; a model with an
+// op ONNX export does not know is refused, naming it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,19 +24,22 @@ namespace fs = std::filesystem;
 namespace {
 const fs::path kImage = fs::path(VQG_SHARED_DATA_DIR) / "cornell" / "01" / "pcd0100r.png";
 
-// The image's centre, `size` pixels square, with `channels` channels (grey for one), scaled to
-// [-0.5, 0.5] as [1, C, size, size].
+// The image's centre, `size` pixels square, scaled to [-0.5, 0.5] as [1, C, size, size]: grey
+// for one channel, B, G, R for three, grey then B, G, R for four (where RGB-D has its depth).
 Tensor real_input(std::int64_t channels, int size) {
   cv::Mat image = cv::imread(kImage.string(), cv::IMREAD_COLOR);
   EXPECT_FALSE(image.empty()) << kImage;
   const cv::Rect centre((image.cols - size) / 2, (image.rows - size) / 2, size, size);
   cv::Mat crop = image(centre).clone();
-  if (channels == 1) cv::cvtColor(crop, crop, cv::COLOR_BGR2GRAY);
+  cv::Mat grey;
+  cv::cvtColor(crop, grey, cv::COLOR_BGR2GRAY);
+  const int colour_from = channels == 3 ? 0 : 1;  // the first channel of 1 or 4 is grey
   Tensor t = Tensor::zeros({1, channels, size, size});
   for (int c = 0; c < channels; ++c)
     for (int y = 0; y < size; ++y)
       for (int x = 0; x < size; ++x) {
-        const float v = channels == 1 ? crop.at<std::uint8_t>(y, x) : crop.at<cv::Vec3b>(y, x)[c];
+        const float v = c < colour_from ? grey.at<std::uint8_t>(y, x)
+                                        : crop.at<cv::Vec3b>(y, x)[c - colour_from];
         t.data()[(c * size + y) * size + x] = v / 255.0f - 0.5f;
       }
   return t;
@@ -50,6 +53,7 @@ void expect_opencv_matches(const std::shared_ptr<Model>& model, int size) {
   export_onnx(*model, input.shape(), file, {{"input", "rgb"}});
   nn::NamedTensors ours;
   {
+    model->eval();
     autograd::NoGradGuard no_grad;
     ours = model->forward_outputs(input);
   }
@@ -90,8 +94,12 @@ TEST(OnnxExport, OpenCvRunsGgcnn2AsVqgraspDoes) {
   expect_opencv_matches(make_model("ggcnn2", "{}", 3), 224);
 }
 
-// The authors' trained networks (imported from dougsm/ggcnn's release), on the image's grey
-// values: maps with the spread of real predictions.
+TEST(OnnxExport, OpenCvRunsGrConvNet3AsVqgraspDoes) {
+  expect_opencv_matches(make_model("grconvnet3", R"({"channels": 8})", 3), 224);
+}
+
+// The authors' trained networks (imported from dougsm/ggcnn's and skumra's releases), on the
+// image's grey values (and colours): maps with the spread of real predictions.
 TEST(OnnxExport, OpenCvRunsDougsmsReleasedNetworksAsVqgraspDoes) {
   const fs::path dougsm = fs::path(VQG_SHARED_DATA_DIR) / "pretrained" / "dougsm_ggcnn";
   if (!fs::exists(dougsm)) GTEST_SKIP() << "no released networks under " << dougsm;
@@ -101,6 +109,11 @@ TEST(OnnxExport, OpenCvRunsDougsmsReleasedNetworksAsVqgraspDoes) {
   expect_opencv_matches(
       import_torch_checkpoint(dougsm / "ggcnn2_epoch_50_cornell_statedict.pt", {"ggcnn2", {2, 4}}),
       300);
+  expect_opencv_matches(
+      import_torch_checkpoint(fs::path(VQG_SHARED_DATA_DIR) / "pretrained" / "skumra_grconvnet" /
+                                  "cornell-randsplit-rgbd-grconvnet3-drop1-ch16_epoch_30_iou_0.97",
+                              {"grconvnet3", {2, 4}}),
+      224);
 }
 
 TEST(OnnxExport, TheGraphNamesItsWeightsOutputsAndMetadata) {

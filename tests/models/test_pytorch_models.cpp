@@ -1,12 +1,14 @@
-// GGCNN2, the VQ-VAE and converted dougsm/ggcnn weights against PyTorch: fixtures ggcnn2_* and
-// vqvae_* (checkpoints written by a json + struct script) for outputs, the input gradient and
-// every parameter gradient, within rtol 1e-4 + atol 1e-5.
+// GGCNN2, GR-ConvNet3, the VQ-VAE and converted dougsm/ggcnn weights against PyTorch: fixtures
+// ggcnn2_*, grconvnet3_* (from the authors' own class) and vqvae_* (checkpoints written by a
+// json + struct script) for outputs, the input gradient and every parameter gradient, within
+// rtol 1e-4 + atol 1e-5.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
 
 #include "nn/pytorch_fixture.hpp"
+#include "vqgrasp/core/autograd.hpp"
 #include "vqgrasp/core/ops.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/vqvae.hpp"
@@ -39,6 +41,38 @@ TEST(PyTorchParity, Ggcnn2ForwardAndBackward) {
   loss.backward();
   expect_allclose(x.grad(), fixture_tensor(f, "grad.input"), "input gradient");
   expect_parameter_gradients(*model, f);
+}
+
+// Training mode (batch statistics, running ones updated) then evaluation mode.
+TEST(PyTorchParity, GrConvNet3TrainingAndEvaluation) {
+  CheckpointInfo info;
+  auto model = load_model(testing::model_fixture_path("grconvnet3_checkpoint"), &info);
+  EXPECT_EQ(info.model, "grconvnet3");
+  const io::SafetensorsContents f = testing::load_model_fixture("grconvnet3_case");
+  Tensor x = fixture_tensor(f, "input").clone();
+  x.set_requires_grad(true);
+  model->train();
+  Tensor loss;
+  for (const auto& [name, map] : model->forward_outputs(x)) {
+    expect_allclose(map, fixture_tensor(f, "out." + name), "map " + name);
+    const Tensor term = mse_loss(map, fixture_tensor(f, "target." + name));
+    loss = loss.defined() ? loss + term : term;
+  }
+  expect_allclose(reshape(loss, {1}), fixture_tensor(f, "loss"), "loss");
+  loss.backward();
+  expect_allclose(x.grad(), fixture_tensor(f, "grad.input"), "input gradient");
+  expect_parameter_gradients(*model, f);
+  std::size_t statistics = 0;
+  for (const auto& [name, buffer] : model->named_buffers())
+    if (name.find("running") != std::string::npos) {
+      expect_allclose(buffer, fixture_tensor(f, "after." + name), name + " after the step");
+      ++statistics;
+    }
+  EXPECT_EQ(statistics, 2u * 15u);  // 15 batch norms: 5 in the trunk, 2 in each residual block
+  model->eval();
+  autograd::NoGradGuard no_grad;
+  for (const auto& [name, map] : model->forward_outputs(x))
+    expect_allclose(map, fixture_tensor(f, "eval." + name), "evaluation map " + name);
 }
 
 TEST(PyTorchParity, VqvaeForwardAndBackward) {

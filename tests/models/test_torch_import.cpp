@@ -1,14 +1,17 @@
-// dougsm/ggcnn's released GG-CNN and GG-CNN2 imported from their PyTorch files without PyTorch:
-// the options read off the shapes (GG-CNN2 as released upsamples bilinearly), every weight equal
-// to the file's, a forward pass of the right shape; a file of another network is refused naming
-// the file and what is missing.
+// dougsm/ggcnn's released GG-CNN and GG-CNN2 and skumra's GR-ConvNet3 imported from their
+// PyTorch files without PyTorch: the options read off the shapes (GG-CNN2 as released upsamples
+// bilinearly; GR-ConvNet3's 16 channels), every weight and buffer equal to the file's, a forward
+// pass of the right shape; a file of another network is refused naming the file and what is
+// missing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "vqgrasp/data/preprocessing.hpp"
 #include "vqgrasp/io/torch_checkpoint.hpp"
 #include "vqgrasp/models/ggcnn2.hpp"
+#include "vqgrasp/models/grconvnet3.hpp"
 #include "vqgrasp/models/torch_import.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -17,14 +20,17 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kDougsm = fs::path(VQG_SHARED_DATA_DIR) / "pretrained" / "dougsm_ggcnn";
 
+// Every tensor of the file is the model's tensor of that name, value for value, and the model
+// has no other.
 void expect_weights_of(const GraspModel& model, const fs::path& file) {
   const io::TorchCheckpoint c = io::read_torch_checkpoint(file);
-  const auto parameters = model.named_parameters();
-  ASSERT_EQ(parameters.size(), c.tensors.size());
-  for (std::size_t i = 0; i < c.tensors.size(); ++i) {
-    EXPECT_EQ(parameters[i].first, c.tensors[i].first);
-    EXPECT_EQ(parameters[i].second.to_vector(), c.tensors[i].second.to_vector())
-        << c.tensors[i].first;
+  const auto state = model.state();
+  ASSERT_EQ(state.size(), c.tensors.size());
+  for (const auto& [name, t] : c.tensors) {
+    const auto it = std::find_if(state.begin(), state.end(),
+                                 [&](const auto& entry) { return entry.first == name; });
+    ASSERT_NE(it, state.end()) << name;
+    EXPECT_EQ(it->second.to_vector(), t.to_vector()) << name;
   }
 }
 }  // namespace
@@ -55,6 +61,30 @@ TEST(TorchImport, DougsmsReleasedGgcnn2AndGgcnn) {
   }
   EXPECT_EQ(data::dougsm_ggcnn_preprocessing().input, data::InputKind::kDepth);
   EXPECT_EQ(data::dougsm_ggcnn_preprocessing().crop.crop_size, 300);
+}
+
+TEST(TorchImport, SkumrasReleasedGrConvNet3) {
+  const fs::path file = fs::path(VQG_SHARED_DATA_DIR) / "pretrained" / "skumra_grconvnet" /
+                        "cornell-randsplit-rgbd-grconvnet3-drop1-ch16_epoch_30_iou_0.97";
+  if (!fs::exists(file)) GTEST_SKIP() << "no released network " << file;
+  const auto model = import_torch_checkpoint(file, {"grconvnet3", {2, 4}});
+  const auto& options = dynamic_cast<const GRConvNet3&>(*model).options();
+  EXPECT_EQ(options.input_channels, 4);
+  EXPECT_EQ(options.channels, 16);
+  expect_weights_of(*model, file);  // 115 tensors: batch-norm statistics included
+  model->eval();
+  const grasp::NetworkMaps<Tensor> maps = model->forward(Tensor::zeros({1, 4, 224, 224}));
+  EXPECT_EQ(maps.width.shape(), (Shape{1, 1, 224, 224}));
+  // Not a GG-CNN2: refused, naming the file and a missing name.
+  try {
+    import_torch_checkpoint(file, {"ggcnn2", {2, 4}});
+    ADD_FAILURE() << "GR-ConvNet3's weights imported as a GG-CNN2";
+  } catch (const ValueError& e) {
+    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("features.0.weight"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(data::skumra_grconvnet_preprocessing().input, data::InputKind::kRgbd);
+  EXPECT_EQ(data::skumra_grconvnet_preprocessing().crop.output_size, 224);
 }
 
 TEST(TorchImport, AStateDictOfAnotherNetworkNamesWhatIsMissing) {

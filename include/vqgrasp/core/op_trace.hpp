@@ -1,8 +1,8 @@
 // An op trace for export: while a Trace is open in a thread, each op that other runtimes know
-// (conv2d, conv_transpose2d, relu, max_pool2d, upsample_bilinear2d, add) records one node in ONNX
-// terms: its ONNX op type, its input and output tensors and its attributes. The ONNX exporter
-// (models/onnx_export) turns a traced forward pass into a graph; a value that no traced op made
-// is how it finds an op it cannot export. With no Trace open an op pays one pointer check.
+// (conv2d, conv_transpose2d, batch_norm2d in evaluation, relu, max_pool2d, upsample_bilinear2d,
+// add) records one node in ONNX terms: its ONNX op type, its input and output tensors and its
+// attributes. The ONNX exporter (models/onnx_export) turns a traced forward pass into a graph; a
+// value that no traced op made is how it finds an op it cannot export. With no Trace open an op pays one pointer check.
 #pragma once
 
 #include <cstdint>

@@ -1,7 +1,9 @@
 // All ops of the tensor core in one include.
 #pragma once
 
+#include "vqgrasp/core/batch_norm.hpp"
 #include "vqgrasp/core/conv.hpp"
+#include "vqgrasp/core/dropout.hpp"
 #include "vqgrasp/core/elementwise.hpp"
 #include "vqgrasp/core/index.hpp"
 #include "vqgrasp/core/loss.hpp"

@@ -32,6 +32,9 @@ std::map<std::string, std::string> preprocessing_metadata(const SampleOptions& o
 /// What dougsm/ggcnn trained its released GG-CNN and GG-CNN2 on: depth, 300 x 300 crops fed as
 /// they are (the library's normalisation, as GGCNN's).
 SampleOptions dougsm_ggcnn_preprocessing();
+/// What skumra/robotic-grasping trained its released GR-ConvNet3 on: RGB-D (depth first), 224 x
+/// 224 crops fed as they are, the same normalisation as GGCNN's.
+SampleOptions skumra_grconvnet_preprocessing();
 
 /// Reads those entries from `metadata` (other keys are ignored). FileError naming `file` and the
 /// key when a value is malformed: an unknown input kind, a size that is not a positive whole

@@ -3,6 +3,7 @@
 // grasp maps (quality, cos 2θ, sin 2θ, opening width), each [N, 1, H, W].
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 
@@ -15,7 +16,7 @@ namespace vqgrasp::models {
 class Model : public nn::Module {
  public:
   using Module::Module;
-  /// The factory name: "ggcnn", "ggcnn2", "vqvae", "rggcnn" or "rggcnn2".
+  /// The factory name: "ggcnn", "ggcnn2", "grconvnet3", "vqvae", "rggcnn" or "rggcnn2".
   virtual std::string name() const = 0;
   /// The options the model was built with, as a JSON object (make_model accepts it back).
   virtual std::string options_json() const = 0;
@@ -38,6 +39,8 @@ class GraspModel : public Model {
   void register_heads(std::int64_t channels, std::int64_t kernel, nn::WeightInit init,
                       Generator& gen);
   grasp::NetworkMaps<Tensor> apply_heads(const Tensor& features);
+  /// The same with each head's own features, in the order quality, cos, sin, width.
+  grasp::NetworkMaps<Tensor> apply_heads(const std::array<Tensor, 4>& features);
 
  private:
   std::shared_ptr<nn::Conv2d> pos_, cos_, sin_, width_;

@@ -12,7 +12,7 @@
 namespace vqgrasp::models {
 
 struct ModelEntry {
-  std::string name;             ///< "ggcnn", "ggcnn2", "vqvae", "rggcnn", "rggcnn2"
+  std::string name;             ///< "ggcnn", "ggcnn2", "grconvnet3", "vqvae", "rggcnn", "rggcnn2"
   bool is_grasp_model = false;  ///< a GraspModel: predicts the four grasp maps
   /// A cascade's grasp network ("ggcnn2" for rggcnn2), whose options sit beside "vqvae" in the
   /// cascade's options; empty for the other models.
@@ -25,7 +25,7 @@ struct ModelEntry {
   bool has_pretraining() const { return !cascade_grasp_network.empty(); }
 };
 
-/// Every model, in the order ggcnn, ggcnn2, vqvae, rggcnn, rggcnn2.
+/// Every model, in the order ggcnn, ggcnn2, grconvnet3, vqvae, rggcnn, rggcnn2.
 const std::vector<ModelEntry>& model_registry();
 
 /// The entry named `name`, or nullptr.
