@@ -47,6 +47,13 @@ Input Input::int64s(std::vector<std::int64_t> values) {
   return in;
 }
 
+Input Input::floats(const Tensor& values) {
+  Input in;
+  in.tensor = values;
+  in.float_constant = true;
+  return in;
+}
+
 Input Input::left_out() {
   Input in;
   in.empty = true;
@@ -60,6 +67,14 @@ Trace::Trace() {
 
 Trace::~Trace() {
   open_trace = nullptr;
+}
+
+Suspend::Suspend() : suspended_(open_trace) {
+  open_trace = nullptr;
+}
+
+Suspend::~Suspend() {
+  open_trace = suspended_;
 }
 
 bool active() {

@@ -47,6 +47,7 @@ io::OnnxModel onnx_graph(Model& model, const std::vector<std::int64_t>& input_sh
   for (const auto& [name, t] : model.named_buffers()) weights[t.impl().get()] = {name, t};
   ValueNames output_names;
   for (const auto& [name, t] : outputs) {
+    if (!model.exports_output(name)) continue;
     output_names[t.impl().get()] = name;
     graph.outputs.push_back({name, t.shape()});
   }
@@ -61,12 +62,14 @@ io::OnnxModel onnx_graph(Model& model, const std::vector<std::int64_t>& input_sh
       const op_trace::Input& in = traced.inputs[i];
       if (in.empty) {
         node.inputs.push_back("");
-      } else if (in.constant) {
-        io::OnnxTensor c;
+      } else if (in.constant || in.float_constant) {
+        io::OnnxTensor c = in.float_constant ? initializer("", in.tensor) : io::OnnxTensor{};
         c.name = node.name + "_input" + std::to_string(i);
-        c.dims = {static_cast<std::int64_t>(in.int64_constant.size())};
-        c.int64s = in.int64_constant;
-        c.int64 = true;
+        if (in.constant) {
+          c.dims = {static_cast<std::int64_t>(in.int64_constant.size())};
+          c.int64s = in.int64_constant;
+          c.int64 = true;
+        }
         graph.initializers.push_back(c);
         node.inputs.push_back(c.name);
       } else if (const auto found = names.find(in.tensor.impl().get()); found != names.end()) {
@@ -80,7 +83,8 @@ io::OnnxModel onnx_graph(Model& model, const std::vector<std::int64_t>& input_sh
         throw Error("ONNX export of " + model.name() + ": input " + std::to_string(i) + " of " +
                     traced.op_type + " (node " + std::to_string(k) +
                     ") comes from an op ONNX export does not know (it knows Conv, "
-                    "ConvTranspose, BatchNormalization, Relu, MaxPool, Resize and Add)");
+                    "ConvTranspose, BatchNormalization, Relu, MaxPool, Resize, Add and the "
+                    "vector quantizer)");
       }
     }
     const auto named = output_names.find(traced.output.impl().get());
@@ -90,7 +94,8 @@ io::OnnxModel onnx_graph(Model& model, const std::vector<std::int64_t>& input_sh
     graph.nodes.push_back(std::move(node));
   }
   for (const auto& [name, t] : outputs)
-    if (names.find(t.impl().get()) == names.end() || t.impl() == input.impl())
+    if (model.exports_output(name) &&
+        (names.find(t.impl().get()) == names.end() || t.impl() == input.impl()))
       throw Error("ONNX export of " + model.name() + ": output '" + name +
                   "' comes from an op ONNX export does not know");
   return graph;

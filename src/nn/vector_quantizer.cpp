@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/op_trace.hpp"
 #include "vqgrasp/core/ops.hpp"
 #include "vqgrasp/nn/init.hpp"
 #include "vqgrasp/nn/trace.hpp"
@@ -64,6 +65,19 @@ void VectorQuantizer::reset_own_parameters(Generator& gen) {
 }
 
 VectorQuantizerOutput VectorQuantizer::forward(const Tensor& z) {
+  const bool tracing = op_trace::active();
+  VectorQuantizerOutput out;
+  {
+    // An ONNX trace gets the quantizer's own nodes (trace_onnx), not those of its steps.
+    op_trace::Suspend own_nodes_only;
+    out = quantize(z);
+  }
+  if (tracing) trace_onnx(z, out);
+  trace_output(*this, out.quantized);
+  return out;
+}
+
+VectorQuantizerOutput VectorQuantizer::quantize(const Tensor& z) {
   const std::int64_t d = options_.code_dim;
   if (z.dim() != 4 || z.size(1) != d)
     throw ShapeError("VectorQuantizer: input must be [N, " + std::to_string(d) + ", H, W], not " +
@@ -126,8 +140,62 @@ VectorQuantizerOutput VectorQuantizer::forward(const Tensor& z) {
     if (options_.ema) update_ema(usage);
     if (options_.restart_after > 0) out.restarted = restart_idle_codes(flat, usage);
   }
-  trace_output(*this, out.quantized);
   return out;
+}
+
+// In ONNX the nearest code is found by ops OpenCV's DNN runs (it has no Gather of computed
+// indices and no broadcasting Equal): a 1x1 conv scores each code, |e|^2 - 2 z.e (the nearest
+// has the lowest); the lowest score, copied to every code's channel by a 1x1 conv of ones, is
+// subtracted, and the sign of that gap is 0 at the nearest code and 1 elsewhere; a batch norm
+// of scale -1 and shift 1 turns it into the one-hot mask, and a 1x1 conv with the codebook as
+// its weights turns the mask into the code's vector. Every step is exact in float, so the
+// vector is the code's own (two codes at exactly the same distance would be summed). The
+// indices are the ArgMin of the scores.
+void VectorQuantizer::trace_onnx(const Tensor& z, const VectorQuantizerOutput& out) const {
+  using op_trace::Attribute;
+  using op_trace::Input;
+  const std::int64_t k = options_.num_codes, d = options_.code_dim;
+  Tensor weight = Tensor::empty({k, d, 1, 1}), bias = Tensor::zeros({k});
+  Tensor codes = Tensor::empty({d, k, 1, 1});  // the codebook transposed
+  const float* e = codebook_.data();
+  for (std::int64_t c = 0; c < k; ++c)
+    for (std::int64_t j = 0; j < d; ++j) {
+      const float v = e[c * d + j];
+      weight.data()[c * d + j] = -2.0f * v;
+      bias.data()[c] += v * v;
+      codes.data()[j * k + c] = v;
+    }
+  // Each intermediate value is a fresh tensor: the trace names values by tensor.
+  const auto value = [] { return Tensor::empty({1}); };
+  const Tensor scores = value(), lowest = value(), lowest_everywhere = value(), gap = value();
+  const Tensor far = value(), mask = value(), argmin = value();
+  const Attribute one_by_one = Attribute::of_ints("kernel_shape", {1, 1});
+  op_trace::record(
+      {"Conv", {{z}, Input::floats(weight), Input::floats(bias)}, scores, {one_by_one}});
+  op_trace::record({"ReduceMin",
+                    {{scores}},
+                    lowest,
+                    {Attribute::of_ints("axes", {1}), Attribute::of_int("keepdims", 1)}});
+  op_trace::record({"Conv",
+                    {{lowest}, Input::floats(Tensor::ones({k, 1, 1, 1}))},
+                    lowest_everywhere,
+                    {one_by_one}});
+  op_trace::record({"Sub", {{scores}, {lowest_everywhere}}, gap, {}});
+  op_trace::record({"Sign", {{gap}}, far, {}});
+  op_trace::record({"BatchNormalization",
+                    {{far},
+                     Input::floats(Tensor::full({k}, -1.0f)),
+                     Input::floats(Tensor::ones({k})),
+                     Input::floats(Tensor::zeros({k})),
+                     Input::floats(Tensor::ones({k}))},
+                    mask,
+                    {Attribute::of_float("epsilon", 0.0f)}});
+  op_trace::record({"Conv", {{mask}, Input::floats(codes)}, out.quantized, {one_by_one}});
+  op_trace::record({"ArgMin",
+                    {{scores}},
+                    argmin,
+                    {Attribute::of_int("axis", 1), Attribute::of_int("keepdims", 0)}});
+  op_trace::record({"Cast", {{argmin}}, out.indices, {Attribute::of_int("to", 1)}});  // FLOAT
 }
 
 void VectorQuantizer::update_ema(const std::vector<float>& usage) {

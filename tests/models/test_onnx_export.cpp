@@ -4,6 +4,7 @@
 // op ONNX export does not know is refused, naming it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -13,6 +14,7 @@
 
 #include "support/scratch_folder.hpp"
 #include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/elementwise.hpp"
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/models/onnx_export.hpp"
 #include "vqgrasp/models/torch_import.hpp"
@@ -65,7 +67,11 @@ void expect_opencv_matches(const std::shared_ptr<Model>& model, int size) {
                const_cast<float*>(input.data()));
   net.setInput(blob, "input");
   std::vector<cv::String> names;
-  for (const auto& [output, t] : ours) names.push_back(output);
+  for (const auto& [output, t] : ours)
+    if (model->exports_output(output)) names.push_back(output);
+  ours.erase(std::remove_if(ours.begin(), ours.end(),
+                            [&](const auto& o) { return !model->exports_output(o.first); }),
+             ours.end());
   std::vector<cv::Mat> theirs;
   net.forward(theirs, names);
   ASSERT_EQ(theirs.size(), ours.size());
@@ -92,6 +98,14 @@ TEST(OnnxExport, OpenCvRunsGgcnnAsVqgraspDoes) {
 
 TEST(OnnxExport, OpenCvRunsGgcnn2AsVqgraspDoes) {
   expect_opencv_matches(make_model("ggcnn2", "{}", 3), 224);
+}
+
+// The cascades and the VQ-VAE at the paper's sizes (512 codes of 64): the quantizer's
+// nearest-code search as a one-hot mask (see VectorQuantizer); the indices must agree exactly.
+TEST(OnnxExport, OpenCvRunsTheCascadesAndTheVqvaeAsVqgraspDoes) {
+  expect_opencv_matches(make_model("vqvae", "{}", 3), 96);
+  expect_opencv_matches(make_model("rggcnn2", "{}", 3), 96);
+  expect_opencv_matches(make_model("rggcnn", "{}", 3), 96);
 }
 
 TEST(OnnxExport, OpenCvRunsGrConvNet3AsVqgraspDoes) {
@@ -135,13 +149,25 @@ TEST(OnnxExport, TheGraphNamesItsWeightsOutputsAndMetadata) {
   EXPECT_NE(bytes.find("input_size"), std::string::npos);
 }
 
+// A model whose output comes from an op the trace does not know (sigmoid).
+class SigmoidModel : public Model {
+ public:
+  SigmoidModel() : Model("SigmoidModel") {}
+  std::string name() const override { return "sigmoid_model"; }
+  std::string options_json() const override { return "{}"; }
+  std::int64_t input_channels() const override { return 1; }
+  nn::NamedTensors forward_outputs(const Tensor& x) override { return {{"out", sigmoid(x)}}; }
+};
+
 TEST(OnnxExport, AnOpItDoesNotKnowIsNamed) {
-  std::shared_ptr<Model> model = make_model("rggcnn2", "{}", 3);
+  SigmoidModel model;
   try {
-    onnx_graph(*model, {1, model->input_channels(), 32, 32});
-    ADD_FAILURE() << "exported the VQ-VAE's quantizer, which has no traced op";
+    onnx_graph(model, {1, 1, 8, 8});
+    ADD_FAILURE() << "exported sigmoid, which has no traced op";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("does not know"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("output 'out' comes from an op ONNX export does not know"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -23,6 +23,9 @@ class Model : public nn::Module {
   virtual std::int64_t input_channels() const = 0;
   /// Every output of a forward pass, by name.
   virtual nn::NamedTensors forward_outputs(const Tensor& x) = 0;
+  /// Whether an exported graph (ONNX) gives the output `name`: all do, but those only training
+  /// uses (the VQ-VAE's loss).
+  virtual bool exports_output(const std::string& /*name*/) const { return true; }
 };
 
 class GraspModel : public Model {

@@ -71,6 +71,8 @@ class VQVAE : public Model {
   nn::VectorQuantizerOutput encode(const Tensor& x);
   /// {"reconstruction", "vq_loss", "indices"}.
   nn::NamedTensors forward_outputs(const Tensor& x) override;
+  /// The reconstruction and the indices; the VQ loss only trains.
+  bool exports_output(const std::string& name) const override { return name != "vq_loss"; }
 
   std::string name() const override { return "vqvae"; }
   std::string options_json() const override;

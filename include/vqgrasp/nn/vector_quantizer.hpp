@@ -78,7 +78,11 @@ class VectorQuantizer : public Module {
   /// Counts idle batches per code (from the first K values of `usage`) and moves each code idle
   /// for restart_after batches onto a random vector of the batch. Returns how many codes were
   /// restarted.
+  /// forward's work, with no trace.
+  VectorQuantizerOutput quantize(const Tensor& z);
   std::int64_t restart_idle_codes(const Tensor& flat, const std::vector<float>& usage);
+  /// Records the nearest-code search in ONNX terms to the open op trace (core/op_trace.hpp).
+  void trace_onnx(const Tensor& z, const VectorQuantizerOutput& out) const;
 
   VectorQuantizerOptions options_;
   Tensor codebook_;
