@@ -40,7 +40,8 @@ std::vector<std::size_t> select(const data::GraspDataset& dataset, const std::st
 int main(int argc, char** argv) {
   CLI::App app{"Score grasp predictions on a Cornell or Jacquard folder with the rectangle metric",
                "evaluate_iou"};
-  std::string data_dir, checkpoint, predictions_dir, split, out_dir, iou_name = "exact";
+  std::string data_dir, checkpoint, predictions_dir, split, out_dir, iou_name = "exact",
+                                                                     protocol = "vqgrasp";
   int top_n = 1, overlays = 10;
   bool json = false;
   app.add_option("--data", data_dir,
@@ -61,8 +62,15 @@ int main(int argc, char** argv) {
                  "else all)");
   app.add_option("--top-n", top_n, "an image succeeds when any of its first N grasps is correct")
       ->check(tools::at_least(1));
-  app.add_option("--iou", iou_name, "exact (polygon clipping) or rasterised (GGCNN's pixels)")
-      ->check(CLI::IsMember({"exact", "rasterised"}));
+  auto* iou =
+      app.add_option("--iou", iou_name, "exact (polygon clipping) or rasterised (GGCNN's pixels)")
+          ->check(CLI::IsMember({"exact", "rasterised"}));
+  app.add_option("--protocol", protocol,
+                 "vqgrasp, or authors: as dougsm/ggcnn's and skumra's evaluation (the window "
+                 "about the mean of the corners rounded to pixels, truncated; the true corners "
+                 "rounded; rasterised IoU)")
+      ->check(CLI::IsMember({"vqgrasp", "authors"}))
+      ->excludes(iou);
   app.add_option("--out", out_dir, "write results.csv, results.json and overlays/ here");
   app.add_option("--overlays", overlays, "overlay PNGs of the first N images with --out")
       ->check(tools::at_least(0));
@@ -81,6 +89,11 @@ int main(int argc, char** argv) {
     options.top_n = top_n;
     options.iou_method =
         iou_name == "exact" ? grasp::IouMethod::kExact : grasp::IouMethod::kRasterised;
+    if (protocol == "authors") {
+      options.iou_method = grasp::IouMethod::kRasterised;
+      options.round_truths = true;
+      detector_options.window = detect::WindowPlacement::kRoundedCorners;
+    }
 
     std::vector<std::size_t> images;
     detect::Predictor predict;

@@ -122,16 +122,26 @@ Detection GraspDetector::detect(const cv::Mat& bgr, const cv::Mat& depth,
   return run(bgr, depth, data::CropTransform(centre, bgr.size(), crop));
 }
 
-Detection GraspDetector::detect_at(const cv::Mat& bgr, const cv::Mat& depth,
-                                   const cv::Point2d& centre) const {
+data::CropTransform GraspDetector::window_at(const cv::Point2d& centre,
+                                             const cv::Size& image) const {
   data::CropOptions crop;
   crop.crop_size = options_.crop_size;
   crop.output_size = options_.input_size;
-  return run(bgr, depth, data::CropTransform(centre, bgr.size(), crop));
+  return data::CropTransform(centre, image, crop);
 }
 
-Detection GraspDetector::run(const cv::Mat& bgr, const cv::Mat& depth,
-                             const data::CropTransform& crop) const {
+Detection GraspDetector::detect_at(const cv::Mat& bgr, const cv::Mat& depth,
+                                   const cv::Point2d& centre) const {
+  return run(bgr, depth, window_at(centre, bgr.size()));
+}
+
+Tensor GraspDetector::input_at(const cv::Mat& bgr, const cv::Mat& depth,
+                               const cv::Point2d& centre) const {
+  return prepare(bgr, depth, window_at(centre, bgr.size()));
+}
+
+Tensor GraspDetector::prepare(const cv::Mat& bgr, const cv::Mat& depth,
+                              const data::CropTransform& crop) const {
   if (bgr.type() != CV_8UC3) throw ValueError("GraspDetector: the image must be CV_8UC3 (BGR)");
   if (data::needs_depth(input_) && depth.empty())
     throw ValueError("GraspDetector: a " + data::to_string(input_) + " model needs a depth image");
@@ -141,6 +151,12 @@ Detection GraspDetector::run(const cv::Mat& bgr, const cv::Mat& depth,
   if (data::needs_depth(input_)) d = data::normalise_depth(crop.warp(depth));
   Tensor x = Tensor::empty({1, data::input_channels(input_), size, size});
   data::write_planes(input_, rgb, d, x.data());
+  return x;
+}
+
+Detection GraspDetector::run(const cv::Mat& bgr, const cv::Mat& depth,
+                             const data::CropTransform& crop) const {
+  const Tensor x = prepare(bgr, depth, crop);
   autograd::NoGradGuard no_grad;
   const grasp::NetworkMaps<Tensor> out = model_->forward(x);
   Detection detection;
@@ -155,11 +171,13 @@ Detection GraspDetector::run(const cv::Mat& bgr, const cv::Mat& depth,
 ImagePrediction detect_sample(const GraspDetector& detector, const data::Sample& sample) {
   const cv::Mat image = data::load_image(sample);
   const cv::Mat depth = data::needs_depth(detector.input()) ? data::load_depth(sample) : cv::Mat();
-  const Detection d = sample.framing == data::Framing::kWholeImage
-                          ? detector.detect(image, depth, cv::Rect2d(0, 0, image.cols, image.rows))
-                      : sample.positives.empty()
-                          ? detector.detect(image, depth)
-                          : detector.detect_at(image, depth, grasp::mean_centre(sample.positives));
+  const Detection d =
+      sample.framing == data::Framing::kWholeImage
+          ? detector.detect(image, depth, cv::Rect2d(0, 0, image.cols, image.rows))
+      : sample.positives.empty() ? detector.detect(image, depth)
+      : detector.options().window == WindowPlacement::kRoundedCorners
+          ? detector.detect_at(image, depth, grasp::rounded_corner_centre(sample.positives))
+          : detector.detect_at(image, depth, grasp::mean_centre(sample.positives));
   return {grasp::rectangles_of(d.grasps), d.maps};
 }
 

@@ -30,6 +30,13 @@ GraspMatch match_grasp(const GraspRectangle& prediction, const std::vector<Grasp
 ImageScore score_image(const std::vector<GraspRectangle>& predictions,
                        const std::vector<GraspRectangle>& truths, const MetricOptions& options) {
   if (options.top_n < 1) throw ValueError("score_image: top_n must be at least 1");
+  if (options.round_truths) {
+    std::vector<GraspRectangle> rounded;
+    for (const GraspRectangle& t : truths) rounded.push_back(rounded_to_pixels(t));
+    MetricOptions o = options;
+    o.round_truths = false;
+    return score_image(predictions, rounded, o);
+  }
   ImageScore s;
   s.angle_error = std::numeric_limits<double>::quiet_NaN();
   s.predictions = static_cast<int>(std::min<std::size_t>(predictions.size(), options.top_n));

@@ -118,6 +118,25 @@ cv::Point2d mean_centre(const std::vector<GraspRectangle>& rectangles) {
   return sum * (1.0 / static_cast<double>(rectangles.size()));
 }
 
+GraspRectangle rounded_to_pixels(const GraspRectangle& rectangle) {
+  std::array<cv::Point2d, 4> corners = rectangle.corners();
+  for (cv::Point2d& c : corners) c = {std::nearbyint(c.x), std::nearbyint(c.y)};  // half to even
+  return GraspRectangle(corners);
+}
+
+cv::Point2d rounded_corner_centre(const std::vector<GraspRectangle>& rectangles) {
+  if (rectangles.empty()) throw ValueError("rounded_corner_centre: no rectangles");
+  // Sums of whole pixels are exact; one division, as numpy's mean, so a mean that is a whole
+  // number is not truncated to the one below.
+  cv::Point2d sum(0.0, 0.0);
+  for (const GraspRectangle& r : rectangles) {
+    const GraspRectangle rounded = rounded_to_pixels(r);
+    for (const cv::Point2d& c : rounded.corners()) sum += c;
+  }
+  const double corners = 4.0 * static_cast<double>(rectangles.size());
+  return {std::trunc(sum.x / corners), std::trunc(sum.y / corners)};
+}
+
 std::vector<cv::Point> pixels_inside(const GraspRectangle& rectangle, const cv::Size& size) {
   const cv::Rect2d box = rectangle.bounding_box();
   if (!std::isfinite(box.x + box.y + box.width + box.height)) return {};  // a rectangle nowhere

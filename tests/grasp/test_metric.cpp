@@ -112,6 +112,23 @@ TEST(ScoreImage, RasterisedOptionUsesPixelCounts) {
   EXPECT_NEAR(score_image({truth.translated({6, 0})}, {truth}).best_iou, 12.0 / 60.0, 1e-12);
 }
 
+// The authors' loaders round true corners half to even: a truth at x.5 moves to the even pixel.
+TEST(ScoreImage, RoundedTruthsAsTheAuthorsLoadThem) {
+  const GraspRectangle truth = box(10.5, 20.5, 19.5, 24.5);  // every corner at a half
+  const GraspRectangle rounded = rounded_to_pixels(truth);
+  for (const cv::Point2d& c : rounded.corners()) {
+    EXPECT_EQ(std::fmod(c.x, 2.0), 0.0) << "half to even: " << c.x;
+    EXPECT_EQ(std::fmod(c.y, 2.0), 0.0) << "half to even: " << c.y;
+  }
+  EXPECT_EQ(rounded.corner(2), cv::Point2d(20, 24));
+  MetricOptions o;
+  o.round_truths = true;
+  EXPECT_DOUBLE_EQ(score_image({rounded}, {truth}, o).best_iou, 1.0);
+  EXPECT_LT(score_image({rounded}, {truth}).best_iou, 1.0);
+  o.iou_method = IouMethod::kRasterised;
+  EXPECT_DOUBLE_EQ(score_image({rounded}, {truth}, o).best_iou, 1.0);
+}
+
 TEST(WilsonInterval, KnownValues) {
   // 8 of 10: p = 0.8, z = 1.96 -> [0.4902, 0.9433] (Wilson 1927 / standard tables).
   const Interval i = wilson_interval(8, 10);

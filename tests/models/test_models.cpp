@@ -6,6 +6,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "vqgrasp/core/gradcheck.hpp"
 #include "vqgrasp/core/ops.hpp"
 #include "vqgrasp/core/random.hpp"
 #include "vqgrasp/models/cascade.hpp"
@@ -59,6 +60,28 @@ TEST(Models, GrConvNet3At224AsSkumrasNetwork) {
   EXPECT_EQ(traced(s, "width_output").output_shape, (Shape{1, 1, 224, 224}));
   EXPECT_EQ(make_model("grconvnet3")->input_channels(), 4);
   EXPECT_THROW(make_model("grconvnet3", R"({"dropout": 1.0})"), ValueError);
+}
+
+// skumra's residual block (conv, batch norm, ReLU, conv, batch norm, plus the input) by central
+// differences, with both kinds of batch-norm statistics; the whole network's gradients are
+// checked against the authors' class (PyTorchParity.GrConvNet3TrainingAndEvaluation).
+TEST(Models, GrConvNet3ResidualBlockGradients) {
+  auto model = make_model("grconvnet3", R"({"channels": 2})", 5);
+  auto& block = dynamic_cast<nn::Layer&>(model->submodule("res3"));
+  Generator gen(6);
+  const Tensor x = Tensor::uniform({2, 8, 5, 5}, -1, 1, gen, true);
+  std::vector<Tensor> inputs = {x};
+  for (const Tensor& p : block.parameters()) inputs.push_back(p);
+  GradcheckOptions o;
+  o.max_elements_per_input = 24;
+  o.step = 2e-3;  // a ReLU: a small step keeps central differences off its kinks
+  for (const bool training : {true, false}) {
+    block.train(training);
+    const GradcheckResult r =
+        gradcheck([&](const std::vector<Tensor>& in) { return block(in[0]); }, inputs, o);
+    EXPECT_TRUE(r.ok) << (training ? "training: " : "evaluation: ") << r.report;
+    EXPECT_GT(r.checked, 100);
+  }
 }
 
 TEST(Models, Rggcnn2LatentAndMaps) {

@@ -1,11 +1,7 @@
-// GGCNN2, GR-ConvNet3, the VQ-VAE and converted dougsm/ggcnn weights against PyTorch: fixtures
-// ggcnn2_*, grconvnet3_* (from the authors' own class) and vqvae_* (checkpoints written by a
-// json + struct script) for outputs, the input gradient and every parameter gradient, within
-// rtol 1e-4 + atol 1e-5.
+// GGCNN2, GR-ConvNet3 and the VQ-VAE against PyTorch: fixtures ggcnn2_*, grconvnet3_* (from the
+// authors' own class) and vqvae_* (checkpoints written by a json + struct script) for outputs,
+// the input gradient and every parameter gradient, within rtol 1e-4 + atol 1e-5.
 #include <gtest/gtest.h>
-
-#include <cstdlib>
-#include <filesystem>
 
 #include "nn/pytorch_fixture.hpp"
 #include "vqgrasp/core/autograd.hpp"
@@ -93,20 +89,6 @@ TEST(PyTorchParity, VqvaeForwardAndBackward) {
   loss.backward();
   expect_allclose(x.grad(), fixture_tensor(f, "grad.input"), "input gradient");
   expect_parameter_gradients(*model, f);
-}
-
-// Run by the ctest tools.convert_pytorch_checkpoint (tests/models/test_converter.py), which
-// converts randomly initialised dougsm/ggcnn models and records PyTorch's outputs.
-TEST(Converter, ConvertedDougsmWeightsGivePyTorchOutputs) {
-  const char* dir = std::getenv("VQG_CONVERTER_DIR");
-  if (!dir) GTEST_SKIP() << "runs under the ctest tools.convert_pytorch_checkpoint";
-  for (const std::string name : {"ggcnn", "ggcnn2"}) {
-    const std::filesystem::path folder(dir);
-    auto model = load_model(folder / (name + ".safetensors"));
-    const io::SafetensorsContents f = io::load_safetensors(folder / (name + "_case.safetensors"));
-    for (const auto& [map, value] : model->forward_outputs(fixture_tensor(f, "input")))
-      expect_allclose(value, fixture_tensor(f, "out." + map), name + " map " + map);
-  }
 }
 
 }  // namespace

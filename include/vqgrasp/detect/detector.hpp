@@ -20,6 +20,12 @@
 
 namespace vqgrasp::detect {
 
+/// Where detect_sample centres a Cornell sample's window.
+enum class WindowPlacement {
+  kMeanCentre,      ///< the mean of the positive rectangles' corners (grasp::mean_centre)
+  kRoundedCorners,  ///< as dougsm/ggcnn and skumra (grasp::rounded_corner_centre)
+};
+
 struct DetectorOptions {
   /// Side of the square window taken from the image; 0: the checkpoint's (its metadata
   /// "crop_size", written by train_rggcnn2), else 300.
@@ -30,6 +36,7 @@ struct DetectorOptions {
   /// Its width_scale 0: the checkpoint's ("width_scale"), else grasp::kDefaultWidthScale.
   grasp::PostProcessOptions post_process{0.0};
   grasp::PeakOptions peaks;  ///< peaks.max_peaks is the number of grasps returned
+  WindowPlacement window = WindowPlacement::kMeanCentre;
 };
 
 /// An option given to the detector (a size, the width scale) differs from the one the model was
@@ -48,11 +55,11 @@ struct Detection {
 
 class GraspDetector {
  public:
-  /// Loads a checkpoint of a grasp model (ggcnn, ggcnn2, rggcnn, rggcnn2) and the preprocessing
-  /// it was trained with (data/preprocessing.hpp). FileError or ValueError naming the file when
-  /// it cannot be read or is not a grasp model, when its input kind does not fit the model or its
-  /// normalisation is unknown; TrainingMismatch when a size or width scale given in `options`
-  /// differs from the one the model was trained with.
+  /// Loads a checkpoint of a grasp model (ggcnn, ggcnn2, grconvnet3, rggcnn, rggcnn2) and the
+  /// preprocessing it was trained with (data/preprocessing.hpp). FileError or ValueError naming
+  /// the file when it cannot be read or is not a grasp model, when its input kind does not fit the
+  /// model or its normalisation is unknown; TrainingMismatch when a size or width scale given in
+  /// `options` differs from the one the model was trained with.
   explicit GraspDetector(const std::filesystem::path& checkpoint,
                          const DetectorOptions& options = {});
   /// Uses `model` as it is (put in evaluation mode).
@@ -72,12 +79,16 @@ class GraspDetector {
   Detection detect(const cv::Mat& bgr, const cv::Mat& depth, const cv::Rect2d& roi) const;
   /// The window of crop_size about `centre` (clamped to the image, as in training).
   Detection detect_at(const cv::Mat& bgr, const cv::Mat& depth, const cv::Point2d& centre) const;
+  /// The network input detect_at feeds the model: [1, C, input_size, input_size].
+  Tensor input_at(const cv::Mat& bgr, const cv::Mat& depth, const cv::Point2d& centre) const;
 
  private:
   void adopt(std::shared_ptr<models::GraspModel> model);
   /// Fills in the sizes left at 0 (300, then the crop side).
   void resolve_sizes();
   Detection run(const cv::Mat& bgr, const cv::Mat& depth, const data::CropTransform& crop) const;
+  Tensor prepare(const cv::Mat& bgr, const cv::Mat& depth, const data::CropTransform& crop) const;
+  data::CropTransform window_at(const cv::Point2d& centre, const cv::Size& image) const;
 
   std::shared_ptr<models::GraspModel> model_;
   data::InputKind input_ = data::InputKind::kRgb;
@@ -86,8 +97,8 @@ class GraspDetector {
 };
 
 /// The detector's prediction for a sample as GGCNN evaluates it: a Cornell sample's window about
-/// the mean centre of its positive rectangles (the image centre when it has none), a Jacquard
-/// sample's whole image resized to the network side (Framing::kWholeImage).
+/// the centre of its positive rectangles (options().window; the image centre when it has none),
+/// a Jacquard sample's whole image resized to the network side (Framing::kWholeImage).
 ImagePrediction detect_sample(const GraspDetector& detector, const data::Sample& sample);
 
 }  // namespace vqgrasp::detect

@@ -17,6 +17,9 @@ struct MetricOptions {
   double min_iou = 0.25;                  ///< the IoU must exceed it
   int top_n = 1;  ///< an image succeeds when any of its first top_n predictions is correct
   IouMethod iou_method = IouMethod::kExact;
+  /// score_image rounds every true corner to a whole pixel first (half to even), as
+  /// dougsm/ggcnn's and skumra's loaders do (rounded_to_pixels).
+  bool round_truths = false;
 };
 
 /// |a - b| modulo pi, in [0, pi/2].

@@ -74,6 +74,15 @@ struct Grasp {
 /// Mean of all corners of all rectangles (GGCNN's crop centre). Requires a non-empty list.
 cv::Point2d mean_centre(const std::vector<GraspRectangle>& rectangles);
 
+/// `rectangle` with every corner rounded to a whole pixel, half to even (as Python's round,
+/// which dougsm/ggcnn's and skumra's loaders apply to Cornell's rectangles).
+GraspRectangle rounded_to_pixels(const GraspRectangle& rectangle);
+
+/// The crop centre of dougsm/ggcnn's and skumra's evaluation: the mean of the corners rounded to
+/// pixels, truncated to whole pixels. A window of side S about it (data::CropTransform) starts
+/// at the centre minus S / 2 rounded down, as theirs. Requires a non-empty list.
+cv::Point2d rounded_corner_centre(const std::vector<GraspRectangle>& rectangles);
+
 /// The pixels (integer column x, row y) of an image of `size` whose centres lie in `rectangle`.
 std::vector<cv::Point> pixels_inside(const GraspRectangle& rectangle, const cv::Size& size);
 
