@@ -8,6 +8,7 @@
 # the tests labelled sanitize_skip (listed first; see docs/reliability.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+export VQG_FOR_TESTS=1  # the set-up adds what only the tests use (python3-onnx)
 if [ "${1:-}" != --sanitize ]; then
   bash scripts/build.sh -DVQG_WITH_MPI=ON
   cd build

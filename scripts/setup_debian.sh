@@ -7,6 +7,8 @@ packages=(build-essential cmake pkg-config libeigen3-dev libopencv-core-dev libo
           libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
           libopenmpi-dev openmpi-bin)
 if [ "${VQG_WITH_PYTORCH:-0}" = 1 ]; then packages+=(python3-torch python3-numpy); fi
+# The test command (run_tests.sh): ONNX's own checker, run on every exported model.
+if [ "${VQG_FOR_TESTS:-0}" = 1 ]; then packages+=(python3-onnx); fi
 # The sanitizer and fuzzing build (run_tests.sh --sanitize): clang with its sanitizer runtimes,
 # libFuzzer and its OpenMP runtime.
 if [ "${VQG_WITH_CLANG:-0}" = 1 ]; then packages+=(clang-14 libclang-rt-14-dev libomp-14-dev); fi

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <opencv2/dnn.hpp>
@@ -17,6 +18,7 @@
 #include "vqgrasp/core/elementwise.hpp"
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/models/onnx_export.hpp"
+#include "vqgrasp/models/registry.hpp"
 #include "vqgrasp/models/torch_import.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -147,6 +149,26 @@ TEST(OnnxExport, TheGraphNamesItsWeightsOutputsAndMetadata) {
   ASSERT_EQ(graph.metadata.size(), 1u);
   const std::string bytes = io::encode_onnx(graph);
   EXPECT_NE(bytes.find("input_size"), std::string::npos);
+}
+
+// ONNX's own checker (python3-onnx, which the test command's set-up installs), with its shape
+// inference, accepts every model's export.
+TEST(OnnxExport, EveryModelPassesOnnxsChecker) {
+  const std::string python = "/usr/bin/python3";
+  if (std::system((python + " -c 'import onnx' 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << "no python3-onnx for " << python;
+  std::string files;
+  for (const std::string& name : model_names()) {
+    std::shared_ptr<Model> model = make_model(name, "{}", 3);
+    const fs::path file = testing::process_scratch_folder() / ("checked_" + name + ".onnx");
+    export_onnx(*model, {1, model->input_channels(), 64, 64}, file, {{"model", name}});
+    files += " '" + file.string() + "'";
+  }
+  const std::string check = python +
+                            " -c 'import sys, onnx\nfor f in sys.argv[1:]: "
+                            "onnx.checker.check_model(onnx.load(f), full_check=True)'" +
+                            files;
+  EXPECT_EQ(std::system(check.c_str()), 0) << check;
 }
 
 // A model whose output comes from an op the trace does not know (sigmoid).
