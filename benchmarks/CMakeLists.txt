@@ -11,7 +11,7 @@ vqg_configure_executable(bench_conv_layers)
 if(NOT TARGET vqgrasp_tool_detection)
   return()
 endif()
-add_executable(vqgrasp_bench vqgrasp_bench.cpp)
+add_executable(vqgrasp_bench vqgrasp_bench.cpp cpu_peak.cpp)
 target_link_libraries(vqgrasp_bench PRIVATE vqgrasp::vqgrasp vqgrasp_tool_detection
                                             nlohmann_json::nlohmann_json)
 vqg_configure_executable(vqgrasp_bench)

@@ -7,8 +7,9 @@
 // decoder and GGCNN2), in ms per image and GFLOP/s, with peak memory (of the process, and of
 // the tensors alone with and without the storage cache's free blocks), beside the machine's Eigen
 // float matrix-multiply rate (2048^3, same threads) measured in the same process just before the
-// workload (each record carries its own rate, since the machines are shared and noisy). Each
-// workload runs in a child process of its own, so its peak RSS is its own.
+// workload (each record carries its own rate, since the machines are shared and noisy) and the
+// machine's FMA peak (cpu_peak.hpp). Each workload runs in a child process of its own, so its
+// peak RSS is its own. GR-ConvNet3 (RGB-D) and RGGCNN (phase 2) are timed too.
 //
 //   vqgrasp_bench [--model M] [--workload inference|train_step|detect|predict] [--batch B]
 //                 [--size S] [--repetitions R] [--threads T] [--image PNG] [--profile] [--json]
@@ -26,6 +27,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "cpu_peak.hpp"
 #include "detection_cli.hpp"
 #include "tool_app.hpp"
 #include "vqgrasp/core/allocator.hpp"
@@ -48,12 +50,14 @@ using Json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kModels = {"ggcnn", "ggcnn2", "vqvae", "rggcnn2"};
+const std::vector<std::string> kModels = {"ggcnn", "ggcnn2", "grconvnet3",
+                                          "vqvae", "rggcnn", "rggcnn2"};
 const std::vector<std::string> kWorkloads = {"inference", "train_step", "detect", "predict"};
 
 bool has_workload(const std::string& model, const std::string& workload) {
-  const bool finds_grasps = workload == "detect" || workload == "predict";
-  return !finds_grasps || model != "vqvae";  // the VQ-VAE predicts no grasps
+  if (model == "vqvae") return workload != "detect" && workload != "predict";  // finds no grasps
+  // GR-ConvNet3 needs depth, which predict's image file does not carry.
+  return model != "grconvnet3" || workload != "predict";
 }
 
 struct Settings {
@@ -102,23 +106,22 @@ std::shared_ptr<const fs::path> temporary_png(const cv::Mat& image) {
 std::function<void()> make_step(const Settings& s, int batch) {
   Generator gen(1);
   auto model = models::make_model(s.model, "{}", 1);
-  if (s.model == "rggcnn2") {
-    auto& cascade = dynamic_cast<models::Cascade&>(*model);
-    cascade.freeze_representation();
-  }
+  if (auto* cascade = dynamic_cast<models::Cascade*>(model.get())) cascade->freeze_representation();
   if (s.workload == "detect" || s.workload == "predict") {
     detect::DetectorOptions options;  // the 300-pixel window about the image's centre
     options.crop_size = 300;
     options.input_size = s.size;
     const auto detector = std::make_shared<detect::GraspDetector>(
         std::dynamic_pointer_cast<models::GraspModel>(model), options);
-    const cv::Mat image = data::render_synthetic_scene(1, 0).image;
-    if (s.workload == "detect") return [detector, image] { detector->detect(image); };
+    const data::SyntheticScene scene = data::render_synthetic_scene(1, 0);
+    const cv::Mat image = scene.image, depth = scene.depth;
+    if (s.workload == "detect") return [detector, image, depth] { detector->detect(image, depth); };
     const auto file =
         s.image.empty() ? temporary_png(image) : std::make_shared<const fs::path>(s.image);
     return [detector, file] { detector->detect(tools::read_colour_image(file->string())); };
   }
-  const Tensor x = Tensor::uniform({batch, 3, s.size, s.size}, -0.5f, 0.5f, gen);
+  const Tensor x =
+      Tensor::uniform({batch, model->input_channels(), s.size, s.size}, -0.5f, 0.5f, gen);
   if (s.workload == "inference") {
     model->eval();
     return [model, x] {
@@ -158,7 +161,7 @@ std::function<void()> make_step(const Settings& s, int batch) {
 }
 
 // Measures one workload in this process.
-Json measure(const Settings& s, double matmul) {
+Json measure(const Settings& s, double matmul, double peak) {
   const int batch = s.workload == "detect" || s.workload == "predict" ? 1
                     : s.batch > 0                                     ? s.batch
                                   : (s.workload == "inference" ? 1 : 8);
@@ -204,6 +207,7 @@ Json measure(const Settings& s, double matmul) {
           {"gflops", gflops},
           {"fraction_of_matmul", gflops / matmul},
           {"matmul_gflops", matmul},
+          {"fraction_of_peak", gflops / peak},
           {"peak_rss_mib", peak_rss_mib()},
           {"peak_tensor_mib", storage.peak_live_bytes / 1048576.0},
           {"peak_tensor_and_cache_mib", storage.peak_held_bytes / 1048576.0}};
@@ -233,19 +237,28 @@ Json run_child(const Settings& s, const std::string& model, const std::string& w
 }
 
 void print_table(const Json& report) {
+  const Json& peak = report["peak"];
+  std::printf(
+      "%s, %s build: FMA peak %.1f GFLOP/s a thread, measured (nominal from /proc/cpuinfo's "
+      "%.0f MHz: %.1f); %d threads: peak %.1f GFLOP/s\n",
+      peak["cpu"].get<std::string>().c_str(), peak["vector_isa"].get<std::string>().c_str(),
+      peak["fma_gflops_per_thread"].get<double>(), peak["reported_mhz"].get<double>(),
+      peak["nominal_gflops_per_thread"].get<double>(), report["threads"].get<int>(),
+      peak["gflops"].get<double>());
   std::printf(
       "matmul (2048^3, %d threads): %.1f GFLOP/s; \"of matmul\" is of the rate measured "
       "just before each workload (the matmul column)\n",
       report["threads"].get<int>(), report["matmul_gflops"].get<double>());
-  std::printf("%-8s %-11s %5s %10s %10s %10s %9s %9s %9s %10s\n", "model", "workload", "batch",
-              "p50 ms/im", "p90 ms/im", "min ms/im", "GFLOP/s", "matmul", "of matmul", "peak MiB");
+  std::printf("%-10s %-11s %5s %10s %10s %10s %9s %9s %9s %8s %10s\n", "model", "workload", "batch",
+              "p50 ms/im", "p90 ms/im", "min ms/im", "GFLOP/s", "matmul", "of matmul", "of peak",
+              "peak MiB");
   for (const Json& r : report["results"])
-    std::printf("%-8s %-11s %5d %10.2f %10.2f %10.2f %9.1f %9.1f %8.0f%% %10.0f\n",
+    std::printf("%-10s %-11s %5d %10.2f %10.2f %10.2f %9.1f %9.1f %8.0f%% %7.0f%% %10.0f\n",
                 r["model"].get<std::string>().c_str(), r["workload"].get<std::string>().c_str(),
                 r["batch"].get<int>(), r["p50_ms"].get<double>(), r["p90_ms"].get<double>(),
                 r["ms_per_image_min"].get<double>(), r["gflops"].get<double>(),
                 r["matmul_gflops"].get<double>(), 100 * r["fraction_of_matmul"].get<double>(),
-                r["peak_rss_mib"].get<double>());
+                100 * r["fraction_of_peak"].get<double>(), r["peak_rss_mib"].get<double>());
 }
 }  // namespace
 
@@ -271,12 +284,22 @@ int main(int argc, char** argv) {
   app.add_flag("--json", s.json, "one JSON object on stdout");
   return tools::run_tool(app, argc, argv, [&] {
     const double matmul = matmul_gflops();
-    Json report = {
-        {"matmul_gflops", matmul}, {"threads", num_threads()}, {"results", Json::array()}};
+    const bench::CpuPeak cpu = bench::measure_cpu_peak();
+    const double peak = cpu.fma_gflops * num_threads();
+    Json report = {{"matmul_gflops", matmul},
+                   {"threads", num_threads()},
+                   {"peak",
+                    {{"cpu", cpu.model},
+                     {"vector_isa", cpu.vector_isa},
+                     {"reported_mhz", cpu.reported_mhz},
+                     {"fma_gflops_per_thread", cpu.fma_gflops},
+                     {"nominal_gflops_per_thread", cpu.nominal_gflops},
+                     {"gflops", peak}}},
+                   {"results", Json::array()}};
     if (!s.model.empty() && !s.workload.empty()) {
       if (!has_workload(s.model, s.workload))
         throw UsageError("the " + s.model + " has no " + s.workload + " workload");
-      report["results"].push_back(measure(s, matmul));
+      report["results"].push_back(measure(s, matmul, peak));
     } else {
       for (const std::string& model : kModels)
         for (const std::string& workload : kWorkloads) {
@@ -284,7 +307,10 @@ int main(int argc, char** argv) {
               (!s.workload.empty() && workload != s.workload) || !has_workload(model, workload))
             continue;
           std::cerr << "vqgrasp_bench: " << model << " " << workload << "\n";
-          report["results"].push_back(run_child(s, model, workload));
+          Json result = run_child(s, model, workload);
+          // The peak measured here, once, for every child's share.
+          result["fraction_of_peak"] = result["gflops"].get<double>() / peak;
+          report["results"].push_back(result);
         }
     }
     if (s.json)

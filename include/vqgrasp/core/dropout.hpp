@@ -8,8 +8,8 @@
 
 namespace vqgrasp {
 
-/// x of any shape, p in [0, 1] (1 zeroes everything); the mask is drawn from `gen`, one uniform
-/// number per element in row-major order. ValueError for p outside [0, 1].
+/// x of any shape, p in [0, 1] (1 zeroes everything); the mask is drawn from `gen`, 32 random
+/// bits per element in row-major order. ValueError for p outside [0, 1].
 Tensor dropout(const Tensor& x, float p, Generator& gen);
 
 }  // namespace vqgrasp
