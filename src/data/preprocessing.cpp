@@ -13,6 +13,15 @@ std::string exact(double value) {
   std::snprintf(text, sizeof text, "%.17g", value);
   return text;
 }
+
+// Crops of `side` pixels fed as they are, as the released networks were trained.
+SampleOptions unresized_crops(InputKind input, int side) {
+  SampleOptions o;
+  o.input = input;
+  o.crop.crop_size = side;
+  o.crop.output_size = side;
+  return o;
+}
 }  // namespace
 
 std::map<std::string, std::string> preprocessing_metadata(const SampleOptions& options) {
@@ -25,19 +34,11 @@ std::map<std::string, std::string> preprocessing_metadata(const SampleOptions& o
 }
 
 SampleOptions dougsm_ggcnn_preprocessing() {
-  SampleOptions o;
-  o.input = InputKind::kDepth;
-  o.crop.crop_size = 300;
-  o.crop.output_size = 300;
-  return o;
+  return unresized_crops(InputKind::kDepth, 300);
 }
 
 SampleOptions skumra_grconvnet_preprocessing() {
-  SampleOptions o;
-  o.input = InputKind::kRgbd;
-  o.crop.crop_size = 224;
-  o.crop.output_size = 224;
-  return o;
+  return unresized_crops(InputKind::kRgbd, 224);
 }
 
 StoredPreprocessing read_preprocessing(const std::map<std::string, std::string>& metadata,

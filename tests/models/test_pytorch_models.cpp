@@ -19,16 +19,13 @@ void expect_parameter_gradients(const Model& model, const io::SafetensorsContent
     expect_allclose(p.grad(), fixture_tensor(f, "grad." + name), "gradient of " + name);
 }
 
-TEST(PyTorchParity, Ggcnn2ForwardAndBackward) {
-  CheckpointInfo info;
-  auto model = load_model(testing::model_fixture_path("ggcnn2_checkpoint"), &info);
-  EXPECT_EQ(info.model, "ggcnn2");
-  const io::SafetensorsContents f = testing::load_model_fixture("ggcnn2_case");
+// A grasp network's step on the fixture's input (tests/fixtures/generate_model_fixtures.py's
+// grasp_step_case): the four maps, the summed MSE loss, the input and parameter gradients.
+void expect_grasp_step(Model& model, const io::SafetensorsContents& f) {
   Tensor x = fixture_tensor(f, "input").clone();
   x.set_requires_grad(true);
-  const nn::NamedTensors maps = model->forward_outputs(x);
   Tensor loss;
-  for (const auto& [name, map] : maps) {
+  for (const auto& [name, map] : model.forward_outputs(x)) {
     expect_allclose(map, fixture_tensor(f, "out." + name), "map " + name);
     const Tensor term = mse_loss(map, fixture_tensor(f, "target." + name));
     loss = loss.defined() ? loss + term : term;
@@ -36,7 +33,14 @@ TEST(PyTorchParity, Ggcnn2ForwardAndBackward) {
   expect_allclose(reshape(loss, {1}), fixture_tensor(f, "loss"), "loss");
   loss.backward();
   expect_allclose(x.grad(), fixture_tensor(f, "grad.input"), "input gradient");
-  expect_parameter_gradients(*model, f);
+  expect_parameter_gradients(model, f);
+}
+
+TEST(PyTorchParity, Ggcnn2ForwardAndBackward) {
+  CheckpointInfo info;
+  auto model = load_model(testing::model_fixture_path("ggcnn2_checkpoint"), &info);
+  EXPECT_EQ(info.model, "ggcnn2");
+  expect_grasp_step(*model, testing::load_model_fixture("ggcnn2_case"));
 }
 
 // Training mode (batch statistics, running ones updated) then evaluation mode.
@@ -45,19 +49,8 @@ TEST(PyTorchParity, GrConvNet3TrainingAndEvaluation) {
   auto model = load_model(testing::model_fixture_path("grconvnet3_checkpoint"), &info);
   EXPECT_EQ(info.model, "grconvnet3");
   const io::SafetensorsContents f = testing::load_model_fixture("grconvnet3_case");
-  Tensor x = fixture_tensor(f, "input").clone();
-  x.set_requires_grad(true);
   model->train();
-  Tensor loss;
-  for (const auto& [name, map] : model->forward_outputs(x)) {
-    expect_allclose(map, fixture_tensor(f, "out." + name), "map " + name);
-    const Tensor term = mse_loss(map, fixture_tensor(f, "target." + name));
-    loss = loss.defined() ? loss + term : term;
-  }
-  expect_allclose(reshape(loss, {1}), fixture_tensor(f, "loss"), "loss");
-  loss.backward();
-  expect_allclose(x.grad(), fixture_tensor(f, "grad.input"), "input gradient");
-  expect_parameter_gradients(*model, f);
+  expect_grasp_step(*model, f);
   std::size_t statistics = 0;
   for (const auto& [name, buffer] : model->named_buffers())
     if (name.find("running") != std::string::npos) {
@@ -67,7 +60,7 @@ TEST(PyTorchParity, GrConvNet3TrainingAndEvaluation) {
   EXPECT_EQ(statistics, 2u * 15u);  // 15 batch norms: 5 in the trunk, 2 in each residual block
   model->eval();
   autograd::NoGradGuard no_grad;
-  for (const auto& [name, map] : model->forward_outputs(x))
+  for (const auto& [name, map] : model->forward_outputs(fixture_tensor(f, "input")))
     expect_allclose(map, fixture_tensor(f, "eval." + name), "evaluation map " + name);
 }
 
