@@ -60,6 +60,8 @@ constexpr Layer kLayers[] = {
     {"conv5x5_16to16_150", 16, 16, 150, 5, 2, 1},  {"dil2_5x5_16to32_75", 16, 32, 75, 5, 4, 2},
     {"dil4_5x5_32to32_75", 32, 32, 75, 5, 8, 4},   {"conv3x3_32to16_150", 32, 16, 150, 3, 1, 1},
     {"conv3x3_16to16_300", 16, 16, 300, 3, 1, 1},
+    // GGCNN2's four 1x1 heads: one output channel each, or the four as one conv.
+    {"head1x1_16to1_300", 16, 1, 300, 1, 0, 1},    {"heads1x1_16to4_300", 16, 4, 300, 1, 0, 1},
 };
 
 ConvGeometry geometry(const Layer& l, std::int64_t batch) {
