@@ -4,8 +4,8 @@
 // Writes the run folder of train/run_folder.hpp into --out after every epoch (last and best
 // checkpoints with the split, held-out ids and preprocessing, for evaluate_iou; history.json;
 // loss.png); --resume continues an interrupted run, --phase pretrain / --pretrained split the
-// phases between runs,
-// --init fine-tunes a GGCNN, GGCNN2 or GR-ConvNet3 from a checkpoint (an imported one, say).
+// phases between runs, --init fine-tunes a GGCNN, GGCNN2 or GR-ConvNet3 from a checkpoint (an
+// imported one, say).
 // `--describe NAME` prints a model's summary instead. Under `mpirun -np N` (a build with
 // VQG_WITH_MPI) the ranks train data-parallel: each its shard of every batch, rank 0 writes.
 #include <filesystem>
