@@ -26,11 +26,11 @@ void expect_weights_of(const GraspModel& model, const fs::path& file) {
   const io::TorchCheckpoint c = io::read_torch_checkpoint(file);
   const auto state = model.state();
   ASSERT_EQ(state.size(), c.tensors.size());
-  for (const auto& [name, t] : c.tensors) {
+  for (const auto& named : c.tensors) {
     const auto it = std::find_if(state.begin(), state.end(),
-                                 [&](const auto& entry) { return entry.first == name; });
-    ASSERT_NE(it, state.end()) << name;
-    EXPECT_EQ(it->second.to_vector(), t.to_vector()) << name;
+                                 [&](const auto& entry) { return entry.first == named.first; });
+    ASSERT_NE(it, state.end()) << named.first;
+    EXPECT_EQ(it->second.to_vector(), named.second.to_vector()) << named.first;
   }
 }
 }  // namespace
