@@ -21,6 +21,8 @@ foreach(dependency IN ITEMS cornell_info train_rggcnn2 evaluate_iou predict_gras
     add_dependencies(test_jacquard_tools ${dependency})
   endif()
 endforeach()
-# Parity with the authors' code on the released networks (fixtures from benchmarks/peer/).
+# Parity with the authors' code on the released networks (fixtures from benchmarks/peer/): 300
+# detections, 30 s here and five minutes under ASan, so they start early.
 vqg_add_test(test_authors_parity SOURCES test_authors_parity.cpp
-             LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json)
+             LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json
+             COST 500)
