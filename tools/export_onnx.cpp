@@ -1,7 +1,7 @@
 // export_onnx: a vqgrasp checkpoint as an ONNX file for other runtimes (ONNX Runtime, TensorRT,
 // OpenCV's DNN), for inputs of one size, with the checkpoint's model, options and preprocessing
-// (input kind, crop and input size, width scale, normalisation) as the file's metadata. Exports
-// GGCNN and GGCNN2 today: the cascades' vector quantizer is not an op ONNX export knows yet.
+// (input kind, crop and input size, width scale, normalisation) as the file's metadata. Every
+// model exports: GGCNN, GGCNN2, GR-ConvNet3, RGGCNN, RGGCNN2 and the VQ-VAE.
 #include <iostream>
 
 #include "tool_app.hpp"

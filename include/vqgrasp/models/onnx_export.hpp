@@ -1,7 +1,9 @@
 // ONNX export of a model: its forward pass traced once (op_trace) on an input of a fixed shape, in
 // evaluation mode, becomes an ONNX graph whose initializers are the model's parameters and
-// buffers, named as in its checkpoints, and whose outputs are named as forward_outputs names them
-// ("pos", "cos", "sin", "width" for a grasp model); the graph input is "input".
+// buffers, named as in its checkpoints (with the constants some ops compute for the graph, such as
+// the vector quantizer's), and whose outputs are named as forward_outputs names them ("pos",
+// "cos", "sin", "width" for a grasp model; those the model exports, Model::exports_output); the
+// graph input is "input".
 #pragma once
 
 #include <filesystem>
