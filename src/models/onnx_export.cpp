@@ -63,15 +63,18 @@ io::OnnxModel onnx_graph(Model& model, const std::vector<std::int64_t>& input_sh
       if (in.empty) {
         node.inputs.push_back("");
       } else if (in.constant || in.float_constant) {
-        io::OnnxTensor c = in.float_constant ? initializer("", in.tensor) : io::OnnxTensor{};
-        c.name = node.name + "_input" + std::to_string(i);
-        if (in.constant) {
+        const std::string name = node.name + "_input" + std::to_string(i);
+        if (in.float_constant) {
+          graph.initializers.push_back(initializer(name, in.tensor));
+        } else {
+          io::OnnxTensor c;
+          c.name = name;
           c.dims = {static_cast<std::int64_t>(in.int64_constant.size())};
           c.int64s = in.int64_constant;
           c.int64 = true;
+          graph.initializers.push_back(c);
         }
-        graph.initializers.push_back(c);
-        node.inputs.push_back(c.name);
+        node.inputs.push_back(name);
       } else if (const auto found = names.find(in.tensor.impl().get()); found != names.end()) {
         node.inputs.push_back(found->second);
       } else if (const auto weight = weights.find(in.tensor.impl().get());

@@ -68,12 +68,11 @@ void expect_opencv_matches(const std::shared_ptr<Model>& model, int size) {
   cv::Mat blob(static_cast<int>(dims.size()), dims.data(), CV_32F,
                const_cast<float*>(input.data()));
   net.setInput(blob, "input");
-  std::vector<cv::String> names;
-  for (const auto& [output, t] : ours)
-    if (model->exports_output(output)) names.push_back(output);
   ours.erase(std::remove_if(ours.begin(), ours.end(),
                             [&](const auto& o) { return !model->exports_output(o.first); }),
              ours.end());
+  std::vector<cv::String> names;
+  for (const auto& [output, t] : ours) names.push_back(output);
   std::vector<cv::Mat> theirs;
   net.forward(theirs, names);
   ASSERT_EQ(theirs.size(), ours.size());
