@@ -3,6 +3,7 @@
 
 #include <cstring>
 #include <map>
+#include <unordered_map>
 
 #include "vqgrasp/support/error.hpp"
 
@@ -18,17 +19,22 @@ PickleRef PickleValue::find(std::string_view key) const {
 namespace {
 using Kind = PickleValue::Kind;
 
-PickleRef make(Kind kind) {
-  auto v = std::make_shared<PickleValue>();
-  v->kind = kind;
-  return v;
-}
+// Deeper trees are refused: torch's are a few levels deep, and a value's destructor recurses.
+constexpr int kMaxDepth = 1000;
 
 class Reader {
  public:
   Reader(std::string_view data, std::size_t position, const std::string& source,
          const PersistentLoad& persistent_load)
       : data_(data), at_(position), source_(source), persistent_load_(persistent_load) {}
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+  // A stream that failed may have left a value containing itself: every link is cut, so that
+  // all values are freed.
+  ~Reader() {
+    if (acyclic_) return;
+    for (const PickleRef& v : made_) v->items.clear(), v->state.reset(), v->storage.reset();
+  }
 
   PickleRef run() {
     while (true) {
@@ -37,6 +43,7 @@ class Reader {
       if (op == '.') {  // STOP
         if (stack_.size() != 1 || !marks_.empty())
           fail(where, "STOP with " + std::to_string(stack_.size()) + " values on the stack");
+        check_acyclic_and_shallow(where);
         return stack_.back();
       }
       step(op, where);
@@ -45,6 +52,66 @@ class Reader {
   std::size_t position() const { return at_; }
 
  private:
+  PickleRef make(Kind kind) {
+    auto v = std::make_shared<PickleValue>();
+    v->kind = kind;
+    made_.push_back(v);
+    return v;
+  }
+
+  // Every value made (a list or dict may have been given itself, APPEND after a memo GET) is
+  // walked without recursion; a cycle or a tree deeper than kMaxDepth is refused.
+  void check_acyclic_and_shallow(std::size_t where) {
+    constexpr int kOnPath = -1;
+    std::unordered_map<const PickleValue*, int> depth;  // of the finished ones; kOnPath meanwhile
+    const auto children = [](const PickleValue& v) {
+      std::vector<const PickleValue*> out;
+      for (const PickleRef& i : v.items) out.push_back(i.get());
+      for (const PickleRef& p : {v.state, v.storage})
+        if (p) out.push_back(p.get());
+      return out;
+    };
+    struct Frame {
+      const PickleValue* value;
+      std::vector<const PickleValue*> children;
+      std::size_t next = 0;
+      int deepest = 0;
+    };
+    std::vector<PickleRef> roots = made_;
+    roots.insert(roots.end(), stack_.begin(), stack_.end());  // a persistent value is not made here
+    for (const PickleRef& root : roots) {
+      if (depth.count(root.get())) continue;
+      std::vector<Frame> path{{root.get(), children(*root)}};
+      depth[root.get()] = kOnPath;
+      while (!path.empty()) {
+        Frame& f = path.back();
+        if (f.next == f.children.size()) {
+          const int d = f.deepest + 1;
+          if (d > kMaxDepth) too_deep(where);
+          depth[f.value] = d;
+          path.pop_back();
+          if (!path.empty()) path.back().deepest = std::max(path.back().deepest, d);
+          continue;
+        }
+        const PickleValue* c = f.children[f.next++];
+        const auto it = depth.find(c);
+        if (it == depth.end()) {
+          if (path.size() >= kMaxDepth) too_deep(where);
+          depth[c] = kOnPath;
+          path.push_back({c, children(*c)});
+        } else if (it->second == kOnPath) {
+          fail(where, "a value that contains itself (only trees of values are read)");
+        } else {
+          f.deepest = std::max(f.deepest, it->second);
+        }
+      }
+    }
+    acyclic_ = true;
+  }
+  [[noreturn]] void too_deep(std::size_t where) const {
+    fail(where, "values nested deeper than " + std::to_string(kMaxDepth) + " levels");
+  }
+
   [[noreturn]] void fail(std::size_t where, const std::string& what) const {
     throw FileError(source_, "pickle at byte " + std::to_string(where) + ": " + what);
   }
@@ -358,6 +425,8 @@ class Reader {
   std::vector<PickleRef> stack_;
   std::vector<std::size_t> marks_;
   std::map<std::uint64_t, PickleRef> memo_;
+  std::vector<PickleRef> made_;  // every value made, so that a failed stream frees them all
+  bool acyclic_ = false;
 };
 }  // namespace
 

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "vqgrasp/io/torch_checkpoint.hpp"
+#include "vqgrasp/io/torch_pickle.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::io {
@@ -140,6 +141,56 @@ TEST(TorchCheckpoint, RefusesHostileAndBrokenFilesNamingThem) {
   bad[main_pickle + 2] = '\xff';
   EXPECT_NE(message_of(bad).find("unknown or unsupported opcode 0xff"), std::string::npos)
       << message_of(bad);
+}
+
+TEST(TorchPickle, RefusesAValueContainingItselfOrNestedTooDeepAndFreesEverything) {
+  // A list given itself (EMPTY_LIST, BINPUT 0, BINGET 0, APPEND), then handed to the persistent
+  // loader (BINGET 0, BINPERSID) so that the test can watch it, in a tuple (TUPLE2), STOP. The
+  // stream is refused, and the list is freed though it held itself.
+  std::weak_ptr<PickleValue> watched;
+  const PersistentLoad watch = [&](const PickleRef& id) {
+    watched = id;
+    auto v = std::make_shared<PickleValue>();
+    v->kind = PickleValue::Kind::kString;
+    return v;
+  };
+  const auto message = [&](const std::string& bytes) {
+    std::size_t at = 0;
+    try {
+      read_pickle(bytes, &at, "F.pkl", watch);
+    } catch (const FileError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  using namespace std::string_literals;  // the streams hold NUL bytes
+  const std::string cycle =
+      "\x80\x02]q\x00h\x00"
+      "ah\x00Q\x86."s;
+  EXPECT_NE(message(cycle).find("F.pkl"), std::string::npos);
+  EXPECT_NE(message(cycle).find("contains itself"), std::string::npos) << message(cycle);
+  EXPECT_TRUE(watched.expired());
+  // The same list with the stream broken before its STOP (an unknown opcode): freed as well.
+  watched.reset();
+  EXPECT_NE(message("\x80\x02]q\x00h\x00"
+                    "ah\x00Q\xff"s)
+                .find("opcode 0xff"),
+            std::string::npos);
+  EXPECT_TRUE(watched.expired());
+  // A list holding another list that holds the first: a cycle of two.
+  EXPECT_NE(message("\x80\x02]q\x00]q\x01h\x00"
+                    "aa."s)
+                .find("contains itself"),
+            std::string::npos);
+  // Tuples nested 1000 levels deep are read; 1001 are refused (a destructor recurses).
+  const auto nested = [](int levels) {
+    return "\x80\x02)" + std::string(static_cast<std::size_t>(levels - 1), '\x85') + ".";
+  };
+  EXPECT_EQ(message(nested(1000)), "no error");
+  EXPECT_NE(message(nested(1001)).find("nested deeper than 1000 levels"), std::string::npos)
+      << message(nested(1001));
+  // A value shared twice (the same list in a tuple twice) is a tree of values, not a cycle.
+  EXPECT_EQ(message("\x80\x02]q\x00h\x00\x86."s), "no error");
 }
 
 }  // namespace vqgrasp::io
