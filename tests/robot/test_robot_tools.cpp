@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "detect/tool_runner.hpp"
+#include "robot/rig_mapping.hpp"
 #include "vqgrasp/grasp/overlay.hpp"
 
 namespace vqgrasp {
@@ -30,12 +31,7 @@ class RobotTools : public testing::CornellToolTest {
   void SetUp() override {
     CornellToolTest::SetUp();
     if (IsSkipped()) return;
-    ASSERT_EQ(
-        run_tool("calibrate_mapping", "synthesize --output " + quoted(dir_ / "fit.csv")).status, 0);
-    ASSERT_EQ(run_tool("calibrate_mapping", "fit --observations " + quoted(dir_ / "fit.csv") +
-                                                " --rigid-output " + quoted(mapping()))
-                  .status,
-              0);
+    ASSERT_TRUE(testing::fit_synthetic_rig_mapping(dir_, mapping()));
   }
   fs::path mapping() const { return dir_ / "rigid.yaml"; }
   // plan_grasp with the shipped camera and the fitted mapping.
