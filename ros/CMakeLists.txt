@@ -31,7 +31,26 @@ add_custom_command(
           -e /usr/share/gencpp
   DEPENDS "${vqg_ros_srv}"
   COMMENT "gencpp: vqgrasp_ros/PlanGrasp.srv")
-add_custom_target(vqgrasp_ros_messages DEPENDS "${vqg_ros_generated}/vqgrasp_ros/PlanGrasp.h")
+# ...and its Python module, which ROS's own Python tools (rosservice call, rospy clients) import;
+# the node itself is C++ only.
+find_program(VQG_GENPY gensrv_py.py PATHS /usr/lib/genpy REQUIRED)
+find_program(VQG_GENPY_INIT genmsg_py.py PATHS /usr/lib/genpy REQUIRED)
+set(vqg_ros_python "${CMAKE_CURRENT_BINARY_DIR}/python")
+add_custom_command(
+  OUTPUT "${vqg_ros_python}/vqgrasp_ros/srv/_PlanGrasp.py"
+         "${vqg_ros_python}/vqgrasp_ros/srv/__init__.py" "${vqg_ros_python}/vqgrasp_ros/__init__.py"
+  COMMAND "${VQG_SYSTEM_PYTHON}" "${VQG_GENPY}" "${vqg_ros_srv}" -p vqgrasp_ros
+          -Igeometry_msgs:/usr/share/geometry_msgs/msg -Itrajectory_msgs:/usr/share/trajectory_msgs/msg
+          -Istd_msgs:/usr/share/std_msgs/msg -o "${vqg_ros_python}/vqgrasp_ros/srv"
+  COMMAND "${VQG_SYSTEM_PYTHON}" "${VQG_GENPY_INIT}" --initpy -o "${vqg_ros_python}/vqgrasp_ros/srv"
+  COMMAND ${CMAKE_COMMAND} -E touch "${vqg_ros_python}/vqgrasp_ros/__init__.py"
+  DEPENDS "${vqg_ros_srv}"
+  COMMENT "genpy: vqgrasp_ros/PlanGrasp.srv")
+add_custom_target(vqgrasp_ros_messages ALL
+                  DEPENDS "${vqg_ros_generated}/vqgrasp_ros/PlanGrasp.h"
+                          "${vqg_ros_python}/vqgrasp_ros/srv/_PlanGrasp.py")
+install(DIRECTORY "${vqg_ros_python}/vqgrasp_ros"
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
 
 add_library(vqgrasp_rosnode STATIC src/message_conversions.cpp src/grasp_node.cpp)
 add_dependencies(vqgrasp_rosnode vqgrasp_ros_messages)

@@ -8,4 +8,5 @@ vqg_add_test(test_grasp_node SOURCES test_grasp_node.cpp
 target_include_directories(test_grasp_node PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../testing")
 add_dependencies(test_grasp_node grasp_node plan_grasp calibrate_mapping import_checkpoint)
 target_compile_definitions(test_grasp_node PRIVATE
-  VQG_ROS_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+  VQG_ROS_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+  VQG_ROS_PYTHON_DIR="${vqg_ros_python}")

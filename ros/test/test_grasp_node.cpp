@@ -271,6 +271,12 @@ TEST_F(GraspNodeTest, LivePoseAndPlanAreThoseOfPlanGrasp) {
   EXPECT_GT(closed, 0);
   ASSERT_TRUE(trajectories.wait_for(1));
   EXPECT_EQ(trajectories.messages()[0]->points.size(), t.points.size());
+  // ROS's own command line calls it through the generated Python module.
+  const vqgrasp::testing::ToolRun cli = vqgrasp::testing::run_command(
+      "PYTHONPATH=" + std::string(VQG_ROS_PYTHON_DIR) + " rosservice call /grasp_live/plan_grasp");
+  EXPECT_EQ(cli.status, 0) << cli.err;
+  EXPECT_NE(cli.out.find("status: \"planned\""), std::string::npos) << cli.out;
+  EXPECT_NE(cli.out.find("- left_s0"), std::string::npos) << cli.out;
   EXPECT_TRUE(node->running());
 }
 
