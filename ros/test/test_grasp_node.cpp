@@ -10,12 +10,12 @@
 #include <gtest/gtest.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
-#include <rosgraph_msgs/Log.h>
 #include <std_msgs/String.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <sstream>
 
 #include "detect/tool_runner.hpp"
 #include "robot/rig_mapping.hpp"
@@ -285,25 +285,23 @@ TEST_F(GraspNodeTest, BadMessagesAreLoggedPublishNothingAndTheNodeGoesOn) {
       start_node("grasp_bad", {"_mapping:=" + mapping().string(), "_exact_sync:=true"});
   Inbox<geometry_msgs::PoseStamped> poses(nh_, "/grasp_bad/grasp_pose");
   Inbox<std_msgs::String> status(nh_, "/grasp_bad/status");
-  Inbox<rosgraph_msgs::Log> log(nh_, "/rosout");
   connect_to("grasp_bad", *node);
   ASSERT_TRUE(wait_until([&] { return status.connected() && poses.connected(); }, 30));
-  // The node's warning for the latest frame, once it has come.
+  // The node's n-th warning line (WARN goes to its stderr as well as /rosout), once it has come.
   const auto warning_for = [&](std::size_t n) {
     EXPECT_TRUE(status.wait_for(n)) << node->log();
+    std::vector<std::string> warnings;
     EXPECT_TRUE(wait_until(
         [&] {
-          std::size_t warnings = 0;
-          for (const auto& m : log.messages())
-            warnings += m->name == "/grasp_bad" && m->level == rosgraph_msgs::Log::WARN;
-          return warnings >= n;
+          warnings.clear();
+          std::istringstream lines(node->log());
+          for (std::string line; std::getline(lines, line);)
+            if (line.find("[ WARN]") != std::string::npos) warnings.push_back(line);
+          return warnings.size() >= n;
         },
         30))
         << node->log();
-    std::string last;
-    for (const auto& m : log.messages())
-      if (m->name == "/grasp_bad" && m->level == rosgraph_msgs::Log::WARN) last = m->msg;
-    return last;
+    return warnings.size() >= n ? warnings[n - 1] : std::string();
   };
   // 1. No camera_info yet.
   publish(colour_of("0100", 1), depth_of("0100", 1));
