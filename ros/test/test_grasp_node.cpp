@@ -218,7 +218,11 @@ TEST_F(GraspNodeTest, LivePoseAndPlanAreThoseOfPlanGrasp) {
   Inbox<trajectory_msgs::JointTrajectory> trajectories(nh_, "/grasp_live/trajectory");
   connect_to("grasp_live", *node);
   ASSERT_TRUE(wait_until(
-      [&] { return status.connected() && poses.connected() && overlays.connected(); }, 30));
+      [&] {
+        return status.connected() && poses.connected() && overlays.connected() &&
+               markers.connected();
+      },
+      30));
   publish_camera_info();
   publish(colour_of("0100", 1), depth_of("0100", 1));
   ASSERT_TRUE(status.wait_for(1)) << node->log();
