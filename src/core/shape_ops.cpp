@@ -1,4 +1,4 @@
-// reshape, permute and concat with their backward functions.
+// reshape, permute, concat and narrow with their backward functions.
 #include "vqgrasp/core/shape_ops.hpp"
 
 #include <algorithm>
@@ -123,6 +123,32 @@ Tensor concat(const std::vector<Tensor>& tensors, std::int64_t dim) {
     }
     return grads;
   });
+}
+
+Tensor narrow(const Tensor& x, std::int64_t dim, std::int64_t start, std::int64_t length) {
+  const std::int64_t d = detail::normalise_dim(dim, x.dim(), "narrow", x.shape());
+  const std::int64_t size = x.shape()[static_cast<std::size_t>(d)];
+  if (start < 0 || length < 0 || start + length > size)
+    throw ShapeError("narrow: entries " + std::to_string(start) + " to " +
+                     std::to_string(start + length) + " of dim " + std::to_string(dim) +
+                     " of shape " + shape_string(x.shape()));
+  std::int64_t outer = 1, inner = 1;
+  for (std::int64_t k = 0; k < d; ++k) outer *= x.shape()[static_cast<std::size_t>(k)];
+  for (std::int64_t k = d + 1; k < x.dim(); ++k) inner *= x.shape()[static_cast<std::size_t>(k)];
+  Shape out_shape = x.shape();
+  out_shape[static_cast<std::size_t>(d)] = length;
+  Tensor out = Tensor::empty(out_shape);
+  const std::int64_t in_row = size * inner, out_row = length * inner, skip = start * inner;
+  for (std::int64_t o = 0; o < outer; ++o)
+    std::copy_n(x.data() + o * in_row + skip, out_row, out.data() + o * out_row);
+  return autograd::record(
+      out, "narrow", {x},
+      [in = x.shape(), outer, in_row, out_row, skip](const Tensor& g, const auto&) {
+        Tensor grad = Tensor::zeros(in);
+        for (std::int64_t o = 0; o < outer; ++o)
+          std::copy_n(g.data() + o * out_row, out_row, grad.data() + o * in_row + skip);
+        return std::vector<Tensor>{grad};
+      });
 }
 
 }  // namespace vqgrasp

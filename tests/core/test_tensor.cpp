@@ -97,6 +97,11 @@ TEST(Tensor, ShapeOpsForward) {
   EXPECT_EQ(reshape(a, {3, -1}).shape(), (Shape{3, 2}));
   Tensor c = concat({a, Tensor::full({2, 1}, 9)}, 1);
   EXPECT_EQ(c.to_vector(), (std::vector<float>{1, 2, 3, 9, 4, 5, 6, 9}));
+  EXPECT_EQ(narrow(c, 1, 1, 2).to_vector(), (std::vector<float>{2, 3, 5, 6}));
+  EXPECT_EQ(narrow(c, 1, 1, 2).shape(), (Shape{2, 2}));
+  EXPECT_EQ(narrow(c, 0, 1, 1).to_vector(), (std::vector<float>{4, 5, 6, 9}));
+  EXPECT_THROW(narrow(c, 1, 3, 2), ShapeError);
+  EXPECT_THROW(narrow(c, 1, -1, 1), ShapeError);
   Tensor rows = index_select(a, 0, Tensor::from_vector({3}, {1, 1, 0}));
   EXPECT_EQ(rows.to_vector(), (std::vector<float>{4, 5, 6, 4, 5, 6, 1, 2, 3}));
   EXPECT_THROW(index_select(a, 0, Tensor::from_vector({1}, {2})), ShapeError);

@@ -1,4 +1,4 @@
-// Ops that rearrange elements, with autodiff: reshape (shares storage), permute, concat.
+// Ops that rearrange elements, with autodiff: reshape (shares storage), permute, concat, narrow.
 #pragma once
 
 #include <vector>
@@ -15,5 +15,9 @@ Tensor permute(const Tensor& x, const std::vector<std::int64_t>& order);
 
 /// Joins tensors along `dim`; all other sizes must agree.
 Tensor concat(const std::vector<Tensor>& tensors, std::int64_t dim);
+
+/// torch.narrow as a copy: the `length` entries of `dim` from `start` on. ShapeError unless
+/// 0 <= start and start + length <= x's size there.
+Tensor narrow(const Tensor& x, std::int64_t dim, std::int64_t start, std::int64_t length);
 
 }  // namespace vqgrasp
