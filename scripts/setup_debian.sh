@@ -10,14 +10,15 @@ if [ "${VQG_WITH_PYTORCH:-0}" = 1 ]; then packages+=(python3-torch python3-numpy
 # The test command (run_tests.sh): ONNX's own checker, run on every exported model.
 if [ "${VQG_FOR_TESTS:-0}" = 1 ]; then packages+=(python3-onnx); fi
 # The ROS 1 grasp node (VQG_WITH_ROS; the test command builds and tests it): Debian's roscpp,
-# the message headers it uses, rosbag, tf2, gencpp and genpy for its service, and for its tests
-# roscore and rosservice (with the Python messages the service's module imports).
+# the message headers it uses, rosbag, tf2, gencpp and genpy for its service with the message
+# definitions they read (ros-*-msgs: only recommended by the headers' packages), and for its
+# tests roscore and rosservice (with the Python messages the service's module imports).
 if [ "${VQG_WITH_ROS:-0}" = 1 ]; then
   packages+=(libroscpp-dev libstd-msgs-dev libsensor-msgs-dev libgeometry-msgs-dev
              libtrajectory-msgs-dev libvisualization-msgs-dev libtf2-ros-dev libtf2-msgs-dev
              libmessage-filters-dev librosbag-dev libros-rosgraph-msgs-dev python3-gencpp
-             python3-genpy python3-roslaunch python3-rosservice python3-geometry-msgs
-             python3-trajectory-msgs)
+             python3-genpy ros-std-msgs ros-geometry-msgs ros-trajectory-msgs python3-roslaunch
+             python3-rosservice python3-geometry-msgs python3-trajectory-msgs)
 fi
 # The sanitizer and fuzzing build (run_tests.sh --sanitize): clang with its sanitizer runtimes,
 # libFuzzer and its OpenMP runtime.
