@@ -206,9 +206,10 @@ void GraspNode::play_bag() {
 
 void GraspNode::on_frame(const sensor_msgs::ImageConstPtr& colour,
                          const sensor_msgs::ImageConstPtr& depth) {
+  // Whatever goes wrong with one frame (an OpenCV or ROS exception too) is that frame's.
   try {
     process(*colour, depth.get());
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     ++counts_.refused;
     ROS_WARN_STREAM("frame at t=" << colour->header.stamp << " refused (" << counts_.refused
                                   << " so far): " << e.what());
