@@ -93,4 +93,14 @@ if(VQG_BUILD_BENCHMARKS AND VQG_BUILD_TOOLS)
   target_compile_definitions(bench_grasp_node PRIVATE VQG_BINARY_DIR="${PROJECT_BINARY_DIR}")
   add_dependencies(bench_grasp_node grasp_node)
   vqg_configure_executable(bench_grasp_node)
+  # It runs end to end (a second a phase) and reports what docs/ros.md quotes.
+  set(vqg_frame "${VQG_SHARED_DATA_DIR}/cornell/01/pcd0100r.png")
+  if(VQG_BUILD_TESTS AND EXISTS "${vqg_frame}")
+    add_test(NAME benchmarks.bench_grasp_node_json
+             COMMAND bench_grasp_node --checkpoint
+                     "${PROJECT_SOURCE_DIR}/tests/fixtures/models/ggcnn2_checkpoint.safetensors"
+                     "${vqg_frame}" --seconds 1 --flood-rate 10 --json)
+    set_tests_properties(benchmarks.bench_grasp_node_json PROPERTIES TIMEOUT 300
+      PASS_REGULAR_EXPRESSION "\"sustained_rate_hz\":[0-9.e+-]+,.*\"latency_frames\":[1-9]")
+  endif()
 endif()
