@@ -109,7 +109,8 @@ int main(int argc, char** argv) {
     const robot::RobotSetup setup =
         robot::load_robot_setup(kinematics::default_camera_file(), mapping, kinematics::Arm::kLeft);
     std::vector<double> direct;
-    for (int i = 0; i < 3 * static_cast<int>(frames.size()); ++i) {
+    robot::plan_grasp(setup, detector, frames[0].bgr, frames[0].depth);  // warm-up, not timed
+    for (int i = 0; i < std::max(5, 3 * static_cast<int>(frames.size())); ++i) {
       const Frame& f = frames[static_cast<std::size_t>(i) % frames.size()];
       const auto t0 = Clock::now();
       robot::plan_grasp(setup, detector, f.bgr, f.depth);
