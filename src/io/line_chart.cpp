@@ -116,8 +116,9 @@ cv::Mat draw_line_chart(const std::vector<Series>& series, const ChartOptions& o
   const int y_label_height = text_size(options.y_label, label_scale).height;
   const int tick_height = text_size("0", tick_scale).height;
   const int top = gap + title_height + gap + y_label_height + gap;
-  const int left = gap + widest_tick + 10;
-  const int right = legend_width > 0 ? legend_width + 2 * gap : gap + 10;
+  const int left = std::max(gap + widest_tick + 10, options.min_left);
+  const int right =
+      std::max(legend_width > 0 ? legend_width + 2 * gap : gap + 10, options.min_right);
   const int bottom = 10 + tick_height + gap + text_size(options.x_label, label_scale).height + gap;
   const cv::Rect plot(left, top, std::max(options.width - left - right, 10),
                       std::max(options.height - top - bottom, 10));

@@ -1,6 +1,7 @@
 // The loss history, loss chart and run summary of a training run.
 #include "vqgrasp/train/report.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -72,8 +73,8 @@ std::vector<EpochRecord> history_from_json(const std::string& text, const std::s
   }
 }
 
-void save_loss_chart(const std::filesystem::path& path, const std::vector<EpochRecord>& history,
-                     const std::string& model, double labelled_ratio) {
+cv::Mat draw_loss_chart(const std::vector<EpochRecord>& history, const std::string& model,
+                        double labelled_ratio, std::vector<cv::Rect>* plots) {
   std::vector<io::Series> series;
   for (const std::string phase : {"pretrain", "grasp"}) {
     io::Series s;
@@ -88,7 +89,7 @@ void save_loss_chart(const std::filesystem::path& path, const std::vector<EpochR
   char title[128];
   std::snprintf(title, sizeof title, "%s training loss (labelled ratio %.2f)", model.c_str(),
                 labelled_ratio);
-  cv::Mat chart = io::draw_line_chart(series, {title, "epoch", "mean loss (log)", 800, 500, true});
+  io::ChartOptions losses{title, "epoch", "mean loss (log)", 800, 500, true};
   // Below it, when phase 2 was validated: the validation accuracy with its Wilson interval.
   io::Series accuracy;
   accuracy.label = "validation accuracy (95% CI)";
@@ -100,13 +101,33 @@ void save_loss_chart(const std::filesystem::path& path, const std::vector<EpochR
     accuracy.y_low.push_back(100 * r.metric("val_ci_low").value_or(*value));
     accuracy.y_high.push_back(100 * r.metric("val_ci_high").value_or(*value));
   }
+  io::ChartOptions validation{"phase 2: Cornell metric on the validation images", "epoch",
+                              "accuracy (%)", 800, 400};
+  io::ChartLayout top, below;
+  cv::Mat chart = io::draw_line_chart(series, losses, &top);
   if (!accuracy.x.empty()) {
-    const cv::Mat below = io::draw_line_chart(
-        {accuracy},
-        {"phase 2: Cornell metric on the validation images", "epoch", "accuracy (%)", 800, 400});
-    cv::vconcat(chart, below, chart);
+    // Drawn once to learn each one's margins, then both with the wider ones: one epoch axis.
+    io::draw_line_chart({accuracy}, validation, &below);
+    const auto right = [](const io::ChartLayout& l, int width) {
+      return width - l.plot.x - l.plot.width;
+    };
+    losses.min_left = validation.min_left = std::max(top.plot.x, below.plot.x);
+    losses.min_right = validation.min_right =
+        std::max(right(top, losses.width), right(below, validation.width));
+    chart = io::draw_line_chart(series, losses, &top);
+    cv::vconcat(chart, io::draw_line_chart({accuracy}, validation, &below), chart);
+    below.plot.y += losses.height;
   }
-  io::write_png(path, chart);
+  if (plots) {
+    *plots = {top.plot};
+    if (!accuracy.x.empty()) plots->push_back(below.plot);
+  }
+  return chart;
+}
+
+void save_loss_chart(const std::filesystem::path& path, const std::vector<EpochRecord>& history,
+                     const std::string& model, double labelled_ratio) {
+  io::write_png(path, draw_loss_chart(history, model, labelled_ratio));
 }
 
 std::string run_summary_json(const TrainingRun& run, const TrainOptions& options,

@@ -118,6 +118,15 @@ TEST(TrainingReport, ValidatedRunsGetAnAccuracyPanelBelowTheLosses) {
   fs::remove(path);
   EXPECT_EQ(chart.cols, 800);
   EXPECT_EQ(chart.rows, 900);
+  // The two plots share one epoch axis: the same left edge and width, one above the other,
+  // though their tick labels and legends differ in width.
+  std::vector<cv::Rect> plots;
+  draw_loss_chart(history, "ggcnn2", 1.0, &plots);
+  ASSERT_EQ(plots.size(), 2u);
+  EXPECT_EQ(plots[0].x, plots[1].x);
+  EXPECT_EQ(plots[0].width, plots[1].width);
+  EXPECT_GE(plots[1].y, plots[0].y + plots[0].height);
+  EXPECT_LE(plots[1].y + plots[1].height, 900);
 }
 
 }  // namespace

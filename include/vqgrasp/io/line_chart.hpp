@@ -30,6 +30,9 @@ struct ChartOptions {
   bool log_y = false;  ///< a logarithmic y axis (values must be positive)
   /// The x axis' range; when low >= high (the default), the data's.
   double x_low = 0, x_high = 0;
+  /// The plot's left and right margins (tick labels, legend) at least this wide, so that charts
+  /// stacked in one image line their plots up.
+  int min_left = 0, min_right = 0;
 };
 
 /// Where the chart put its parts: the plot area and the box of every text it drew.

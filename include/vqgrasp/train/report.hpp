@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
@@ -22,8 +23,11 @@ std::string history_json(const std::vector<EpochRecord>& history, int indent = -
 std::vector<EpochRecord> history_from_json(const std::string& text, const std::string& source);
 
 /// The mean loss per epoch of each phase (log scale), titled with the model and labelled ratio,
-/// and below it, when phase 2 was validated, the validation accuracy with its 95% interval.
-/// FileError naming the path when it cannot be written.
+/// and below it, when phase 2 was validated, the validation accuracy with its 95% interval, the
+/// two plots lined up (`plots`, when given, receives where each went in the image).
+cv::Mat draw_loss_chart(const std::vector<EpochRecord>& history, const std::string& model,
+                        double labelled_ratio, std::vector<cv::Rect>* plots = nullptr);
+/// draw_loss_chart as a PNG; FileError naming the path when it cannot be written.
 void save_loss_chart(const std::filesystem::path& path, const std::vector<EpochRecord>& history,
                      const std::string& model, double labelled_ratio);
 
