@@ -14,9 +14,7 @@ Tensor index_select(const Tensor& x, std::int64_t dim, const Tensor& index) {
   if (index.dim() != 1)
     throw ShapeError("index_select: index must be 1-d, got shape " + shape_string(index.shape()));
   const Shape& s = x.shape();
-  std::int64_t outer = 1, inner = 1;
-  for (std::int64_t k = 0; k < d; ++k) outer *= s[static_cast<std::size_t>(k)];
-  for (std::int64_t k = d + 1; k < x.dim(); ++k) inner *= s[static_cast<std::size_t>(k)];
+  const std::int64_t outer = detail::outer_size(s, d), inner = detail::inner_size(s, d);
   const std::int64_t n = s[static_cast<std::size_t>(d)];
   const std::int64_t m = index.numel();
   std::vector<std::int64_t> rows(static_cast<std::size_t>(m));

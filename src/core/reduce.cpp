@@ -80,9 +80,7 @@ Tensor mean(const Tensor& x, const std::vector<std::int64_t>& dims, bool keepdim
 Tensor argmin(const Tensor& x, std::int64_t dim, bool keepdim) {
   const std::int64_t d = detail::normalise_dim(dim, x.dim(), "argmin", x.shape());
   const Shape& s = x.shape();
-  std::int64_t outer = 1, inner = 1;
-  for (std::int64_t k = 0; k < d; ++k) outer *= s[static_cast<std::size_t>(k)];
-  for (std::int64_t k = d + 1; k < x.dim(); ++k) inner *= s[static_cast<std::size_t>(k)];
+  const std::int64_t outer = detail::outer_size(s, d), inner = detail::inner_size(s, d);
   const std::int64_t n = s[static_cast<std::size_t>(d)];
   if (n == 0) throw ShapeError("argmin over an empty dim of shape " + shape_string(s));
   const auto [keep, squeezed] = reduced_shapes(s, {d}, "argmin");

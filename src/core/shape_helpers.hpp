@@ -21,6 +21,19 @@ inline std::int64_t normalise_dim(std::int64_t d, std::int64_t rank, const char*
   return d < 0 ? d + rank : d;
 }
 
+/// A contiguous tensor of `shape` seen around dim d (normalised): outer_size blocks (the product
+/// of the sizes before d), each of shape[d] rows of inner_size elements (those after d).
+inline std::int64_t outer_size(const Shape& shape, std::int64_t d) {
+  std::int64_t n = 1;
+  for (std::int64_t k = 0; k < d; ++k) n *= shape[static_cast<std::size_t>(k)];
+  return n;
+}
+inline std::int64_t inner_size(const Shape& shape, std::int64_t d) {
+  std::int64_t n = 1;
+  for (std::size_t k = static_cast<std::size_t>(d) + 1; k < shape.size(); ++k) n *= shape[k];
+  return n;
+}
+
 /// Element strides of a contiguous tensor of `shape`.
 inline std::vector<std::int64_t> contiguous_strides(const Shape& shape) {
   std::vector<std::int64_t> strides(shape.size(), 1);

@@ -93,9 +93,7 @@ Tensor concat(const std::vector<Tensor>& tensors, std::int64_t dim) {
     sizes.push_back(t.shape()[static_cast<std::size_t>(d)]);
     out_shape[static_cast<std::size_t>(d)] += sizes.back();
   }
-  std::int64_t outer = 1, inner = 1;
-  for (std::int64_t k = 0; k < d; ++k) outer *= first[static_cast<std::size_t>(k)];
-  for (std::size_t k = static_cast<std::size_t>(d) + 1; k < first.size(); ++k) inner *= first[k];
+  const std::int64_t outer = detail::outer_size(first, d), inner = detail::inner_size(first, d);
   Tensor out = Tensor::empty(out_shape);
   const std::int64_t out_row = out_shape[static_cast<std::size_t>(d)] * inner;
   std::int64_t start = 0;
@@ -132,9 +130,8 @@ Tensor narrow(const Tensor& x, std::int64_t dim, std::int64_t start, std::int64_
     throw ShapeError("narrow: entries " + std::to_string(start) + " to " +
                      std::to_string(start + length) + " of dim " + std::to_string(dim) +
                      " of shape " + shape_string(x.shape()));
-  std::int64_t outer = 1, inner = 1;
-  for (std::int64_t k = 0; k < d; ++k) outer *= x.shape()[static_cast<std::size_t>(k)];
-  for (std::int64_t k = d + 1; k < x.dim(); ++k) inner *= x.shape()[static_cast<std::size_t>(k)];
+  const std::int64_t outer = detail::outer_size(x.shape(), d),
+                     inner = detail::inner_size(x.shape(), d);
   Shape out_shape = x.shape();
   out_shape[static_cast<std::size_t>(d)] = length;
   Tensor out = Tensor::empty(out_shape);
