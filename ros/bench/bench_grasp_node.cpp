@@ -10,10 +10,12 @@
 #include <std_msgs/String.h>
 
 #include <algorithm>
+#include <chrono>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <thread>
 
 #include "ros_session.hpp"
 #include "tool_app.hpp"
@@ -145,7 +147,7 @@ int main(int argc, char** argv) {
     const std::size_t before = status.size();
     const auto flood_start = Clock::now();
     const auto flooded = send(colour, depth, frames, flood_rate, seconds, seq);
-    rosnode::testing::wait_until([&] { return false; }, 2.0);  // let the last ones finish
+    std::this_thread::sleep_for(std::chrono::seconds(2));  // let the last ones finish
     const auto arrivals = status.arrivals();
     std::size_t done = 0;
     Clock::time_point last = flood_start;
@@ -156,7 +158,7 @@ int main(int argc, char** argv) {
     const double rate = std::max(0.7 * sustained, 0.2);
     const std::size_t poses_before = poses.size();
     const auto sent = send(colour, depth, frames, rate, seconds, seq);
-    rosnode::testing::wait_until([&] { return false; }, 2.0 + 2.0 / rate);
+    std::this_thread::sleep_for(std::chrono::duration<double>(2.0 + 2.0 / rate));
     std::vector<double> latency;
     const auto pose_messages = poses.messages();
     const auto pose_arrivals = poses.arrivals();
