@@ -90,9 +90,7 @@ std::vector<float> random_buffer(std::int64_t n, vqgrasp::Generator& gen) {
 using ForwardKernel = void (*)(const ConvGeometry&, const float*, const float*, const float*,
                                float*);
 
-void BM_ConvForward(benchmark::State& state, Layer layer, std::int64_t batch,
-                    ForwardKernel kernel) {
-  const ConvGeometry g = geometry(layer, batch);
+void BM_ConvForward(benchmark::State& state, ConvGeometry g, ForwardKernel kernel) {
   vqgrasp::Generator gen(1);
   const auto image = random_buffer(g.batch * g.image_size(), gen);
   const auto weight = random_buffer(g.column_channels * g.patch_size(), gen);
@@ -132,6 +130,20 @@ ConvGeometry geometry(const TransposedLayer& l, std::int64_t batch) {
   return g;
 }
 
+// The strided convolutions' forward at batch 8: GGCNN's and the VQ-VAE encoder's, and the
+// transposed layers' input gradients (a conv2d forward with the transposed layer's geometry).
+constexpr TransposedLayer kStridedForwardLayers[] = {
+    // name, columns (output) channels, image (input) channels, output size, input size, ...
+    {"ggcnn_conv9x9_s3_4to32_300", 32, 4, 100, 300, 9, 3, 3},
+    {"ggcnn_conv5x5_s2_32to16_100", 16, 32, 50, 100, 5, 2, 2},
+    {"ggcnn_conv3x3_s2_16to8_50", 8, 16, 25, 50, 3, 2, 1},
+    {"vqvae_conv4x4_s2_3to64_300", 64, 3, 150, 300, 4, 2, 1},
+    {"vqvae_conv4x4_s2_64to128_150", 128, 64, 75, 150, 4, 2, 1},
+    {"grad_of_convt9x9_s3_16to32_100", 16, 32, 100, 301, 9, 3, 3},
+    {"grad_of_convt5x5_s2_8to16_50", 8, 16, 50, 100, 5, 2, 2},
+    {"grad_of_convt4x4_s2_128to64_75", 128, 64, 75, 150, 4, 2, 1},
+};
+
 using ImageKernel = void (*)(const ConvGeometry&, const float*, const float*, float*);
 
 void BM_TransposedForward(benchmark::State& state, TransposedLayer layer, std::int64_t batch,
@@ -159,6 +171,19 @@ void BM_InputGradient(benchmark::State& state, Layer layer, ImageKernel kernel) 
   });
 }
 
+using WeightKernel = void (*)(const ConvGeometry&, const float*, const float*, float*);
+
+void BM_WeightGradient(benchmark::State& state, ConvGeometry g, WeightKernel kernel) {
+  vqgrasp::Generator gen(5);
+  const auto image = random_buffer(g.batch * g.image_size(), gen);
+  const auto grad = random_buffer(g.batch * g.column_channels * g.column_plane(), gen);
+  std::vector<float> weight_grad(static_cast<std::size_t>(g.column_channels * g.patch_size()));
+  run_timed(state, 2.0 * g.macs(), [&] {
+    kernel(g, image.data(), grad.data(), weight_grad.data());
+    benchmark::DoNotOptimize(weight_grad.data());
+  });
+}
+
 void BM_ConvBackward(benchmark::State& state, Layer layer) {
   const ConvGeometry g = geometry(layer, 8);
   vqgrasp::Generator gen(2);
@@ -182,16 +207,23 @@ int main(int argc, char** argv) {
     const std::string name = l.name;
     for (std::int64_t batch : {8, 1}) {
       const std::string prefix = "forward_b" + std::to_string(batch);
-      benchmark::RegisterBenchmark((prefix + "_im2col/" + name).c_str(), BM_ConvForward, l, batch,
-                                   vqgrasp::kernels::im2col_forward)
+      benchmark::RegisterBenchmark((prefix + "_im2col/" + name).c_str(), BM_ConvForward,
+                                   geometry(l, batch), vqgrasp::kernels::im2col_forward)
           ->Unit(benchmark::kMillisecond);
       if (vqgrasp::kernels::direct_forward_applies(geometry(l, batch)))
-        benchmark::RegisterBenchmark((prefix + "_direct/" + name).c_str(), BM_ConvForward, l, batch,
-                                     vqgrasp::kernels::direct_forward)
+        benchmark::RegisterBenchmark((prefix + "_direct/" + name).c_str(), BM_ConvForward,
+                                     geometry(l, batch), vqgrasp::kernels::direct_forward)
             ->Unit(benchmark::kMillisecond);
     }
     benchmark::RegisterBenchmark(("backward/" + name).c_str(), BM_ConvBackward, l)
         ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("weight_grad_b8_im2col/" + name).c_str(), BM_WeightGradient,
+                                 geometry(l, 8), vqgrasp::kernels::im2col_backward_weight)
+        ->Unit(benchmark::kMillisecond);
+    if (vqgrasp::kernels::direct_backward_weight_applies(geometry(l, 8)))
+      benchmark::RegisterBenchmark(("weight_grad_b8_direct/" + name).c_str(), BM_WeightGradient,
+                                   geometry(l, 8), vqgrasp::kernels::direct_backward_weight)
+          ->Unit(benchmark::kMillisecond);
     if (vqgrasp::kernels::direct_backward_image_applies(geometry(l, 8))) {
       benchmark::RegisterBenchmark(("input_grad_b8_im2col/" + name).c_str(), BM_InputGradient, l,
                                    vqgrasp::kernels::im2col_backward_image)
@@ -211,6 +243,22 @@ int main(int argc, char** argv) {
                                    batch, vqgrasp::kernels::phase_backward_image)
           ->Unit(benchmark::kMillisecond);
     }
+  for (const TransposedLayer& l : kStridedForwardLayers) {
+    benchmark::RegisterBenchmark(("strided_forward_b8_im2col/" + std::string(l.name)).c_str(),
+                                 BM_ConvForward, geometry(l, 8), vqgrasp::kernels::im2col_forward)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("strided_forward_b8_phases/" + std::string(l.name)).c_str(),
+                                 BM_ConvForward, geometry(l, 8), vqgrasp::kernels::phase_forward)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("strided_weight_grad_b8_im2col/" + std::string(l.name)).c_str(),
+                                 BM_WeightGradient, geometry(l, 8),
+                                 vqgrasp::kernels::im2col_backward_weight)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("strided_weight_grad_b8_phases/" + std::string(l.name)).c_str(),
+                                 BM_WeightGradient, geometry(l, 8),
+                                 vqgrasp::kernels::phase_backward_weight)
+        ->Unit(benchmark::kMillisecond);
+  }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

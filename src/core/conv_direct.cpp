@@ -3,6 +3,8 @@
 // columns, each input vector loaded once per tap for all the tile's channels. Threads take
 // bands of output rows; each band first copies the input rows it reads into a zero-padded private
 // buffer, so the inner loops have no bounds checks and no thread waits for another inside the call.
+// The weight gradient is summed the same way: 8 output channels times 3 taps of one window row in
+// registers, over every output pixel, one task per (block of output channels, input channels).
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstring>
@@ -58,16 +60,17 @@ std::int64_t rows_per_band(const ConvGeometry& g) {
   return std::clamp<std::int64_t>(std::min(fit, busy), 1, g.column_height);
 }
 
-// Copies image rows [y0 - padding, ...) of every channel into the band buffer, zero-padded (its
-// width, at least the output's plus the window's, is at least the image's plus both paddings).
+// Copies image rows [y0 - padding, ...) of channels [c_begin, c_end) into the band buffer,
+// zero-padded (its width, at least the output's plus the window's, is at least the image's plus
+// both paddings).
 void fill_band(const ConvGeometry& g, const float* image, std::int64_t y0, const PaddedBand& b,
-               float* band) {
-  std::fill(band, band + g.image_channels * b.plane(), 0.0f);
-  for (std::int64_t c = 0; c < g.image_channels; ++c)
+               std::int64_t c_begin, std::int64_t c_end, float* band) {
+  std::fill(band, band + (c_end - c_begin) * b.plane(), 0.0f);
+  for (std::int64_t c = c_begin; c < c_end; ++c)
     for (std::int64_t r = 0; r < b.rows; ++r) {
       const std::int64_t iy = y0 - g.padding + r;
       if (iy < 0 || iy >= g.image_height) continue;
-      std::memcpy(band + c * b.plane() + r * b.width + g.padding,
+      std::memcpy(band + (c - c_begin) * b.plane() + r * b.width + g.padding,
                   image + (c * g.image_height + iy) * g.image_width, sizeof(float) * g.image_width);
     }
 }
@@ -153,7 +156,7 @@ void direct_forward(const ConvGeometry& g, const float* image, const float* weig
       const std::int64_t y0 = (task % bands_per_image) * rows;
       const std::int64_t y1 = std::min(y0 + rows, g.column_height);
       const PaddedBand b = band_layout(g, y1 - y0);
-      fill_band(g, image + n * g.image_size(), y0, b, band.data());
+      fill_band(g, image + n * g.image_size(), y0, b, 0, g.image_channels, band.data());
       float* out = columns + n * g.column_channels * g.column_plane();
       for (std::int64_t k = 0; k * kBlock < g.column_channels; ++k)
         band_rows(g, b, band.data(), packed.data(), bias, k, y0, y1, out);
@@ -200,6 +203,119 @@ void direct_backward_image(const ConvGeometry& g, const float* column_grad, cons
         flipped[static_cast<std::size_t>((c * g.column_channels + o) * taps + (taps - 1 - t))] =
             weight[(o * g.image_channels + c) * taps + t];
   direct_forward(a, column_grad, flipped.data(), nullptr, image_grad);
+}
+
+namespace {
+// The weight gradient's register tile: kBlock output channels times kWeightTaps adjacent taps of
+// one window row, 24 accumulators where there are 32 vector registers, 8 where there are 16.
+constexpr int kWeightTaps = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 ? 3 : 1;
+constexpr std::int64_t kChannelsPerTask = 8;  // input channels per task: one gradient copy each
+
+constexpr std::int64_t kGradientBandBytes = 512 * 1024;  // a band of 8 channels' gradient rows
+
+// Rows [y0, y1) of output channels [k kBlock, k kBlock + kBlock) of one image's column gradient
+// as [kBlock][y1 - y0][width], zeros past the columns and for the channels past the last.
+void fill_gradient_band(const ConvGeometry& g, const float* column_grad, std::int64_t k,
+                        std::int64_t y0, std::int64_t y1, std::int64_t width, float* band) {
+  const std::int64_t channels = std::min(kBlock, g.column_channels - k * kBlock);
+  std::fill(band, band + kBlock * (y1 - y0) * width, 0.0f);
+  for (std::int64_t o = 0; o < channels; ++o)
+    for (std::int64_t y = y0; y < y1; ++y)
+      std::memcpy(band + (o * (y1 - y0) + y - y0) * width,
+                  column_grad + ((k * kBlock + o) * g.column_height + y) * g.column_width,
+                  sizeof(float) * g.column_width);
+}
+
+// Adds to taps (i, j0 .. j0 + Taps - 1) of `channels` output channels' weights for one input
+// channel (`dw` the first's, `dw_channel_stride` apart) the products of a gradient band of `rows`
+// rows with the padded input band `in` that they read, summed in vector registers.
+template <int Taps>
+void weight_tile(const ConvGeometry& g, const PaddedBand& b, const float* in, const float* grad,
+                 std::int64_t rows, std::int64_t width, std::int64_t i, std::int64_t j0,
+                 std::int64_t channels, float* dw, std::int64_t dw_channel_stride) {
+  Packet acc[kBlock][Taps];
+  for (std::int64_t o = 0; o < kBlock; ++o)
+    for (int t = 0; t < Taps; ++t) acc[o][t] = Eigen::internal::pset1<Packet>(0.0f);
+  const std::int64_t plane = rows * width;
+  for (std::int64_t y = 0; y < rows; ++y) {
+    const float* row = in + (y + i * g.dilation) * b.width + j0 * g.dilation;
+    const float* grad_row = grad + y * width;
+    for (std::int64_t x = 0; x < width; x += kPacket) {
+      Packet v[Taps];
+      for (int t = 0; t < Taps; ++t)
+        v[t] = Eigen::internal::ploadu<Packet>(row + x + t * g.dilation);
+      for (std::int64_t o = 0; o < kBlock; ++o) {
+        const Packet gv = Eigen::internal::ploadu<Packet>(grad_row + o * plane + x);
+        for (int t = 0; t < Taps; ++t) acc[o][t] = Eigen::internal::pmadd(gv, v[t], acc[o][t]);
+      }
+    }
+  }
+  for (std::int64_t o = 0; o < channels; ++o)
+    for (int t = 0; t < Taps; ++t)
+      dw[o * dw_channel_stride + i * g.kernel_width + j0 + t] += Eigen::internal::predux(acc[o][t]);
+}
+}  // namespace
+
+// Measured: 1.5x faster than im2col's for GGCNN2's 5x5 layers, level at 11x11 and dilation 2,
+// slower at 3x3 and dilation 4 (whose input rows the taps read are far apart).
+bool direct_backward_weight_applies(const ConvGeometry& g) {
+  return direct_forward_applies(g) && g.dilation == 1;
+}
+
+void direct_add_weight_gradient(const ConvGeometry& g, const float* image, const float* column_grad,
+                                float* weight_grad) {
+  const std::int64_t width = (g.column_width + kPacket - 1) / kPacket * kPacket;
+  const std::int64_t rows =
+      std::clamp<std::int64_t>(kGradientBandBytes / (kBlock * width * 4), 1, g.column_height);
+  const PaddedBand full = band_layout(g, rows);
+  const std::int64_t blocks = (g.column_channels + kBlock - 1) / kBlock;
+  const std::int64_t groups = (g.image_channels + kChannelsPerTask - 1) / kChannelsPerTask;
+  const std::int64_t taps = g.kernel_height * g.kernel_width, stride = g.image_channels * taps;
+#pragma omp parallel num_threads(num_threads())
+  {
+    std::vector<float> grad(static_cast<std::size_t>(kBlock * rows * width));
+    std::vector<float> in(static_cast<std::size_t>(full.plane()));
+#pragma omp for schedule(dynamic)
+    for (std::int64_t task = 0; task < blocks * groups; ++task) {
+      const std::int64_t k = task / groups, c_begin = (task % groups) * kChannelsPerTask;
+      const std::int64_t c_end = std::min(c_begin + kChannelsPerTask, g.image_channels);
+      const std::int64_t channels = std::min(kBlock, g.column_channels - k * kBlock);
+      for (std::int64_t y0 = 0; y0 < g.column_height; y0 += rows) {
+        const std::int64_t y1 = std::min(y0 + rows, g.column_height);
+        const PaddedBand b = band_layout(g, y1 - y0);
+        fill_gradient_band(g, column_grad, k, y0, y1, width, grad.data());
+        for (std::int64_t c = c_begin; c < c_end; ++c) {
+          fill_band(g, image, y0, b, c, c + 1, in.data());
+          float* dw = weight_grad + (k * kBlock * g.image_channels + c) * taps;
+          for (std::int64_t i = 0; i < g.kernel_height; ++i)
+            for (std::int64_t j0 = 0; j0 < g.kernel_width;) {
+              const std::int64_t n = std::min<std::int64_t>(kWeightTaps, g.kernel_width - j0);
+              if (n == 3) {
+                weight_tile<3>(g, b, in.data(), grad.data(), y1 - y0, width, i, j0, channels, dw,
+                               stride);
+              } else if (n == 2) {
+                weight_tile<2>(g, b, in.data(), grad.data(), y1 - y0, width, i, j0, channels, dw,
+                               stride);
+              } else {
+                weight_tile<1>(g, b, in.data(), grad.data(), y1 - y0, width, i, j0, channels, dw,
+                               stride);
+              }
+              j0 += n;
+            }
+        }
+      }
+    }
+  }
+}
+
+void direct_backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
+                            float* weight_grad) {
+  std::fill(weight_grad, weight_grad + g.column_channels * g.patch_size(), 0.0f);
+  ConvGeometry one = g;
+  one.batch = 1;
+  for (std::int64_t n = 0; n < g.batch; ++n)
+    direct_add_weight_gradient(one, image + n * g.image_size(),
+                               column_grad + n * g.column_channels * g.column_plane(), weight_grad);
 }
 
 }  // namespace vqgrasp::kernels

@@ -41,15 +41,6 @@ std::vector<Tile> make_tiles(const ConvGeometry& g) {
   return tiles;
 }
 
-// Range of output columns x with 0 <= x*s + offset < width, for stride s.
-void valid_range(std::int64_t offset, std::int64_t stride, std::int64_t width, std::int64_t columns,
-                 std::int64_t& begin, std::int64_t& end) {
-  begin = offset >= 0 ? 0 : (-offset + stride - 1) / stride;
-  end = width - offset <= 0 ? 0 : (width - offset - 1) / stride + 1;
-  begin = std::min(begin, columns);
-  end = std::clamp(end, begin, columns);
-}
-
 // Copies the patches of one tile into col [patch_size, tile size] (zeros outside the image).
 void im2col_tile(const ConvGeometry& g, const float* image, const Tile& t, float* col) {
   const std::int64_t T = t.size(g);
@@ -125,6 +116,14 @@ std::vector<Lane> make_lanes(std::size_t tiles) {
 }
 }  // namespace
 
+void valid_range(std::int64_t offset, std::int64_t stride, std::int64_t width, std::int64_t columns,
+                 std::int64_t& begin, std::int64_t& end) {
+  begin = offset >= 0 ? 0 : (-offset + stride - 1) / stride;
+  end = width - offset <= 0 ? 0 : (width - offset - 1) / stride + 1;
+  begin = std::min(begin, columns);
+  end = std::clamp(end, begin, columns);
+}
+
 void keep_gemm_on_this_thread() {
   omp_set_num_threads(1);  // this implicit task's own setting: it ends with the region
 }
@@ -133,6 +132,8 @@ void forward(const ConvGeometry& g, const float* image, const float* weight, con
              float* columns) {
   if (direct_forward_applies(g)) {
     direct_forward(g, image, weight, bias, columns);
+  } else if (phase_forward_applies(g)) {
+    phase_forward(g, image, weight, bias, columns);
   } else {
     im2col_forward(g, image, weight, bias, columns);
   }
@@ -214,6 +215,17 @@ void im2col_backward_image(const ConvGeometry& g, const float* column_grad, cons
 
 void backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
                      float* weight_grad) {
+  if (phase_backward_weight_applies(g)) {
+    phase_backward_weight(g, image, column_grad, weight_grad);
+  } else if (direct_backward_weight_applies(g)) {
+    direct_backward_weight(g, image, column_grad, weight_grad);
+  } else {
+    im2col_backward_weight(g, image, column_grad, weight_grad);
+  }
+}
+
+void im2col_backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
+                            float* weight_grad) {
   const std::vector<Tile> tiles = make_tiles(g);
   const std::int64_t K = g.patch_size();
   const std::vector<Lane> lanes = make_lanes(tiles.size());

@@ -21,6 +21,10 @@ namespace vqgrasp::kernels {
 /// blocking that depends on their count, and so give other bits.
 void keep_gemm_on_this_thread();
 
+/// The positions x < columns with 0 <= x * stride + offset < width: [begin, end).
+void valid_range(std::int64_t offset, std::int64_t stride, std::int64_t width, std::int64_t columns,
+                 std::int64_t& begin, std::int64_t& end);
+
 struct ConvGeometry {
   std::int64_t batch = 1;
   std::int64_t image_channels = 1, image_height = 1, image_width = 1;
@@ -37,8 +41,8 @@ struct ConvGeometry {
   }
 };
 
-/// columns = weight * im2col(image) (+ bias[o] when bias is not null): direct_forward where it
-/// applies, else im2col_forward.
+/// columns = weight * im2col(image) (+ bias[o] when bias is not null): direct_forward or
+/// phase_forward where one applies, else im2col_forward.
 void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
              float* columns);
 /// forward tiled by output rows, the column buffer kept in cache, threads over (image, tile),
@@ -50,6 +54,11 @@ void im2col_forward(const ConvGeometry& g, const float* image, const float* weig
 bool direct_forward_applies(const ConvGeometry& g);
 void direct_forward(const ConvGeometry& g, const float* image, const float* weight,
                     const float* bias, float* columns);
+/// forward of a strided window (dilation 1, at least 8 output channels, 25 taps or more) by its
+/// image's phases (conv_phases.cpp): direct_forward of a stride-1 image of stride^2 x C channels.
+bool phase_forward_applies(const ConvGeometry& g);
+void phase_forward(const ConvGeometry& g, const float* image, const float* weight,
+                   const float* bias, float* columns);
 /// backward_image of a stride-1 convolution with a square window whose output covers the whole
 /// input (the "same" and "valid" layers here), as direct_forward of the output gradient through
 /// the flipped, transposed window, where that forward applies (at least 8 image channels, 25
@@ -72,9 +81,28 @@ void im2col_backward_image(const ConvGeometry& g, const float* column_grad, cons
 bool phase_backward_image_applies(const ConvGeometry& g);
 void phase_backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
                           float* image_grad);
-/// weight_grad = column_grad * im2col(image)^T summed over the batch (overwritten).
+/// weight_grad = column_grad * im2col(image)^T summed over the batch (overwritten):
+/// phase_backward_weight or direct_backward_weight where one applies, else
+/// im2col_backward_weight.
 void backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
                      float* weight_grad);
+/// backward_weight by tiles of output rows: the column gradient times each tile's column buffer.
+void im2col_backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
+                            float* weight_grad);
+/// backward_weight summed in vector registers (conv_direct.cpp), for the stride-1 undilated
+/// convolutions direct_forward takes; direct_add_weight_gradient adds one image's (g.batch 1)
+/// and takes any stride-1 geometry with at least one output channel.
+bool direct_backward_weight_applies(const ConvGeometry& g);
+void direct_backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
+                            float* weight_grad);
+void direct_add_weight_gradient(const ConvGeometry& g, const float* image, const float* column_grad,
+                                float* weight_grad);
+/// backward_weight of a strided window as the direct weight gradient of phase_forward's stride-1
+/// convolution (conv_phases.cpp), where the stride divides the window and there are at least 16
+/// image channels.
+bool phase_backward_weight_applies(const ConvGeometry& g);
+void phase_backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
+                           float* weight_grad);
 
 /// The same three by direct loops with double accumulation: slow, obviously right.
 namespace reference {

@@ -6,6 +6,10 @@
 // writing the same pixel (so the result does not depend on the thread count). For GGCNN's
 // 9x9 stride-3 transposed convolution, the inner dimension of each product grows from its 16
 // input channels to 16 x 9, and the buffer per output pixel shrinks from 32 x 81 values to 144.
+//
+// The forward of a strided window splits the other way: the image's s x s phases become s^2 x C
+// channels of a stride-1 image, read by a sub-kernel of ceil(k / s)^2 taps, which the direct
+// kernel sums without a column buffer (phase_forward).
 #include <algorithm>
 #include <cstring>
 #include <vector>
@@ -155,6 +159,113 @@ void phase_backward_image(const ConvGeometry& g, const float* column_grad, const
       }
     }
   }
+}
+
+namespace {
+// The stride-1 convolution a strided forward becomes: channel (a s + b) C + c of its image is
+// image channel c at rows a - padding, a - padding + s, ... and columns b - padding, ...; its
+// window is ceil(k / s) taps high and wide, the taps past the kernel's edge zero.
+ConvGeometry phase_forward_geometry(const ConvGeometry& g) {
+  ConvGeometry p = g;
+  p.batch = 1;
+  p.image_channels = g.image_channels * g.stride * g.stride;
+  p.kernel_height = (g.kernel_height + g.stride - 1) / g.stride;
+  p.kernel_width = (g.kernel_width + g.stride - 1) / g.stride;
+  p.image_height = g.column_height + p.kernel_height - 1;
+  p.image_width = g.column_width + p.kernel_width - 1;
+  p.stride = 1;
+  p.padding = 0;
+  return p;
+}
+
+// Calls visit(weight index, phase weight index) for every tap of the kernel: weight
+// [O][C][KH][KW] against the phase geometry's [O][s^2 C][ceil(KH / s)][ceil(KW / s)] (whose taps
+// past the kernel's edge no tap maps to).
+template <typename Visit>
+void for_each_phase_tap(const ConvGeometry& g, const ConvGeometry& p, Visit&& visit) {
+  for (std::int64_t o = 0; o < g.column_channels; ++o)
+    for (std::int64_t c = 0; c < g.image_channels; ++c)
+      for (std::int64_t i = 0; i < g.kernel_height; ++i)
+        for (std::int64_t j = 0; j < g.kernel_width; ++j) {
+          const std::int64_t channel =
+              ((i % g.stride) * g.stride + j % g.stride) * g.image_channels + c;
+          visit(
+              ((o * g.image_channels + c) * g.kernel_height + i) * g.kernel_width + j,
+              ((o * p.image_channels + channel) * p.kernel_height + i / g.stride) * p.kernel_width +
+                  j / g.stride);
+        }
+}
+
+// One image's phases into `phased` [s^2 C][p.image_height][p.image_width], 0 outside the image.
+void split_phases(const ConvGeometry& g, const ConvGeometry& p, const float* image, float* phased) {
+#pragma omp parallel for num_threads(num_threads()) schedule(static)
+  for (std::int64_t channel = 0; channel < p.image_channels; ++channel) {
+    const std::int64_t c = channel % g.image_channels, phase = channel / g.image_channels;
+    const std::int64_t a = phase / g.stride, b = phase % g.stride;
+    const std::int64_t x_offset = b - g.padding;
+    std::int64_t x_begin, x_end;
+    valid_range(x_offset, g.stride, g.image_width, p.image_width, x_begin, x_end);
+    for (std::int64_t u = 0; u < p.image_height; ++u) {
+      float* dst = phased + (channel * p.image_height + u) * p.image_width;
+      const std::int64_t iy = u * g.stride + a - g.padding;
+      if (iy < 0 || iy >= g.image_height) {
+        std::fill(dst, dst + p.image_width, 0.0f);
+        continue;
+      }
+      const float* src = image + (c * g.image_height + iy) * g.image_width + x_offset;
+      std::fill(dst, dst + x_begin, 0.0f);
+      for (std::int64_t v = x_begin; v < x_end; ++v) dst[v] = src[v * g.stride];
+      std::fill(dst + x_end, dst + p.image_width, 0.0f);
+    }
+  }
+}
+}  // namespace
+
+// Measured (docs/performance.md): faster than im2col's for GGCNN's 9x9 and 5x5 strided windows
+// (1.1-1.8x) and slower for the 3x3 and 4x4 ones, whose phase kernels have only 1 to 4 taps.
+bool phase_forward_applies(const ConvGeometry& g) {
+  return g.stride > 1 && g.dilation == 1 && g.column_channels >= 8 &&
+         g.kernel_height * g.kernel_width >= 25;
+}
+
+void phase_forward(const ConvGeometry& g, const float* image, const float* weight,
+                   const float* bias, float* columns) {
+  const ConvGeometry p = phase_forward_geometry(g);
+  std::vector<float> phase_weight(static_cast<std::size_t>(g.column_channels * p.patch_size()),
+                                  0.0f);
+  for_each_phase_tap(g, p, [&](std::int64_t w, std::int64_t pw) {
+    phase_weight[static_cast<std::size_t>(pw)] = weight[w];
+  });
+  std::vector<float> phased(static_cast<std::size_t>(p.image_size()));
+  for (std::int64_t n = 0; n < g.batch; ++n) {
+    split_phases(g, p, image + n * g.image_size(), phased.data());
+    direct_forward(p, phased.data(), phase_weight.data(), bias,
+                   columns + n * g.column_channels * g.column_plane());
+  }
+}
+
+// Measured: faster than im2col's only where the stride divides the window, so that no tap of the
+// phase kernel is a zero (GGCNN's 9x9 stride-3 transposed convolution: 1.3x), and the phases
+// give many channels; slower (0.4-0.7x) for the 5x5 stride-2 windows and 4x4 ones.
+bool phase_backward_weight_applies(const ConvGeometry& g) {
+  return phase_forward_applies(g) && g.kernel_height % g.stride == 0 &&
+         g.kernel_width % g.stride == 0 && g.image_channels >= 16;
+}
+
+void phase_backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
+                           float* weight_grad) {
+  const ConvGeometry p = phase_forward_geometry(g);
+  std::vector<float> phased(static_cast<std::size_t>(p.image_size()));
+  std::vector<float> phase_grad(static_cast<std::size_t>(g.column_channels * p.patch_size()), 0.0f);
+  for (std::int64_t n = 0; n < g.batch; ++n) {
+    split_phases(g, p, image + n * g.image_size(), phased.data());
+    direct_add_weight_gradient(p, phased.data(),
+                               column_grad + n * g.column_channels * g.column_plane(),
+                               phase_grad.data());
+  }
+  for_each_phase_tap(g, p, [&](std::int64_t w, std::int64_t pw) {
+    weight_grad[w] = phase_grad[static_cast<std::size_t>(pw)];
+  });
 }
 
 }  // namespace vqgrasp::kernels

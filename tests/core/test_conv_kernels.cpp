@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "core/conv_kernels.hpp"
@@ -77,13 +78,13 @@ ConvGeometry tiled_geometry(std::int64_t batch) {
   return g;
 }
 
-// GGCNN's last transposed convolution, smaller: 9x9 windows at stride 3 between an 8-channel
+// GGCNN's last transposed convolution, smaller: 9x9 windows at stride 3 between a 16-channel
 // 120x120 image and 16 channels of 40x40, so the phase-split backward_image has several tasks
-// per phase.
+// per phase (and the forward and weight gradient are split by phase too).
 ConvGeometry strided_geometry(std::int64_t batch) {
   ConvGeometry g;
   g.batch = batch;
-  g.image_channels = 8;
+  g.image_channels = 16;
   g.image_height = g.image_width = 120;
   g.column_channels = 16;
   g.kernel_height = g.kernel_width = 9;
@@ -143,6 +144,28 @@ void expect_backward_image_matches_naive(const ConvGeometry& g, Generator& gen,
                  ", dilation " + std::to_string(g.dilation) + ", padding " +
                  std::to_string(g.padding) + ", " + std::to_string(threads) + " threads");
     expect_close(fast, naive, "backward_image");
+  }
+}
+
+using WeightKernel = void (*)(const ConvGeometry&, const float*, const float*, float*);
+
+// `kernel` against the naive backward_weight on random data for `g`, at 1 and 3 threads.
+void expect_backward_weight_matches_naive(const ConvGeometry& g, Generator& gen,
+                                          WeightKernel kernel, const std::string& what) {
+  const auto image = random_vector(g.batch * g.image_size(), gen);
+  const auto column_grad = random_vector(g.batch * g.column_channels * g.column_plane(), gen);
+  std::vector<float> naive(static_cast<std::size_t>(g.column_channels * g.patch_size()));
+  reference::backward_weight(g, image.data(), column_grad.data(), naive.data());
+  for (int threads : {1, 3}) {
+    set_num_threads(threads);
+    std::vector<float> fast(naive.size(), -7.0f);
+    kernel(g, image.data(), column_grad.data(), fast.data());
+    SCOPED_TRACE(what + ": stride " + std::to_string(g.stride) + ", window " +
+                 std::to_string(g.kernel_height) + "x" + std::to_string(g.kernel_width) +
+                 ", dilation " + std::to_string(g.dilation) + ", padding " +
+                 std::to_string(g.padding) + ", " + std::to_string(g.column_channels) +
+                 " output channels, " + std::to_string(threads) + " threads");
+    expect_close(fast, naive, "backward_weight");
   }
 }
 }  // namespace
@@ -286,6 +309,113 @@ TEST(ConvKernels, PhaseBackwardImageMatchesNaiveOnRandomGeometries) {
   EXPECT_FALSE(phase_backward_image_applies(g));
 }
 
+// The phase-split forward and weight gradient of strided windows against the naive ones: strides 2
+// to 4, windows smaller and larger than the stride, every padding up to the window, 8 to 20 output
+// channels (a full block of 8 and a part block), with and without bias, at 1 and 3 threads.
+TEST(ConvKernels, PhaseForwardMatchesNaiveOnRandomGeometries) {
+  Generator gen(17);
+  int tested = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    ConvGeometry g = random_geometry(gen);
+    g.stride = 2 + static_cast<std::int64_t>(gen.uniform_int(3));
+    g.dilation = 1;
+    g.column_channels = 8 + static_cast<std::int64_t>(gen.uniform_int(13));
+    g.kernel_height = 1 + static_cast<std::int64_t>(gen.uniform_int(9));
+    g.kernel_width = 1 + static_cast<std::int64_t>(gen.uniform_int(9));
+    g.padding = static_cast<std::int64_t>(
+        gen.uniform_int(static_cast<std::uint64_t>(std::min(g.kernel_height, g.kernel_width))));
+    const auto out = [&](std::int64_t size, std::int64_t k) {
+      return (size + 2 * g.padding - (k - 1) - 1) / g.stride + 1;
+    };
+    g.column_height = out(g.image_height, g.kernel_height);
+    g.column_width = out(g.image_width, g.kernel_width);
+    if (g.column_height < 1 || g.column_width < 1) continue;
+    ++tested;
+    const auto image = random_vector(g.batch * g.image_size(), gen);
+    const auto weight = random_vector(g.column_channels * g.patch_size(), gen);
+    const auto bias = random_vector(g.column_channels, gen);
+    std::vector<float> naive(
+        static_cast<std::size_t>(g.batch * g.column_channels * g.column_plane()));
+    for (const float* b : {bias.data(), static_cast<const float*>(nullptr)}) {
+      reference::forward(g, image.data(), weight.data(), b, naive.data());
+      for (int threads : {1, 3}) {
+        set_num_threads(threads);
+        std::vector<float> fast(naive.size(), -7.0f);
+        phase_forward(g, image.data(), weight.data(), b, fast.data());
+        SCOPED_TRACE("trial " + std::to_string(trial) + ", stride " + std::to_string(g.stride) +
+                     ", window " + std::to_string(g.kernel_height) + "x" +
+                     std::to_string(g.kernel_width) + ", padding " + std::to_string(g.padding) +
+                     ", " + std::to_string(threads) + " threads");
+        expect_close(fast, naive, b != nullptr ? "phase forward with bias" : "phase forward");
+      }
+    }
+    expect_backward_weight_matches_naive(g, gen, phase_backward_weight,
+                                         "trial " + std::to_string(trial));
+  }
+  set_num_threads(0);
+  EXPECT_GT(tested, 45);
+  ConvGeometry g = strided_geometry(1);  // 9x9 at stride 3, 16 image and output channels
+  EXPECT_TRUE(phase_forward_applies(g));
+  EXPECT_TRUE(phase_backward_weight_applies(g));
+  g.image_channels = 8;
+  EXPECT_TRUE(phase_forward_applies(g));
+  EXPECT_FALSE(phase_backward_weight_applies(g));
+  g.image_channels = 16;
+  g.kernel_height = g.kernel_width = 10;  // the stride does not divide the window
+  EXPECT_TRUE(phase_forward_applies(g));
+  EXPECT_FALSE(phase_backward_weight_applies(g));
+  g.kernel_height = g.kernel_width = 4;  // 16 taps
+  EXPECT_FALSE(phase_forward_applies(g));
+  g.kernel_height = g.kernel_width = 9;
+  g.column_channels = 4;
+  EXPECT_FALSE(phase_forward_applies(g));
+  g.column_channels = 16;
+  g.dilation = 2;
+  EXPECT_FALSE(phase_forward_applies(g));
+  g.dilation = 1;
+  g.stride = 1;
+  EXPECT_FALSE(phase_forward_applies(g));
+}
+
+// The direct weight gradient of stride-1 convolutions against the naive one: windows 1 to 9
+// wide (every split into tiles of 3, 2 and 1 taps), dilations 1 to 3, paddings up to the
+// window's reach, 8 to 20 output channels, widths under one vector to several.
+TEST(ConvKernels, DirectBackwardWeightMatchesNaiveOnRandomGeometries) {
+  Generator gen(18);
+  int tested = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    ConvGeometry g = random_geometry(gen);
+    g.stride = 1;
+    g.column_channels = 8 + static_cast<std::int64_t>(gen.uniform_int(13));
+    g.kernel_width = 1 + static_cast<std::int64_t>(gen.uniform_int(9));
+    g.image_width = 1 + static_cast<std::int64_t>(gen.uniform_int(60));
+    g.column_height = g.image_height + 2 * g.padding - g.dilation * (g.kernel_height - 1);
+    g.column_width = g.image_width + 2 * g.padding - g.dilation * (g.kernel_width - 1);
+    if (g.column_height < 1 || g.column_width < 1) continue;
+    ++tested;
+    expect_backward_weight_matches_naive(g, gen, direct_backward_weight,
+                                         "trial " + std::to_string(trial));
+  }
+  // 120 rows of 128 columns: the gradient is summed over several bands of rows.
+  ConvGeometry banded = tiled_geometry(2);
+  banded.column_channels = 12;
+  expect_backward_weight_matches_naive(banded, gen, direct_backward_weight, "several bands");
+  set_num_threads(0);
+  EXPECT_GT(tested, 35);
+  ConvGeometry g = tiled_geometry(1);
+  EXPECT_FALSE(direct_backward_weight_applies(g));  // 4 output channels
+  g.column_channels = 8;
+  EXPECT_TRUE(direct_backward_weight_applies(g));
+  g.dilation = 2;
+  EXPECT_FALSE(direct_backward_weight_applies(g));
+  g.dilation = 1;
+  g.kernel_height = g.kernel_width = 3;
+  EXPECT_FALSE(direct_backward_weight_applies(g));
+  g.kernel_height = g.kernel_width = 11;
+  g.stride = 2;
+  EXPECT_FALSE(direct_backward_weight_applies(g));
+}
+
 // The direct input gradient of stride-1 convolutions against the naive one: square windows of
 // 5 to 7 (dilated up to 3), paddings from 0 to the window's reach, 8 to 20 image channels.
 TEST(ConvKernels, DirectBackwardImageMatchesNaiveOnRandomGeometries) {
@@ -329,6 +459,12 @@ TEST(ConvKernels, StridedGeometryMatchesNaive) {
   backward_image(g, column_grad.data(), weight.data(), fast.data());
   reference::backward_image(g, column_grad.data(), weight.data(), naive.data());
   expect_close(fast, naive, "backward_image");
+  const auto image = random_vector(g.batch * g.image_size(), gen);
+  std::vector<float> fast_columns(column_grad.size()), naive_columns(column_grad.size());
+  forward(g, image.data(), weight.data(), nullptr, fast_columns.data());
+  reference::forward(g, image.data(), weight.data(), nullptr, naive_columns.data());
+  expect_close(fast_columns, naive_columns, "forward");
+  expect_backward_weight_matches_naive(g, gen, backward_weight, "strided");
 }
 
 TEST(ConvKernels, LargeImageUsesSeveralTiles) {
