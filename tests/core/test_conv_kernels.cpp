@@ -126,6 +126,51 @@ ConvGeometry random_direct_geometry(Generator& gen) {
   } while (g.column_height < 1 || g.column_width < 1);
   return g;
 }
+// A random geometry with stride 2 to 4, dilation 1, windows 1 to 9 (smaller and larger than the
+// stride) and paddings up to the window; its output may be empty (the caller skips it).
+ConvGeometry random_strided_geometry(Generator& gen) {
+  ConvGeometry g = random_geometry(gen);
+  g.stride = 2 + static_cast<std::int64_t>(gen.uniform_int(3));
+  g.dilation = 1;
+  g.kernel_height = 1 + static_cast<std::int64_t>(gen.uniform_int(9));
+  g.kernel_width = 1 + static_cast<std::int64_t>(gen.uniform_int(9));
+  g.padding = static_cast<std::int64_t>(
+      gen.uniform_int(static_cast<std::uint64_t>(std::min(g.kernel_height, g.kernel_width))));
+  const auto out = [&](std::int64_t size, std::int64_t k) {
+    return (size + 2 * g.padding - (k - 1) - 1) / g.stride + 1;
+  };
+  g.column_height = out(g.image_height, g.kernel_height);
+  g.column_width = out(g.image_width, g.kernel_width);
+  return g;
+}
+
+using ForwardKernel = void (*)(const ConvGeometry&, const float*, const float*, const float*,
+                               float*);
+
+// `kernel` against the naive forward on random data for `g`, with and without bias, at 1 and 3
+// threads.
+void expect_forward_matches_naive(const ConvGeometry& g, Generator& gen, ForwardKernel kernel,
+                                  const std::string& what) {
+  const auto image = random_vector(g.batch * g.image_size(), gen);
+  const auto weight = random_vector(g.column_channels * g.patch_size(), gen);
+  const auto bias = random_vector(g.column_channels, gen);
+  std::vector<float> naive(
+      static_cast<std::size_t>(g.batch * g.column_channels * g.column_plane()));
+  for (const float* b : {bias.data(), static_cast<const float*>(nullptr)}) {
+    reference::forward(g, image.data(), weight.data(), b, naive.data());
+    for (int threads : {1, 3}) {
+      set_num_threads(threads);
+      std::vector<float> fast(naive.size(), -7.0f);
+      kernel(g, image.data(), weight.data(), b, fast.data());
+      SCOPED_TRACE(what + ": stride " + std::to_string(g.stride) + ", window " +
+                   std::to_string(g.kernel_height) + "x" + std::to_string(g.kernel_width) +
+                   ", padding " + std::to_string(g.padding) + ", " +
+                   std::to_string(g.column_channels) + " channels, width " +
+                   std::to_string(g.column_width) + ", " + std::to_string(threads) + " threads");
+      expect_close(fast, naive, b != nullptr ? "forward with bias" : "forward");
+    }
+  }
+}
 using ImageKernel = void (*)(const ConvGeometry&, const float*, const float*, float*);
 
 // `kernel` against the naive backward_image on random data for `g`, at 1 and 3 threads.
@@ -237,23 +282,7 @@ TEST(ConvKernels, DirectForwardMatchesNaiveOnRandomGeometries) {
   for (int trial = 0; trial < 40; ++trial) {
     const ConvGeometry g = random_direct_geometry(gen);
     ASSERT_TRUE(direct_forward_applies(g));
-    const auto image = random_vector(g.batch * g.image_size(), gen);
-    const auto weight = random_vector(g.column_channels * g.patch_size(), gen);
-    const auto bias = random_vector(g.column_channels, gen);
-    std::vector<float> naive(
-        static_cast<std::size_t>(g.batch * g.column_channels * g.column_plane()));
-    for (const float* b : {bias.data(), static_cast<const float*>(nullptr)}) {
-      reference::forward(g, image.data(), weight.data(), b, naive.data());
-      for (int threads : {1, 3}) {
-        set_num_threads(threads);
-        std::vector<float> fast(naive.size(), -7.0f);
-        direct_forward(g, image.data(), weight.data(), b, fast.data());
-        SCOPED_TRACE("trial " + std::to_string(trial) + ", " + std::to_string(g.column_channels) +
-                     " channels, width " + std::to_string(g.column_width) + ", " +
-                     std::to_string(threads) + " threads");
-        expect_close(fast, naive, b != nullptr ? "direct forward with bias" : "direct forward");
-      }
-    }
+    expect_forward_matches_naive(g, gen, direct_forward, "trial " + std::to_string(trial));
   }
   set_num_threads(0);
 }
@@ -278,18 +307,7 @@ TEST(ConvKernels, PhaseBackwardImageMatchesNaiveOnRandomGeometries) {
   Generator gen(14);
   int tested = 0;
   for (int trial = 0; trial < 80; ++trial) {
-    ConvGeometry g = random_geometry(gen);
-    g.stride = 2 + static_cast<std::int64_t>(gen.uniform_int(3));
-    g.dilation = 1;
-    g.kernel_height = 1 + static_cast<std::int64_t>(gen.uniform_int(9));
-    g.kernel_width = 1 + static_cast<std::int64_t>(gen.uniform_int(9));
-    g.padding = static_cast<std::int64_t>(
-        gen.uniform_int(static_cast<std::uint64_t>(std::min(g.kernel_height, g.kernel_width))));
-    const auto out = [&](std::int64_t size, std::int64_t k) {
-      return (size + 2 * g.padding - (k - 1) - 1) / g.stride + 1;
-    };
-    g.column_height = out(g.image_height, g.kernel_height);
-    g.column_width = out(g.image_width, g.kernel_width);
+    const ConvGeometry g = random_strided_geometry(gen);
     if (g.column_height < 1 || g.column_width < 1) continue;
     ++tested;
     SCOPED_TRACE("trial " + std::to_string(trial));
@@ -316,39 +334,11 @@ TEST(ConvKernels, PhaseForwardMatchesNaiveOnRandomGeometries) {
   Generator gen(17);
   int tested = 0;
   for (int trial = 0; trial < 60; ++trial) {
-    ConvGeometry g = random_geometry(gen);
-    g.stride = 2 + static_cast<std::int64_t>(gen.uniform_int(3));
-    g.dilation = 1;
+    ConvGeometry g = random_strided_geometry(gen);
     g.column_channels = 8 + static_cast<std::int64_t>(gen.uniform_int(13));
-    g.kernel_height = 1 + static_cast<std::int64_t>(gen.uniform_int(9));
-    g.kernel_width = 1 + static_cast<std::int64_t>(gen.uniform_int(9));
-    g.padding = static_cast<std::int64_t>(
-        gen.uniform_int(static_cast<std::uint64_t>(std::min(g.kernel_height, g.kernel_width))));
-    const auto out = [&](std::int64_t size, std::int64_t k) {
-      return (size + 2 * g.padding - (k - 1) - 1) / g.stride + 1;
-    };
-    g.column_height = out(g.image_height, g.kernel_height);
-    g.column_width = out(g.image_width, g.kernel_width);
     if (g.column_height < 1 || g.column_width < 1) continue;
     ++tested;
-    const auto image = random_vector(g.batch * g.image_size(), gen);
-    const auto weight = random_vector(g.column_channels * g.patch_size(), gen);
-    const auto bias = random_vector(g.column_channels, gen);
-    std::vector<float> naive(
-        static_cast<std::size_t>(g.batch * g.column_channels * g.column_plane()));
-    for (const float* b : {bias.data(), static_cast<const float*>(nullptr)}) {
-      reference::forward(g, image.data(), weight.data(), b, naive.data());
-      for (int threads : {1, 3}) {
-        set_num_threads(threads);
-        std::vector<float> fast(naive.size(), -7.0f);
-        phase_forward(g, image.data(), weight.data(), b, fast.data());
-        SCOPED_TRACE("trial " + std::to_string(trial) + ", stride " + std::to_string(g.stride) +
-                     ", window " + std::to_string(g.kernel_height) + "x" +
-                     std::to_string(g.kernel_width) + ", padding " + std::to_string(g.padding) +
-                     ", " + std::to_string(threads) + " threads");
-        expect_close(fast, naive, b != nullptr ? "phase forward with bias" : "phase forward");
-      }
-    }
+    expect_forward_matches_naive(g, gen, phase_forward, "trial " + std::to_string(trial));
     expect_backward_weight_matches_naive(g, gen, phase_backward_weight,
                                          "trial " + std::to_string(trial));
   }
