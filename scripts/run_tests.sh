@@ -7,9 +7,22 @@
 # build-sanitize/ (no benchmarks; the libFuzzer targets of scripts/fuzz.sh too), every finding
 # fatal (-O2 without NDEBUG, so Eigen's bounds assertions are on), and the suite run there but for
 # the tests labelled sanitize_skip (listed first; see docs/reliability.md).
+# With --avx2: the core library and its tests built for AVX2 + FMA only in build-avx2/ (no
+# -march=native), so that the kernels' 16-register variants are tested on a machine with
+# AVX-512 too (docs/performance.md, "The roofline on both instruction sets").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export VQG_FOR_TESTS=1  # the set-up adds what only the tests use (python3-onnx)
+if [ "${1:-}" = --avx2 ]; then
+  if ! grep -qw avx2 /proc/cpuinfo || ! grep -qw fma /proc/cpuinfo; then
+    echo "avx2: this processor has no AVX2 + FMA; the AVX2 build is not run"
+    exit
+  fi
+  VQG_BUILD_DIR=build-avx2 VQG_BUILD_TARGETS=test_core bash scripts/build.sh -DVQG_NATIVE=OFF \
+    -DCMAKE_CXX_FLAGS="-mavx2 -mfma -mf16c" -DVQG_BUILD_BENCHMARKS=OFF
+  build-avx2/tests/test_core
+  exit
+fi
 if [ "${1:-}" != --sanitize ]; then
   VQG_WITH_ROS=1 bash scripts/build.sh -DVQG_WITH_MPI=ON -DVQG_WITH_ROS=ON
   cd build
