@@ -210,7 +210,6 @@ namespace {
 // one window row, 24 accumulators where there are 32 vector registers, 8 where there are 16.
 constexpr int kWeightTaps = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 ? 3 : 1;
 constexpr std::int64_t kChannelsPerTask = 8;  // input channels per task: one gradient copy each
-
 constexpr std::int64_t kGradientBandBytes = 512 * 1024;  // a band of 8 channels' gradient rows
 
 // Rows [y0, y1) of output channels [k kBlock, k kBlock + kBlock) of one image's column gradient
@@ -254,6 +253,12 @@ void weight_tile(const ConvGeometry& g, const PaddedBand& b, const float* in, co
     for (int t = 0; t < Taps; ++t)
       dw[o * dw_channel_stride + i * g.kernel_width + j0 + t] += Eigen::internal::predux(acc[o][t]);
 }
+
+// weight_tile for 1, 2 and 3 taps: entry n - 1 sums n adjacent taps of a window row.
+using WeightTile = void (*)(const ConvGeometry&, const PaddedBand&, const float*, const float*,
+                            std::int64_t, std::int64_t, std::int64_t, std::int64_t, std::int64_t,
+                            float*, std::int64_t);
+constexpr WeightTile kWeightTiles[] = {weight_tile<1>, weight_tile<2>, weight_tile<3>};
 }  // namespace
 
 // Measured: 1.5x faster than im2col's for GGCNN2's 5x5 layers, level at 11x11 and dilation 2,
@@ -290,16 +295,8 @@ void direct_add_weight_gradient(const ConvGeometry& g, const float* image, const
           for (std::int64_t i = 0; i < g.kernel_height; ++i)
             for (std::int64_t j0 = 0; j0 < g.kernel_width;) {
               const std::int64_t n = std::min<std::int64_t>(kWeightTaps, g.kernel_width - j0);
-              if (n == 3) {
-                weight_tile<3>(g, b, in.data(), grad.data(), y1 - y0, width, i, j0, channels, dw,
-                               stride);
-              } else if (n == 2) {
-                weight_tile<2>(g, b, in.data(), grad.data(), y1 - y0, width, i, j0, channels, dw,
-                               stride);
-              } else {
-                weight_tile<1>(g, b, in.data(), grad.data(), y1 - y0, width, i, j0, channels, dw,
-                               stride);
-              }
+              kWeightTiles[n - 1](g, b, in.data(), grad.data(), y1 - y0, width, i, j0, channels, dw,
+                                  stride);
               j0 += n;
             }
         }
