@@ -3,8 +3,46 @@
 
 #include "options_json.hpp"
 #include "vqgrasp/core/elementwise.hpp"
+#include "vqgrasp/core/shape_ops.hpp"
+#include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::models {
+
+namespace {
+// The layers give back a side s only when s is a multiple of 12 (300 -> 300, but 224 -> 228).
+// Another side is zero-padded to the next multiple, evenly around the image, and the maps are
+// cropped back to the input, so the maps always cover the input pixel for pixel.
+constexpr std::int64_t kKeptSideMultiple = 12;
+
+struct SidePadding {
+  std::int64_t before = 0, after = 0;
+};
+
+SidePadding padding_to_kept_side(std::int64_t side) {
+  const std::int64_t missing = (kKeptSideMultiple - side % kKeptSideMultiple) % kKeptSideMultiple;
+  return {missing / 2, missing - missing / 2};
+}
+
+Tensor zero_pad(const Tensor& x, std::int64_t dim, SidePadding pad) {
+  if (pad.before + pad.after == 0) return x;
+  const auto zeros = [&](std::int64_t length) {
+    Shape shape = x.shape();
+    shape[static_cast<std::size_t>(dim)] = length;
+    return Tensor::zeros(shape);
+  };
+  std::vector<Tensor> parts;
+  if (pad.before > 0) parts.push_back(zeros(pad.before));
+  parts.push_back(x);
+  if (pad.after > 0) parts.push_back(zeros(pad.after));
+  return concat(parts, dim);
+}
+
+Tensor crop(const Tensor& map, SidePadding rows, SidePadding cols, std::int64_t height,
+            std::int64_t width) {
+  if (rows.before + rows.after + cols.before + cols.after == 0) return map;
+  return narrow(narrow(map, 2, rows.before, height), 3, cols.before, width);
+}
+}  // namespace
 
 GGCNN::GGCNN(const GGCNNOptions& o, Generator& gen) : GraspModel("GGCNN"), options_(o) {
   const auto& f = o.filters;
@@ -37,13 +75,19 @@ GGCNN::GGCNN(const GGCNNOptions& o, Generator& gen) : GraspModel("GGCNN"), optio
 }
 
 grasp::NetworkMaps<Tensor> GGCNN::forward(const Tensor& x) {
-  Tensor y = relu((*conv1_)(x));
+  if (x.dim() != 4) throw ShapeError("GGCNN: input must be [N, C, H, W]");
+  const std::int64_t height = x.size(2), width = x.size(3);
+  const SidePadding rows = padding_to_kept_side(height), cols = padding_to_kept_side(width);
+  Tensor y = relu((*conv1_)(zero_pad(zero_pad(x, 2, rows), 3, cols)));
   y = relu((*conv2_)(y));
   y = relu((*conv3_)(y));
   y = relu((*convt1_)(y));
   y = relu((*convt2_)(y));
   y = relu((*convt3_)(y));
-  return apply_heads(y);
+  grasp::NetworkMaps<Tensor> maps = apply_heads(y);
+  for (Tensor* map : {&maps.quality, &maps.cos2, &maps.sin2, &maps.width})
+    *map = crop(*map, rows, cols, height, width);
+  return maps;
 }
 
 std::string GGCNN::options_json() const {

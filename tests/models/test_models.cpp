@@ -1,5 +1,6 @@
-// The six models: parameter counts, 300x300 output shapes, the factory and its options, and the
-// cascade's phase-2 operations (freezing the representation, re-initialising the decoder).
+// The six models: parameter counts, 300x300 output shapes (GGCNN's at any size), the factory and
+// its options, and the cascade's phase-2 operations (freezing the representation, re-initialising
+// the decoder).
 #include <gtest/gtest.h>
 
 #include <array>
@@ -11,6 +12,7 @@
 #include "vqgrasp/core/random.hpp"
 #include "vqgrasp/models/cascade.hpp"
 #include "vqgrasp/models/factory.hpp"
+#include "vqgrasp/models/ggcnn.hpp"
 #include "vqgrasp/models/ggcnn2.hpp"
 #include "vqgrasp/models/registry.hpp"
 #include "vqgrasp/models/summary.hpp"
@@ -42,6 +44,34 @@ TEST(Models, GgcnnKeeps300x300) {
   EXPECT_EQ(traced(s, "convt3").output_shape, (Shape{1, 32, 301, 301}));
   EXPECT_EQ(traced(s, "width_output").output_shape, (Shape{1, 1, 300, 300}));
   EXPECT_EQ(s.total_parameters, 67604);
+}
+
+// A side the layers do not keep (224 -> 228) is zero-padded to a multiple of 12 and the maps
+// cropped back: the maps match the input's size, equal the centre of the maps of the input padded
+// by hand, and pass gradients to the input.
+TEST(Models, GgcnnMapsMatchAnyInputSize) {
+  Generator gen(5);
+  GGCNN model(GGCNNOptions{1}, gen);
+  const Tensor x = Tensor::uniform({1, 1, 22, 31}, -1, 1, gen, true);
+  const grasp::NetworkMaps<Tensor> maps = model.forward(x);
+  for (const Tensor* map : {&maps.quality, &maps.cos2, &maps.sin2, &maps.width})
+    EXPECT_EQ(map->shape(), (Shape{1, 1, 22, 31}));
+
+  // 22 -> 24 (1 row before, 1 after); 31 -> 36 (2 columns before, 3 after).
+  const Tensor rows =
+      concat({Tensor::zeros({1, 1, 1, 31}), x.detach(), Tensor::zeros({1, 1, 1, 31})}, 2);
+  const Tensor padded =
+      concat({Tensor::zeros({1, 1, 24, 2}), rows, Tensor::zeros({1, 1, 24, 3})}, 3);
+  const Tensor whole = model.forward(padded).width;
+  ASSERT_EQ(whole.shape(), (Shape{1, 1, 24, 36}));
+  const std::vector<float> cropped = narrow(narrow(whole, 2, 1, 22), 3, 2, 31).to_vector();
+  const std::vector<float> got = maps.width.to_vector();
+  for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i], cropped[i]) << i;
+
+  sum(maps.width).backward();
+  float gradient = 0;
+  for (float g : x.grad().to_vector()) gradient += std::fabs(g);
+  EXPECT_GT(gradient, 0);
 }
 
 TEST(Models, GrConvNet3At224AsSkumrasNetwork) {

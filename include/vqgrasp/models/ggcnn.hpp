@@ -1,5 +1,6 @@
 // GGCNN (Morrison, Corke, Leitner 2018): three strided convs, three transposed convs, ReLU after
-// each, four 2x2 heads; 300x300 in gives 300x300 out. Names follow dougsm/ggcnn (conv1 ... convt3,
+// each, four 2x2 heads; 300x300 in gives 300x300 out (another side is zero-padded to the next
+// multiple of 12 and the maps cropped back). Names follow dougsm/ggcnn (conv1 ... convt3,
 // pos_output ...); weights xavier_uniform, biases PyTorch's default, as there.
 #pragma once
 
@@ -19,7 +20,7 @@ struct GGCNNOptions {
 class GGCNN : public GraspModel {
  public:
   GGCNN(const GGCNNOptions& options, Generator& gen);
-  /// x [N, C, H, W] -> maps [N, 1, H', W'] (H' = H for H = 300).
+  /// x [N, C, H, W] -> maps [N, 1, H, W].
   grasp::NetworkMaps<Tensor> forward(const Tensor& x) override;
 
   std::string name() const override { return "ggcnn"; }
