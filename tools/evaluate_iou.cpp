@@ -81,6 +81,10 @@ int main(int argc, char** argv) {
   app.add_option("--size", detector_options.input_size,
                  "network input side (default: the checkpoint's, else the crop side)")
       ->check(CLI::Range(32, 4096));
+  app.add_option("--width-calibration", detector_options.width_calibration,
+                 "factor on the width scale (default 0: the checkpoint's, found on the validation "
+                 "images in training; 1: none)")
+      ->check(CLI::Range(0.0, 100.0));
   app.add_flag("--json", json, "print one JSON object on stdout");
   return tools::run_tool(app, argc, argv, [&] {
     const data::GraspDataset dataset = tools::open_dataset(
@@ -113,7 +117,8 @@ int main(int argc, char** argv) {
                         ? std::string("the whole image")
                         : std::to_string(used.crop_size) + "-pixel window")
                 << " resized to " << used.input_size << ", width scale "
-                << used.post_process.width_scale << "\n";
+                << used.post_process.width_scale << " x calibration " << used.width_calibration
+                << "\n";
       const std::vector<std::string>& held_out = detector->info().held_out;
       const bool other_dataset = !held_out.empty() && !data::holds_any_id(dataset, held_out);
       if (split.empty() && held_out.empty())

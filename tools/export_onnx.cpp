@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
     if (size == 0) size = stored.input_size.value_or(300);
     std::vector<std::pair<std::string, std::string>> metadata = {
         {"model", model->name()}, {"options", model->options_json()}};
-    for (const char* key : {"input", "crop_size", "input_size", "width_scale", "normalisation"})
+    for (const char* key : {"input", "crop_size", "input_size", "width_scale", "normalisation",
+                            data::kWidthCalibrationKey})
       if (const auto it = info.extra.find(key); it != info.extra.end())
         metadata.emplace_back(key, it->second);
     models::export_onnx(*model, {1, model->input_channels(), size, size}, output, metadata);

@@ -74,6 +74,7 @@ StoredPreprocessing read_preprocessing(const std::map<std::string, std::string>&
     *field = static_cast<int>(*v);
   }
   stored.width_scale = number("width_scale", "a positive number");
+  stored.width_calibration = number(kWidthCalibrationKey, "a positive number");
   if (const std::string* text = value("input")) {
     try {
       stored.input = parse_input_kind(*text);

@@ -74,6 +74,8 @@ GraspDetector::GraspDetector(const std::filesystem::path& checkpoint,
   take("crop_size", stored.crop_size, options_.crop_size);
   take("input_size", stored.input_size, options_.input_size);
   take("width_scale", stored.width_scale, options_.post_process.width_scale);
+  if (options_.width_calibration == 0 && stored.width_calibration)
+    options_.width_calibration = *stored.width_calibration;
   if (stored.input && *stored.input != input_)
     throw FileError(checkpoint.string(), "metadata input '" + data::to_string(*stored.input) +
                                              "' does not fit the model's " +
@@ -98,6 +100,13 @@ void GraspDetector::resolve_sizes() {
   if (options_.input_size <= 0) options_.input_size = options_.crop_size;
   if (options_.post_process.width_scale <= 0)
     options_.post_process.width_scale = grasp::kDefaultWidthScale;
+  if (!(options_.width_calibration > 0)) {
+    if (options_.width_calibration != 0 || std::isnan(options_.width_calibration))
+      throw ValueError("GraspDetector: the width calibration must be positive (0: the "
+                       "checkpoint's), not " +
+                       format_value(options_.width_calibration));
+    options_.width_calibration = 1;
+  }
 }
 
 void GraspDetector::adopt(std::shared_ptr<models::GraspModel> model) {
@@ -159,10 +168,11 @@ Detection GraspDetector::run(const cv::Mat& bgr, const cv::Mat& depth,
   const Tensor x = prepare(bgr, depth, crop);
   autograd::NoGradGuard no_grad;
   const grasp::NetworkMaps<Tensor> out = model_->forward(x);
+  grasp::PostProcessOptions post_process = options_.post_process;
+  post_process.width_scale *= options_.width_calibration;
   Detection detection;
   detection.maps = grasp::post_process(
-      {to_mat(out.quality), to_mat(out.cos2), to_mat(out.sin2), to_mat(out.width)},
-      options_.post_process);
+      {to_mat(out.quality), to_mat(out.cos2), to_mat(out.sin2), to_mat(out.width)}, post_process);
   detection.image_to_maps = crop.matrix();
   detection.grasps = grasp::detect_grasps(detection.maps, options_.peaks, crop.matrix());
   return detection;

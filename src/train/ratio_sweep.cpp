@@ -216,13 +216,16 @@ TrainOptions cell_options(const SweepOptions& options, const json& base_options,
 }
 
 // Trains (or resumes) the cell in `dir` on the fold's training images and scores its best
-// checkpoint on the fold's test images. Its wall time is its epochs' (those before a resumption
+// checkpoint on the fold's test images (with the widths uncalibrated). Its wall time is its epochs' (those before a resumption
 // included) and the scoring's.
 SweepCell train_cell(const data::GraspDataset& dataset, const data::Split& fold, int fold_number,
                      const TrainOptions& o, const fs::path& dir) {
   const TrainingRun run = train_or_resume(dataset, fold.train, o, dir, deciding_options);
   const auto start = Clock::now();
-  const detect::GraspDetector detector(dir / kBestCheckpoint);
+  // The raw widths, without the calibration training stores: Table 1 scores every cell so.
+  detect::DetectorOptions raw_widths;
+  raw_widths.width_calibration = 1;
+  const detect::GraspDetector detector(dir / kBestCheckpoint, raw_widths);
   const detect::Evaluation e =
       detect::evaluate(dataset, fold.test, [&](const data::Sample& sample) {
         return std::optional<detect::ImagePrediction>(detect::detect_sample(detector, sample));

@@ -436,13 +436,20 @@ TrainingRun run_training(const data::GraspDataset& dataset, const std::vector<st
       [&]() -> Metrics {
         if (run.validation.empty()) return {};
         // The root scores the validation images and tells the other ranks (same weights).
-        std::vector<double> scores(3, 0.0);
+        std::vector<double> scores(4, 0.0);
         if (ranks.is_root()) {
           const detect::Evaluation e = validate(dataset, run.validation, run.model, options);
-          scores = {e.summary.accuracy, e.summary.ci95.low, e.summary.ci95.high};
+          scores = {e.summary.accuracy, e.summary.ci95.low, e.summary.ci95.high,
+                    e.opening_ratios.median};
         }
         ranks.broadcast(scores);
-        return {{"val_accuracy", scores[0]}, {"val_ci_low", scores[1]}, {"val_ci_high", scores[2]}};
+        Metrics metrics{
+            {"val_accuracy", scores[0]}, {"val_ci_low", scores[1]}, {"val_ci_high", scores[2]}};
+        // Detected to true opening (median; NaN without a detection): the best checkpoint's
+        // width calibration is its inverse.
+        if (std::isfinite(scores[3]) && scores[3] > 0)
+          metrics.push_back({"val_opening_ratio", scores[3]});
+        return metrics;
       },
       run, context);
   return finish(go_on);

@@ -162,8 +162,9 @@ TEST(DetectorSizes, ComeFromTheCheckpointUnlessGiven) {
 }
 
 // The rest of the preprocessing travels too: the width scale is taken (and a different explicit
-// one refused), an input kind that does not fit the model's channels or an unknown
-// normalisation is a FileError naming the file, and the metadata training writes reads back.
+// one refused), and so is the width calibration, an input kind that does not fit the model's
+// channels or an unknown normalisation is a FileError naming the file, and the metadata training
+// writes reads back.
 TEST(DetectorPreprocessing, WidthScaleInputKindAndNormalisationComeFromTheCheckpoint) {
   const fs::path dir =
       vqgrasp::testing::process_scratch_folder() / "vqgrasp-detector-preprocessing";
@@ -211,6 +212,28 @@ TEST(DetectorPreprocessing, WidthScaleInputKindAndNormalisationComeFromTheCheckp
   file_error(save("kind.safetensors", "input", "infrared"), "infrared");
   file_error(save("norm.safetensors", "normalisation", "imagenet"), "imagenet");
   file_error(save("scale.safetensors", "width_scale", "-3"), "width_scale");
+  file_error(save("calibration.safetensors", "width_calibration", "0"), "width_calibration");
+
+  // The width calibration training stores multiplies the width scale; 1 given turns it off, a
+  // value given replaces it, a negative one is refused.
+  const fs::path calibrated = save("calibrated.safetensors", "width_calibration", "0.625");
+  const cv::Mat image(480, 640, CV_8UC3, cv::Scalar(90, 120, 150));
+  const auto width_map = [&](double calibration) {
+    DetectorOptions o;
+    o.width_calibration = calibration;
+    const GraspDetector d(calibrated, o);
+    EXPECT_EQ(d.options().post_process.width_scale, 120.0);
+    EXPECT_EQ(d.options().width_calibration, calibration == 0 ? 0.625 : calibration);
+    return d.detect(image).maps.width;
+  };
+  const cv::Mat from_file = width_map(0), none = width_map(1), given = width_map(2);
+  EXPECT_GT(cv::norm(none, cv::NORM_INF), 0);
+  EXPECT_LE(cv::norm(from_file - 0.625 * none, cv::NORM_INF), 1e-6 * cv::norm(none, cv::NORM_INF));
+  EXPECT_LE(cv::norm(given - 2 * none, cv::NORM_INF), 1e-6 * cv::norm(none, cv::NORM_INF));
+  EXPECT_EQ(GraspDetector(trained).options().width_calibration, 1.0);  // none stored
+  DetectorOptions negative;
+  negative.width_calibration = -1;
+  EXPECT_THROW(GraspDetector(trained, negative), ValueError);
   fs::remove_all(dir);
 }
 

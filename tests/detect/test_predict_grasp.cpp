@@ -94,6 +94,29 @@ TEST_F(CheckpointTools, EvaluateIouScoresTheCheckpointsHeldOutImages) {
   EXPECT_EQ(j["per_image"][1]["id"], "pcd0101");
 }
 
+// A width calibration in the checkpoint scales every detected opening (the same grasps, so the
+// opening ratios halve); --width-calibration 1 scores the raw widths.
+TEST_F(CheckpointTools, EvaluateIouAppliesTheStoredWidthCalibration) {
+  models::CheckpointInfo info;
+  const std::shared_ptr<models::Model> model = models::load_model(kCheckpoint, &info);
+  info.extra["width_calibration"] = "0.5";
+  const fs::path checkpoint = dir_ / "calibrated.safetensors";
+  models::save_checkpoint(checkpoint, *model, info);
+  const auto median_ratio = [&](const std::string& flags, const std::string& says) {
+    const testing::ToolRun run = testing::run_tool(
+        "evaluate_iou", "--data " + quoted(kCornell) + " --checkpoint " + quoted(checkpoint) +
+                            " --split kfold:5:0 --json" + flags);
+    EXPECT_EQ(run.status, 0) << run.err;
+    EXPECT_NE(run.err.find(says), std::string::npos) << run.err;
+    const Json j = Json::parse(run.out);
+    EXPECT_GT(j["opening_ratio"]["images"].get<int>(), 0) << "nothing detected: nothing compared";
+    return j["opening_ratio"]["median"].get<double>();
+  };
+  const double calibrated = median_ratio("", "x calibration 0.5");
+  const double raw = median_ratio(" --width-calibration 1", "x calibration 1");
+  EXPECT_NEAR(calibrated, 0.5 * raw, 1e-5 * raw);
+}
+
 TEST_F(CheckpointTools, PredictGraspTextAndErrors) {
   const std::string image = quoted(kCornell / "pcd0101r.png");
   const testing::ToolRun text =

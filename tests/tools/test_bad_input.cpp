@@ -173,6 +173,8 @@ std::vector<Case> cases() {
       {"evaluate_iou", "--out under a regular file",
        data + "--checkpoint W/run --out W/not_a_folder/eval", "not_a_folder"},
       {"evaluate_iou", "--top-n 0", data + "--checkpoint W/run --top-n 0", "--top-n"},
+      {"evaluate_iou", "--width-calibration -1", data + "--checkpoint W/run --width-calibration -1",
+       "--width-calibration"},
       {"evaluate_iou", "--protocol authors with --iou",
        data + "--checkpoint W/run --protocol authors --iou exact", "--protocol"},
       {"predict_grasp", "image: no such file", "W/missing.png --checkpoint W/run", "missing.png"},

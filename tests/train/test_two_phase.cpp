@@ -11,12 +11,15 @@
 
 #include "small_run.hpp"
 #include "vqgrasp/data/inputs.hpp"
+#include "vqgrasp/detect/detector.hpp"
 #include "vqgrasp/io/safetensors.hpp"
 #include "vqgrasp/models/cascade.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/factory.hpp"
+#include "vqgrasp/optim/adam.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/train/report.hpp"
+#include "vqgrasp/train/run_folder.hpp"
 #include "vqgrasp/train/two_phase.hpp"
 
 namespace vqgrasp::train {
@@ -163,6 +166,61 @@ TEST(TwoPhase, ValidationImagesAreHeldBackAndScoredAfterEveryGraspEpoch) {
   EXPECT_TRUE(run.model->is_training());
   o.validation_share = 1.0;
   EXPECT_THROW(train_two_phase(small_dataset(), train, o), ValueError);
+}
+
+// Each validation with a detection records the median ratio of detected to true opening, and
+// best.safetensors stores its inverse as the width calibration the detector applies: for the
+// epoch it was saved at (the last whose accuracy is at least every earlier one's), or none when
+// that epoch detected nothing. The run's tiny model detects on some epochs only, so the saved
+// history is also written directly, the best epoch with and then without a ratio.
+TEST(TwoPhase, TheBestCheckpointStoresTheWidthCalibrationOfItsEpoch) {
+  const auto calibration = [](const std::filesystem::path& dir) -> std::optional<double> {
+    const models::CheckpointInfo info = models::read_checkpoint_info(dir / "best.safetensors");
+    const auto it = info.extra.find("width_calibration");
+    if (it == info.extra.end()) return std::nullopt;
+    EXPECT_EQ(detect::GraspDetector(dir / "best.safetensors").options().width_calibration,
+              std::stod(it->second));
+    return std::stod(it->second);
+  };
+  TrainOptions o = small_options();
+  o.model = "ggcnn2";
+  o.validation_share = 0.25;
+  std::vector<std::size_t> train(8);
+  for (std::size_t i = 0; i < train.size(); ++i) train[i] = i;
+  RunOutput output;
+  output.dir = testing::process_scratch_folder() / "width-calibration";
+  const TrainingRun run = train_two_phase(small_dataset(), train, o, output);
+  const EpochRecord* saved = nullptr;
+  double best = -1;
+  for (const EpochRecord& r : run.history) {
+    const std::optional<double> accuracy = r.metric("val_accuracy");
+    ASSERT_TRUE(accuracy.has_value());
+    if (*accuracy >= best) saved = &r;
+    best = std::max(best, *accuracy);
+    if (const std::optional<double> ratio = r.metric("val_opening_ratio")) EXPECT_GT(*ratio, 0);
+  }
+  ASSERT_NE(saved, nullptr);
+  const std::optional<double> ratio = saved->metric("val_opening_ratio");
+  const std::optional<double> stored = calibration(output.dir);
+  ASSERT_EQ(stored.has_value(), ratio.has_value());
+  if (ratio) EXPECT_EQ(*stored, 1 / *ratio);
+
+  const auto model = models::make_model("ggcnn2", "{}");
+  optim::Adam adam(model->named_parameters());
+  RunOutput direct;
+  direct.dir = testing::process_scratch_folder() / "width-calibration-direct";
+  RunFolder folder(direct, o, "8 images");
+  std::vector<EpochRecord> history(2);
+  for (int i = 0; i < 2; ++i) history[i].phase = "grasp", history[i].epoch = i + 1;
+  history[0].metrics = {{"val_accuracy", 0.5}, {"val_opening_ratio", 1.6}};
+  history[1].metrics = {{"val_accuracy", 0.25}, {"val_opening_ratio", 0.5}};
+  folder.save_epoch(*model, adam, {history[0]}, "{}");
+  EXPECT_EQ(calibration(direct.dir), 1 / 1.6);
+  folder.save_epoch(*model, adam, history, "{}");  // worse: best.safetensors stays
+  EXPECT_EQ(calibration(direct.dir), 1 / 1.6);
+  history[1].metrics = {{"val_accuracy", 0.75}};  // better, but nothing detected
+  folder.save_epoch(*model, adam, history, "{}");
+  EXPECT_EQ(calibration(direct.dir), std::nullopt);
 }
 
 TEST(TwoPhase, EpochsSinceBestCountsTheGraspEpochsThatDidNotRaiseIt) {

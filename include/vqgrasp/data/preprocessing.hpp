@@ -1,6 +1,7 @@
 // The preprocessing a model was trained with, as checkpoint metadata: the input kind, the crop
-// side, the network input side, the width scale and the name of the input normalisation. Training
-// writes them; the detector reads them back, so an image is prepared exactly as in training.
+// side, the network input side, the width scale, the name of the input normalisation and the
+// width calibration found on validation. Training writes them; the detector reads them back, so
+// an image is prepared exactly as in training.
 #pragma once
 
 #include <map>
@@ -23,7 +24,13 @@ struct StoredPreprocessing {
   std::optional<int> input_size;
   std::optional<double> width_scale;
   std::optional<std::string> normalisation;
+  /// The factor detection multiplies the width scale by ("width_calibration"): 1 / the median
+  /// ratio of detected to true opening on the validation images of the epoch saved.
+  std::optional<double> width_calibration;
 };
+
+/// The metadata key of StoredPreprocessing::width_calibration.
+inline constexpr const char* kWidthCalibrationKey = "width_calibration";
 
 /// Metadata entries "input", "crop_size", "input_size", "width_scale" and "normalisation" for
 /// samples prepared with `options`.
@@ -36,9 +43,9 @@ SampleOptions dougsm_ggcnn_preprocessing();
 /// 224 crops fed as they are, the same normalisation as GGCNN's.
 SampleOptions skumra_grconvnet_preprocessing();
 
-/// Reads those entries from `metadata` (other keys are ignored). FileError naming `file` and the
-/// key when a value is malformed: an unknown input kind, a size that is not a positive whole
-/// number, a width scale that is not a positive number.
+/// Reads those entries and "width_calibration" from `metadata` (other keys are ignored). FileError
+/// naming `file` and the key when a value is malformed: an unknown input kind, a size that is not
+/// a positive whole number, a width scale or calibration that is not a positive number.
 StoredPreprocessing read_preprocessing(const std::map<std::string, std::string>& metadata,
                                        const std::string& file);
 
