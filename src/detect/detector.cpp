@@ -102,9 +102,10 @@ void GraspDetector::resolve_sizes() {
     options_.post_process.width_scale = grasp::kDefaultWidthScale;
   if (!(options_.width_calibration > 0)) {
     if (options_.width_calibration != 0 || std::isnan(options_.width_calibration))
-      throw ValueError("GraspDetector: the width calibration must be positive (0: the "
-                       "checkpoint's), not " +
-                       format_value(options_.width_calibration));
+      throw ValueError(
+          "GraspDetector: the width calibration must be positive (0: the "
+          "checkpoint's), not " +
+          format_value(options_.width_calibration));
     options_.width_calibration = 1;
   }
 }

@@ -216,8 +216,8 @@ TrainOptions cell_options(const SweepOptions& options, const json& base_options,
 }
 
 // Trains (or resumes) the cell in `dir` on the fold's training images and scores its best
-// checkpoint on the fold's test images (with the widths uncalibrated). Its wall time is its epochs' (those before a resumption
-// included) and the scoring's.
+// checkpoint on the fold's test images (with the widths uncalibrated). Its wall time is its epochs'
+// (those before a resumption included) and the scoring's.
 SweepCell train_cell(const data::GraspDataset& dataset, const data::Split& fold, int fold_number,
                      const TrainOptions& o, const fs::path& dir) {
   const TrainingRun run = train_or_resume(dataset, fold.train, o, dir, deciding_options);
