@@ -87,10 +87,22 @@ void check_test_images(const SweepCell& cell, const data::GraspDataset& dataset,
 
 }  // namespace
 
-std::string sweep_cell_json(const SweepCell& c) {
+namespace {
+json outcomes_json(const std::vector<ImageOutcome>& outcomes) {
   json images = json::array();
-  for (const ImageOutcome& o : c.per_image)
-    images.push_back({{"id", o.id}, {"success", o.success}});
+  for (const ImageOutcome& o : outcomes) images.push_back({{"id", o.id}, {"success", o.success}});
+  return images;
+}
+
+std::vector<ImageOutcome> parse_outcomes(const json& images) {
+  std::vector<ImageOutcome> outcomes;
+  for (const json& o : images)
+    outcomes.push_back({o.at("id").get<std::string>(), o.at("success").get<bool>()});
+  return outcomes;
+}
+}  // namespace
+
+std::string sweep_cell_json(const SweepCell& c) {
   json j{{"model", c.model},
          {"ratio", c.ratio},
          {"seed", c.seed},
@@ -103,7 +115,13 @@ std::string sweep_cell_json(const SweepCell& c) {
          {"best_val_accuracy", c.best_val_accuracy},
          {"grasp_epochs", c.grasp_epochs},
          {"seconds", c.seconds},
-         {"per_image", images}};
+         {"per_image", outcomes_json(c.per_image)}};
+  if (const std::optional<CalibratedScores>& k = c.calibrated)
+    j["calibrated"] = {{"width_calibration", k->width_calibration},
+                       {"accuracy", k->accuracy},
+                       {"ci95", {k->ci_low, k->ci_high}},
+                       {"successes", k->successes},
+                       {"per_image", outcomes_json(k->per_image)}};
   if (!c.options.empty()) j["options"] = json::parse(c.options);
   return j.dump();
 }
@@ -126,13 +144,21 @@ SweepCell parse_cell(const std::string& text, const std::string& source) {
     c.best_val_accuracy = j.at("best_val_accuracy").get<double>();
     c.grasp_epochs = j.at("grasp_epochs").get<int>();
     c.seconds = j.at("seconds").get<double>();
-    for (const json& o : j.at("per_image"))
-      c.per_image.push_back({o.at("id").get<std::string>(), o.at("success").get<bool>()});
+    c.per_image = parse_outcomes(j.at("per_image"));
+    if (j.contains("calibrated")) {
+      const json& k = j.at("calibrated");
+      c.calibrated = CalibratedScores{
+          k.at("width_calibration").get<double>(), k.at("accuracy").get<double>(),
+          k.at("ci95").at(0).get<double>(),        k.at("ci95").at(1).get<double>(),
+          k.at("successes").get<std::size_t>(),    parse_outcomes(k.at("per_image"))};
+    }
     if (j.contains("options")) c.options = j.at("options").dump();
-    if (c.per_image.size() != c.images)
-      throw FileError(source, "not a sweep cell result: " + std::to_string(c.images) +
-                                  " images but " + std::to_string(c.per_image.size()) +
-                                  " per-image outcomes");
+    for (const std::size_t outcomes :
+         {c.per_image.size(), c.calibrated ? c.calibrated->per_image.size() : c.images})
+      if (outcomes != c.images)
+        throw FileError(source, "not a sweep cell result: " + std::to_string(c.images) +
+                                    " images but " + std::to_string(outcomes) +
+                                    " per-image outcomes");
     return c;
   } catch (const json::exception& e) {
     throw FileError(source, std::string("not a sweep cell result: ") + e.what());
@@ -216,20 +242,31 @@ TrainOptions cell_options(const SweepOptions& options, const json& base_options,
 }
 
 // Trains (or resumes) the cell in `dir` on the fold's training images and scores its best
-// checkpoint on the fold's test images (with the widths uncalibrated). Its wall time is its epochs'
-// (those before a resumption included) and the scoring's.
+// checkpoint on the fold's test images, with the widths uncalibrated and calibrated. Its wall time
+// is its epochs' (those before a resumption included) and the scoring's.
 SweepCell train_cell(const data::GraspDataset& dataset, const data::Split& fold, int fold_number,
                      const TrainOptions& o, const fs::path& dir) {
   const TrainingRun run = train_or_resume(dataset, fold.train, o, dir, deciding_options);
   const auto start = Clock::now();
-  // The raw widths, without the calibration training stores: Table 1 scores every cell so.
+  const auto score = [&](const detect::DetectorOptions& options) {
+    const detect::GraspDetector detector(dir / kBestCheckpoint, options);
+    return std::pair{
+        detector.options().width_calibration,
+        detect::evaluate(dataset, fold.test, [&](const data::Sample& sample) {
+          return std::optional<detect::ImagePrediction>(detect::detect_sample(detector, sample));
+        })};
+  };
+  const auto outcomes = [](const detect::Evaluation& e) {
+    std::vector<ImageOutcome> outcomes;
+    for (const detect::ImageResult& image : e.images)
+      outcomes.push_back({image_id(image.folder, image.id), image.score.success});
+    return outcomes;
+  };
+  // Table 1's figures: the raw widths (width calibration 1); then with the stored calibration.
   detect::DetectorOptions raw_widths;
   raw_widths.width_calibration = 1;
-  const detect::GraspDetector detector(dir / kBestCheckpoint, raw_widths);
-  const detect::Evaluation e =
-      detect::evaluate(dataset, fold.test, [&](const data::Sample& sample) {
-        return std::optional<detect::ImagePrediction>(detect::detect_sample(detector, sample));
-      });
+  const detect::Evaluation e = score(raw_widths).second;
+  const auto [calibration, k] = score({});
   SweepCell cell;
   cell.model = o.model;
   cell.ratio = o.labelled_ratio;
@@ -247,8 +284,13 @@ SweepCell train_cell(const data::GraspDataset& dataset, const data::Split& fold,
     cell.grasp_epochs += r.phase == "grasp" ? 1 : 0;
     cell.seconds += r.seconds;
   }
-  for (const detect::ImageResult& image : e.images)
-    cell.per_image.push_back({image_id(image.folder, image.id), image.score.success});
+  cell.per_image = outcomes(e);
+  cell.calibrated = CalibratedScores{calibration,
+                                     k.summary.accuracy,
+                                     k.summary.ci95.low,
+                                     k.summary.ci95.high,
+                                     static_cast<std::size_t>(k.summary.successes),
+                                     outcomes(k)};
   cell.seconds += seconds_since(start);
   write_text_atomically(dir / kCellResult, sweep_cell_json(cell) + "\n");
   return cell;

@@ -1,4 +1,5 @@
-// table1.md, table1.json and table1.png of a ratio sweep.
+// table1.md, table1.json and table1.png of a ratio sweep (and table1_calibrated.*, the same with
+// the widths calibrated, once every cell has those scores).
 #include "vqgrasp/train/sweep_report.hpp"
 
 #include <algorithm>
@@ -150,8 +151,12 @@ std::vector<PairedComparison> paired_comparisons(const SweepResult& result) {
   return out;
 }
 
-void write_sweep_report(const fs::path& out, const SweepResult& result, const SweepOptions& options,
-                        const SweepContext& context) {
+namespace {
+// The report of `result` as <stem>.md, .json and .png; `calibrated`: its cells hold the scores
+// with the widths calibrated (the title and the chart say so).
+void write_report(const fs::path& out, const std::string& stem, bool calibrated,
+                  const SweepResult& result, const SweepOptions& options,
+                  const SweepContext& context) {
   const int folds = std::max(context.folds, 1);
   const bool cross_validation = folds > 1;
   const std::vector<PooledCell> pooled = pool_folds(result);
@@ -170,7 +175,13 @@ void write_sweep_report(const fs::path& out, const SweepResult& result, const Sw
   const TrainOptions& t = options.train;
 
   // table1.md
-  std::string md = "# Table 1: accuracy against the labelled ratio\n\n";
+  std::string md = "# Table 1: accuracy against the labelled ratio" +
+                   std::string(calibrated ? ", the widths calibrated" : "") + "\n\n";
+  if (calibrated)
+    md +=
+        "Every cell scored again with the width calibration its best checkpoint stores (1 / "
+        "the median ratio of detected to true opening on its validation images; "
+        "docs/accuracy.md §18). The same checkpoints, uncalibrated: table1.md.\n\n";
   md += "Data `" + context.data + "`, " +
         (cross_validation
              ? std::to_string(folds) +
@@ -287,7 +298,7 @@ void write_sweep_report(const fs::path& out, const SweepResult& result, const Sw
                                     : std::string(" | —")) +
           format(" | %.0f/%.0f", static_cast<double>(c.successes), static_cast<double>(c.images)) +
           format(" | %.1f |\n", c.seconds / 60);
-  write_text_atomically(out / "table1.md", md);
+  write_text_atomically(out / (stem + ".md"), md);
 
   // table1.json
   json cells = json::array(), pooled_json = json::array(), summaries = json::array(),
@@ -340,7 +351,7 @@ void write_sweep_report(const fs::path& out, const SweepResult& result, const Sw
                    {"paired", paired},
                    {"summary", summaries},
                    {"seconds", {{"phase1", phase1_seconds}, {"cells", cell_seconds}}}};
-  write_text_atomically(out / "table1.json", table.dump(2) + "\n");
+  write_text_atomically(out / (stem + ".json"), table.dump(2) + "\n");
 
   // table1.png
   std::vector<io::Series> series;
@@ -377,15 +388,36 @@ void write_sweep_report(const fs::path& out, const SweepResult& result, const Sw
   }
   const cv::Mat chart = io::draw_line_chart(
       series, {"Cornell accuracy against the labelled ratio" +
+                   std::string(calibrated ? ", widths calibrated" : "") +
                    std::string(several ? " (mean, error bars ±1 sd)" : " (95% Wilson CI)"),
                "labelled ratio", "accuracy (%)", 800, 500, false, 0, 1.05});
   std::vector<unsigned char> png;
   if (!cv::imencode(".png", chart, png))
-    throw FileError((out / "table1.png").string(), "cannot encode the chart");
-  write_atomically(out / "table1.png", [&](std::ostream& stream) {
+    throw FileError((out / (stem + ".png")).string(), "cannot encode the chart");
+  write_atomically(out / (stem + ".png"), [&](std::ostream& stream) {
     stream.write(reinterpret_cast<const char*>(png.data()),
                  static_cast<std::streamsize>(png.size()));
   });
+}
+}  // namespace
+
+void write_sweep_report(const fs::path& out, const SweepResult& result, const SweepOptions& options,
+                        const SweepContext& context) {
+  write_report(out, "table1", false, result, options, context);
+  if (result.cells.empty() ||
+      !std::all_of(result.cells.begin(), result.cells.end(),
+                   [](const SweepCell& c) { return c.calibrated.has_value(); }))
+    return;
+  SweepResult calibrated = result;
+  for (SweepCell& c : calibrated.cells) {
+    const CalibratedScores& k = *c.calibrated;
+    c.accuracy = k.accuracy;
+    c.ci_low = k.ci_low;
+    c.ci_high = k.ci_high;
+    c.successes = k.successes;
+    c.per_image = k.per_image;
+  }
+  write_report(out, "table1_calibrated", true, calibrated, options, context);
 }
 
 }  // namespace vqgrasp::train

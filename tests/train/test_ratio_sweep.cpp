@@ -58,6 +58,18 @@ TEST_F(CrossValidatedSweep, ScoresEveryImageOncePerCellAndPairsThem) {
       successes += o.success;
     }
     EXPECT_EQ(successes, c.successes);
+    // Scored again with the best checkpoint's width calibration: the same images, in order.
+    ASSERT_TRUE(c.calibrated.has_value());
+    const CalibratedScores& k = *c.calibrated;
+    EXPECT_GT(k.width_calibration, 0);
+    ASSERT_EQ(k.per_image.size(), c.images);
+    std::size_t calibrated_successes = 0;
+    for (std::size_t i = 0; i < c.images; ++i) {
+      EXPECT_EQ(k.per_image[i].id, c.per_image[i].id);
+      calibrated_successes += k.per_image[i].success;
+    }
+    EXPECT_EQ(calibrated_successes, k.successes);
+    EXPECT_DOUBLE_EQ(k.accuracy, static_cast<double>(k.successes) / static_cast<double>(c.images));
   }
   ASSERT_EQ(scored.size(), 3u);
   for (const auto& [cell, ids] : scored)
@@ -174,6 +186,14 @@ TEST_F(CrossValidatedSweep, ScoresEveryImageOncePerCellAndPairsThem) {
   EXPECT_NE(md.find("| rggcnn2 | ggcnn2 | 0.5 | 1 | 10 |"), std::string::npos) << md;
   EXPECT_NE(md.find("## Per fold"), std::string::npos) << md;
   EXPECT_TRUE(fs::exists(out / "table1.png"));
+  // Every cell has calibrated scores, so the same report of them is written beside it.
+  std::ifstream calibrated_in(out / "table1_calibrated.md");
+  const std::string calibrated_md(std::istreambuf_iterator<char>(calibrated_in), {});
+  EXPECT_NE(calibrated_md.find("the widths calibrated"), std::string::npos) << calibrated_md;
+  EXPECT_NE(calibrated_md.find("| rggcnn2 | ggcnn2 | 0.5 | 1 | 10 |"), std::string::npos)
+      << calibrated_md;
+  EXPECT_TRUE(fs::exists(out / "table1_calibrated.json"));
+  EXPECT_TRUE(fs::exists(out / "table1_calibrated.png"));
 }
 
 TEST_F(CrossValidatedSweep, ACellMissingAFoldIsMarkedIncomplete) {

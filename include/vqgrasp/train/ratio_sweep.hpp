@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,14 @@ struct ImageOutcome {
   bool success = false;
 };
 
+/// A cell's test images scored again with the width calibration its best checkpoint stores.
+struct CalibratedScores {
+  double width_calibration = 1;  ///< 1 when the checkpoint stores none
+  double accuracy = 0, ci_low = 0, ci_high = 0;
+  std::size_t successes = 0;
+  std::vector<ImageOutcome> per_image;  ///< in test order
+};
+
 /// One finished cell: a model at a ratio, a seed and a fold.
 struct SweepCell {
   std::string model;
@@ -60,7 +69,9 @@ struct SweepCell {
   double best_val_accuracy = -1;  ///< -1 without validation
   int grasp_epochs = 0;           ///< phase-2 epochs run (fewer than asked when stopped early)
   double seconds = 0;             ///< phase 2's epochs and scoring (phase 1 is the fold's, shared)
-  std::vector<ImageOutcome> per_image;  ///< in test order
+  std::vector<ImageOutcome> per_image;  ///< in test order, the widths uncalibrated
+  /// The same images with the widths calibrated; none in cells written before it was recorded.
+  std::optional<CalibratedScores> calibrated;
   /// The options it was trained with (compact JSON of every TrainOptions field but the worker
   /// count and the VQ-VAE's path); empty for a cell written before they were recorded.
   std::string options;
@@ -68,7 +79,9 @@ struct SweepCell {
 
 /// {"model", "ratio", "seed", "fold", "accuracy", "ci95": [low, high], "images", "successes",
 ///  "labelled_images", "best_val_accuracy", "grasp_epochs", "seconds",
-///  "per_image": [{"id", "success"}], "options": {...}}, compact ("options" only when known).
+///  "per_image": [{"id", "success"}], "calibrated": {"width_calibration", "accuracy", "ci95",
+///  "successes", "per_image"}, "options": {...}}, compact ("calibrated" and "options" only when
+///  known).
 std::string sweep_cell_json(const SweepCell& cell);
 
 /// One phase 1 of the sweep (a seed's and a fold's).

@@ -64,7 +64,8 @@ struct PairedComparison {
 std::vector<PairedComparison> paired_comparisons(const SweepResult& result);
 
 /// Writes table1.md, table1.json and table1.png into `out` (atomically; FileError naming the
-/// file when one cannot be written).
+/// file when one cannot be written); when every cell has calibrated scores, also
+/// table1_calibrated.md, .json and .png: the same report of those.
 void write_sweep_report(const std::filesystem::path& out, const SweepResult& result,
                         const SweepOptions& options, const SweepContext& context);
 
