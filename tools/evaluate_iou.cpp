@@ -1,16 +1,20 @@
 // evaluate_iou: scores grasp predictions on a Cornell folder with the rectangle metric (IoU > 0.25
 // within 30 degrees), from a folder of prediction files or a checkpoint, and reports accuracy
 // with a Wilson 95% interval; --out writes per-image CSV/JSON and overlay PNGs (and, for a
-// checkpoint, its grasps as prediction files that --predictions can score again).
+// checkpoint, its grasps as prediction files that --predictions can score again);
+// --write-calibrated copies the checkpoint with the width calibration these images call for.
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 
+#include <nlohmann/json.hpp>
 #include "dataset_cli.hpp"
 #include "detection_cli.hpp"
 #include "tool_app.hpp"
+
 #include "vqgrasp/data/dataset.hpp"
+#include "vqgrasp/data/preprocessing.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
 #include "vqgrasp/data/split_spec.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
@@ -19,6 +23,7 @@
 #include "vqgrasp/detect/prediction_files.hpp"
 #include "vqgrasp/grasp/overlay.hpp"
 #include "vqgrasp/io/png_file.hpp"
+#include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/support/atomic_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -33,6 +38,22 @@ std::vector<std::size_t> select(const data::GraspDataset& dataset, const std::st
   } catch (const ValueError& e) {
     throw UsageError(e.what());
   }
+}
+
+// A copy of the detector's checkpoint whose width calibration, times the one used, brings the
+// median opening ratio of `evaluation` to 1.
+void write_calibrated(const fs::path& checkpoint, const detect::GraspDetector& detector,
+                      const detect::Evaluation& evaluation, const std::string& out) {
+  const detect::OpeningRatios& ratios = evaluation.opening_ratios;
+  if (ratios.images == 0)
+    throw Error("--write-calibrated: no image has a detection to measure the opening on");
+  models::CheckpointInfo info;
+  const std::shared_ptr<models::Model> model = models::load_model(checkpoint, &info);
+  const double calibration = detector.options().width_calibration / ratios.median;
+  info.extra[data::kWidthCalibrationKey] = nlohmann::json(calibration).dump();
+  models::save_checkpoint(out, *model, info);
+  std::cerr << "evaluate_iou: width calibration " << calibration << " (the median opening ratio "
+            << ratios.median << " over " << ratios.images << " images) -> " << out << "\n";
 }
 
 }  // namespace
@@ -85,6 +106,10 @@ int main(int argc, char** argv) {
                  "factor on the width scale (default 0: the checkpoint's, found on the validation "
                  "images in training; 1: none)")
       ->check(CLI::Range(0.0, 100.0));
+  std::string calibrated_out;
+  app.add_option("--write-calibrated", calibrated_out,
+                 "write a copy of --checkpoint whose width calibration makes the median opening "
+                 "ratio on these images 1 (calibrate a released network on labelled images)");
   app.add_flag("--json", json, "print one JSON object on stdout");
   return tools::run_tool(app, argc, argv, [&] {
     const data::GraspDataset dataset = tools::open_dataset(
@@ -99,6 +124,8 @@ int main(int argc, char** argv) {
       detector_options.window = detect::WindowPlacement::kRoundedCorners;
     }
 
+    if (!calibrated_out.empty() && checkpoint.empty())
+      throw UsageError("--write-calibrated needs --checkpoint");
     std::vector<std::size_t> images;
     detect::Predictor predict;
     std::optional<detect::GraspDetector> detector;
@@ -172,6 +199,8 @@ int main(int argc, char** argv) {
       write_text_atomically(fs::path(out_dir) / "results.json",
                             detect::to_json(evaluation, 2) + "\n");
     }
+    if (!calibrated_out.empty())
+      write_calibrated(tools::checkpoint_file(checkpoint), *detector, evaluation, calibrated_out);
     if (json)
       std::cout << detect::to_json(evaluation) << "\n";
     else

@@ -95,7 +95,8 @@ TEST_F(CheckpointTools, EvaluateIouScoresTheCheckpointsHeldOutImages) {
 }
 
 // A width calibration in the checkpoint scales every detected opening (the same grasps, so the
-// opening ratios halve); --width-calibration 1 scores the raw widths.
+// opening ratios halve); --width-calibration 1 scores the raw widths; --write-calibrated stores
+// the calibration that makes the median ratio 1 (only for a checkpoint).
 TEST_F(CheckpointTools, EvaluateIouAppliesTheStoredWidthCalibration) {
   models::CheckpointInfo info;
   const std::shared_ptr<models::Model> model = models::load_model(kCheckpoint, &info);
@@ -115,6 +116,24 @@ TEST_F(CheckpointTools, EvaluateIouAppliesTheStoredWidthCalibration) {
   const double calibrated = median_ratio("", "x calibration 0.5");
   const double raw = median_ratio(" --width-calibration 1", "x calibration 1");
   EXPECT_NEAR(calibrated, 0.5 * raw, 1e-5 * raw);
+
+  // --write-calibrated: a copy whose calibration brings these images' median ratio to 1.
+  const fs::path written = dir_ / "written.safetensors";
+  median_ratio(" --write-calibrated " + quoted(written), "width calibration");
+  const double factor =
+      std::stod(models::read_checkpoint_info(written).extra.at("width_calibration"));
+  EXPECT_NEAR(factor, 0.5 / calibrated, 1e-9 * factor);
+  const testing::ToolRun check =
+      testing::run_tool("evaluate_iou", "--data " + quoted(kCornell) + " --checkpoint " +
+                                            quoted(written) + " --split kfold:5:0 --json");
+  ASSERT_EQ(check.status, 0) << check.err;
+  EXPECT_NEAR(Json::parse(check.out)["opening_ratio"]["median"].get<double>(), 1.0, 1e-5);
+  const testing::ToolRun refused = testing::run_tool(
+      "evaluate_iou", "--data " + quoted(kCornell) + " --predictions " + quoted(kCornell) +
+                          " --write-calibrated " + quoted(written));
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.err.find("--write-calibrated needs --checkpoint"), std::string::npos)
+      << refused.err;
 }
 
 TEST_F(CheckpointTools, PredictGraspTextAndErrors) {
