@@ -14,16 +14,15 @@
 #include "tool_app.hpp"
 
 #include "vqgrasp/data/dataset.hpp"
-#include "vqgrasp/data/preprocessing.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
 #include "vqgrasp/data/split_spec.hpp"
 #include "vqgrasp/data/synthetic_dataset.hpp"
 #include "vqgrasp/detect/detector.hpp"
 #include "vqgrasp/detect/evaluation.hpp"
 #include "vqgrasp/detect/prediction_files.hpp"
+#include "vqgrasp/detect/width_calibration.hpp"
 #include "vqgrasp/grasp/overlay.hpp"
 #include "vqgrasp/io/png_file.hpp"
-#include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/support/atomic_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -44,16 +43,14 @@ std::vector<std::size_t> select(const data::GraspDataset& dataset, const std::st
 // median opening ratio of `evaluation` to 1.
 void write_calibrated(const fs::path& checkpoint, const detect::GraspDetector& detector,
                       const detect::Evaluation& evaluation, const std::string& out) {
-  const detect::OpeningRatios& ratios = evaluation.opening_ratios;
-  if (ratios.images == 0)
+  const std::optional<double> calibration =
+      detect::width_calibration(evaluation, detector.options().width_calibration);
+  if (!calibration)
     throw Error("--write-calibrated: no image has a detection to measure the opening on");
-  models::CheckpointInfo info;
-  const std::shared_ptr<models::Model> model = models::load_model(checkpoint, &info);
-  const double calibration = detector.options().width_calibration / ratios.median;
-  info.extra[data::kWidthCalibrationKey] = nlohmann::json(calibration).dump();
-  models::save_checkpoint(out, *model, info);
-  std::cerr << "evaluate_iou: width calibration " << calibration << " (the median opening ratio "
-            << ratios.median << " over " << ratios.images << " images) -> " << out << "\n";
+  detect::write_width_calibration(checkpoint, *calibration, out);
+  std::cerr << "evaluate_iou: width calibration " << *calibration << " (the median opening ratio "
+            << evaluation.opening_ratios.median << " over " << evaluation.opening_ratios.images
+            << " images) -> " << out << "\n";
 }
 
 }  // namespace

@@ -75,8 +75,6 @@ void RunFolder::save_epoch(const models::Model& model, const optim::Optimizer& o
     if (!accuracy || *accuracy >= best_val_accuracy(before)) {
       models::CheckpointInfo best = info;
       if (accuracy) best.extra["val_accuracy"] = nlohmann::json(*accuracy).dump();
-      if (const std::optional<double> ratio = record.metric("val_opening_ratio"))
-        best.extra[data::kWidthCalibrationKey] = nlohmann::json(1.0 / *ratio).dump();
       best.extra.erase("history");
       models::save_checkpoint(dir_ / kBestCheckpoint, model, best);
     }

@@ -16,6 +16,7 @@
 #include "vqgrasp/data/loader.hpp"
 #include "vqgrasp/detect/detector.hpp"
 #include "vqgrasp/detect/evaluation.hpp"
+#include "vqgrasp/detect/width_calibration.hpp"
 #include "vqgrasp/models/cascade.hpp"
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/models/registry.hpp"
@@ -297,6 +298,20 @@ void load_pretrained(models::Cascade& cascade, const std::filesystem::path& path
   }
 }
 
+// The width calibration of best.safetensors, measured on every image whose labels the run used
+// (the labelled share and validation: ~9 validation images alone gave factors 30 % off on real
+// folds, docs/accuracy.md §18) and stored in it; none when nothing there has a detection.
+void calibrate_best_width(const data::GraspDataset& dataset, const TrainingRun& run,
+                          const std::filesystem::path& dir) {
+  const std::filesystem::path best = dir / kBestCheckpoint;
+  if (!std::filesystem::exists(best)) return;
+  std::vector<std::size_t> labelled = run.partition.labelled;
+  labelled.insert(labelled.end(), run.validation.begin(), run.validation.end());
+  if (const std::optional<double> calibration =
+          detect::measure_width_calibration(best, dataset, labelled))
+    detect::write_width_calibration(best, *calibration, best);
+}
+
 TrainingRun run_training(const data::GraspDataset& dataset, const std::vector<std::size_t>& train,
                          const TrainOptions& options, const RunOutput& output,
                          const EpochCallback& on_epoch, const Communicator& ranks,
@@ -436,22 +451,16 @@ TrainingRun run_training(const data::GraspDataset& dataset, const std::vector<st
       [&]() -> Metrics {
         if (run.validation.empty()) return {};
         // The root scores the validation images and tells the other ranks (same weights).
-        std::vector<double> scores(4, 0.0);
+        std::vector<double> scores(3, 0.0);
         if (ranks.is_root()) {
           const detect::Evaluation e = validate(dataset, run.validation, run.model, options);
-          scores = {e.summary.accuracy, e.summary.ci95.low, e.summary.ci95.high,
-                    e.opening_ratios.median};
+          scores = {e.summary.accuracy, e.summary.ci95.low, e.summary.ci95.high};
         }
         ranks.broadcast(scores);
-        Metrics metrics{
-            {"val_accuracy", scores[0]}, {"val_ci_low", scores[1]}, {"val_ci_high", scores[2]}};
-        // Detected to true opening (median; NaN without a detection): the best checkpoint's
-        // width calibration is its inverse.
-        if (std::isfinite(scores[3]) && scores[3] > 0)
-          metrics.push_back({"val_opening_ratio", scores[3]});
-        return metrics;
+        return {{"val_accuracy", scores[0]}, {"val_ci_low", scores[1]}, {"val_ci_high", scores[2]}};
       },
       run, context);
+  if (go_on && folder) calibrate_best_width(dataset, run, output.dir);
   return finish(go_on);
 }
 }  // namespace

@@ -17,6 +17,7 @@
 #include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
 #include "vqgrasp/detect/evaluation.hpp"
+#include "vqgrasp/detect/width_calibration.hpp"
 #include "vqgrasp/support/units.hpp"
 
 namespace vqgrasp {
@@ -243,6 +244,11 @@ TEST_F(EvaluateIou, OpeningRatiosCompareTheTopDetectionWithTheNearestTruth) {
   const Json j = Json::parse(detect::to_json(e));
   EXPECT_NEAR(j["opening_ratio"]["median"].get<double>(), 1.5, 1e-9);
   EXPECT_TRUE(j["per_image"][4]["opening_ratio"].is_null());
+  // The width calibration these images call for: the calibration used over the median ratio;
+  // none from the image without a detection alone.
+  EXPECT_NEAR(detect::width_calibration(e).value_or(0), 1 / 1.5, 1e-9);
+  EXPECT_NEAR(detect::width_calibration(e, 0.5).value_or(0), 0.5 / 1.5, 1e-9);
+  EXPECT_FALSE(detect::width_calibration(detect::evaluate(dataset, {4}, predict)).has_value());
 }
 
 TEST_F(EvaluateIou, PredictionFilesHaveNoQPeaks) {

@@ -12,14 +12,13 @@
 #include "small_run.hpp"
 #include "vqgrasp/data/inputs.hpp"
 #include "vqgrasp/detect/detector.hpp"
+#include "vqgrasp/detect/width_calibration.hpp"
 #include "vqgrasp/io/safetensors.hpp"
 #include "vqgrasp/models/cascade.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/factory.hpp"
-#include "vqgrasp/optim/adam.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/train/report.hpp"
-#include "vqgrasp/train/run_folder.hpp"
 #include "vqgrasp/train/two_phase.hpp"
 
 namespace vqgrasp::train {
@@ -168,59 +167,38 @@ TEST(TwoPhase, ValidationImagesAreHeldBackAndScoredAfterEveryGraspEpoch) {
   EXPECT_THROW(train_two_phase(small_dataset(), train, o), ValueError);
 }
 
-// Each validation with a detection records the median ratio of detected to true opening, and
-// best.safetensors stores its inverse as the width calibration the detector applies: for the
-// epoch it was saved at (the last whose accuracy is at least every earlier one's), or none when
-// that epoch detected nothing. The run's tiny model detects on some epochs only, so the saved
-// history is also written directly, the best epoch with and then without a ratio.
-TEST(TwoPhase, TheBestCheckpointStoresTheWidthCalibrationOfItsEpoch) {
-  const auto calibration = [](const std::filesystem::path& dir) -> std::optional<double> {
-    const models::CheckpointInfo info = models::read_checkpoint_info(dir / "best.safetensors");
-    const auto it = info.extra.find("width_calibration");
-    if (it == info.extra.end()) return std::nullopt;
-    EXPECT_EQ(detect::GraspDetector(dir / "best.safetensors").options().width_calibration,
-              std::stod(it->second));
-    return std::stod(it->second);
-  };
+// After phase 2, best.safetensors gets the width calibration measured on every image whose
+// labels the run used (the labelled share and validation), and the detector applies it. Phase 2
+// starts from the PyTorch GGCNN2 fixture at learning rate 0, which detects grasps on the real
+// Cornell images (test_predict_grasp), so there is an opening to measure.
+TEST(TwoPhase, TheBestCheckpointStoresTheWidthCalibrationOfItsLabelledImages) {
+  const std::filesystem::path cornell =
+      std::filesystem::path(VQG_SHARED_DATA_DIR) / "cornell" / "01";
+  if (!std::filesystem::exists(cornell)) GTEST_SKIP() << "no real Cornell samples at " << cornell;
+  const data::GraspDataset dataset(cornell);
   TrainOptions o = small_options();
   o.model = "ggcnn2";
+  o.init = std::filesystem::path(VQG_FIXTURE_DIR) / "models" / "ggcnn2_checkpoint.safetensors";
+  o.sample.crop = {};  // 300 x 300, as test_predict_grasp detects
+  o.labelled_ratio = 1;
   o.validation_share = 0.25;
-  std::vector<std::size_t> train(8);
+  o.grasp_epochs = 1;
+  o.grasp_batches_per_epoch = 1;
+  o.grasp_learning_rate = 0;
+  std::vector<std::size_t> train(12);
   for (std::size_t i = 0; i < train.size(); ++i) train[i] = i;
   RunOutput output;
   output.dir = testing::process_scratch_folder() / "width-calibration";
-  const TrainingRun run = train_two_phase(small_dataset(), train, o, output);
-  const EpochRecord* saved = nullptr;
-  double best = -1;
-  for (const EpochRecord& r : run.history) {
-    const std::optional<double> accuracy = r.metric("val_accuracy");
-    ASSERT_TRUE(accuracy.has_value());
-    if (*accuracy >= best) saved = &r;
-    best = std::max(best, *accuracy);
-    if (const std::optional<double> ratio = r.metric("val_opening_ratio")) EXPECT_GT(*ratio, 0);
-  }
-  ASSERT_NE(saved, nullptr);
-  const std::optional<double> ratio = saved->metric("val_opening_ratio");
-  const std::optional<double> stored = calibration(output.dir);
-  ASSERT_EQ(stored.has_value(), ratio.has_value());
-  if (ratio) EXPECT_EQ(*stored, 1 / *ratio);
-
-  const auto model = models::make_model("ggcnn2", "{}");
-  optim::Adam adam(model->named_parameters());
-  RunOutput direct;
-  direct.dir = testing::process_scratch_folder() / "width-calibration-direct";
-  RunFolder folder(direct, o, "8 images");
-  std::vector<EpochRecord> history(2);
-  for (int i = 0; i < 2; ++i) history[i].phase = "grasp", history[i].epoch = i + 1;
-  history[0].metrics = {{"val_accuracy", 0.5}, {"val_opening_ratio", 1.6}};
-  history[1].metrics = {{"val_accuracy", 0.25}, {"val_opening_ratio", 0.5}};
-  folder.save_epoch(*model, adam, {history[0]}, "{}");
-  EXPECT_EQ(calibration(direct.dir), 1 / 1.6);
-  folder.save_epoch(*model, adam, history, "{}");  // worse: best.safetensors stays
-  EXPECT_EQ(calibration(direct.dir), 1 / 1.6);
-  history[1].metrics = {{"val_accuracy", 0.75}};  // better, but nothing detected
-  folder.save_epoch(*model, adam, history, "{}");
-  EXPECT_EQ(calibration(direct.dir), std::nullopt);
+  const TrainingRun run = train_two_phase(dataset, train, o, output);
+  const std::filesystem::path best = output.dir / "best.safetensors";
+  std::vector<std::size_t> labelled = run.partition.labelled;
+  labelled.insert(labelled.end(), run.validation.begin(), run.validation.end());
+  const std::optional<double> measured = detect::measure_width_calibration(best, dataset, labelled);
+  ASSERT_TRUE(measured.has_value()) << "nothing detected on the labelled images";
+  EXPECT_GT(*measured, 0);
+  const models::CheckpointInfo info = models::read_checkpoint_info(best);
+  EXPECT_EQ(std::stod(info.extra.at("width_calibration")), *measured);
+  EXPECT_EQ(detect::GraspDetector(best).options().width_calibration, *measured);
 }
 
 TEST(TwoPhase, EpochsSinceBestCountsTheGraspEpochsThatDidNotRaiseIt) {
