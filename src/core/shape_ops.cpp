@@ -6,6 +6,7 @@
 
 #include "shape_helpers.hpp"
 #include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/op_trace.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp {
@@ -138,12 +139,51 @@ Tensor narrow(const Tensor& x, std::int64_t dim, std::int64_t start, std::int64_
   const std::int64_t in_row = size * inner, out_row = length * inner, skip = start * inner;
   for (std::int64_t o = 0; o < outer; ++o)
     std::copy_n(x.data() + o * in_row + skip, out_row, out.data() + o * out_row);
+  if (op_trace::active())
+    op_trace::record({"Slice",
+                      {x, op_trace::Input::int64s({start}),
+                       op_trace::Input::int64s({start + length}), op_trace::Input::int64s({d})},
+                      out,
+                      {}});
   return autograd::record(
       out, "narrow", {x},
       [in = x.shape(), outer, in_row, out_row, skip](const Tensor& g, const auto&) {
         Tensor grad = Tensor::zeros(in);
         for (std::int64_t o = 0; o < outer; ++o)
           std::copy_n(g.data() + o * out_row, out_row, grad.data() + o * in_row + skip);
+        return std::vector<Tensor>{grad};
+      });
+}
+
+Tensor zero_pad(const Tensor& x, std::int64_t dim, std::int64_t before, std::int64_t after) {
+  const std::int64_t d = detail::normalise_dim(dim, x.dim(), "zero_pad", x.shape());
+  if (before < 0 || after < 0)
+    throw ShapeError("zero_pad: " + std::to_string(before) + " and " + std::to_string(after) +
+                     " entries to add to dim " + std::to_string(dim));
+  if (before == 0 && after == 0) return x;
+  const std::int64_t size = x.shape()[static_cast<std::size_t>(d)];
+  const std::int64_t outer = detail::outer_size(x.shape(), d),
+                     inner = detail::inner_size(x.shape(), d);
+  Shape out_shape = x.shape();
+  out_shape[static_cast<std::size_t>(d)] = before + size + after;
+  Tensor out = Tensor::zeros(out_shape);
+  const std::int64_t in_row = size * inner, out_row = (before + size + after) * inner,
+                     skip = before * inner;
+  for (std::int64_t o = 0; o < outer; ++o)
+    std::copy_n(x.data() + o * in_row, in_row, out.data() + o * out_row + skip);
+  if (op_trace::active()) {
+    // ONNX's pads: every dim's count before, then every dim's count after.
+    std::vector<std::int64_t> pads(2 * static_cast<std::size_t>(x.dim()), 0);
+    pads[static_cast<std::size_t>(d)] = before;
+    pads[static_cast<std::size_t>(d + x.dim())] = after;
+    op_trace::record({"Pad", {x, op_trace::Input::int64s(pads)}, out, {}});
+  }
+  return autograd::record(
+      out, "zero_pad", {x},
+      [in = x.shape(), outer, in_row, out_row, skip](const Tensor& g, const auto&) {
+        Tensor grad = Tensor::empty(in);
+        for (std::int64_t o = 0; o < outer; ++o)
+          std::copy_n(g.data() + o * out_row + skip, in_row, grad.data() + o * in_row);
         return std::vector<Tensor>{grad};
       });
 }

@@ -23,20 +23,6 @@ SidePadding padding_to_kept_side(std::int64_t side) {
   return {missing / 2, missing - missing / 2};
 }
 
-Tensor zero_pad(const Tensor& x, std::int64_t dim, SidePadding pad) {
-  if (pad.before + pad.after == 0) return x;
-  const auto zeros = [&](std::int64_t length) {
-    Shape shape = x.shape();
-    shape[static_cast<std::size_t>(dim)] = length;
-    return Tensor::zeros(shape);
-  };
-  std::vector<Tensor> parts;
-  if (pad.before > 0) parts.push_back(zeros(pad.before));
-  parts.push_back(x);
-  if (pad.after > 0) parts.push_back(zeros(pad.after));
-  return concat(parts, dim);
-}
-
 Tensor crop(const Tensor& map, SidePadding rows, SidePadding cols, std::int64_t height,
             std::int64_t width) {
   if (rows.before + rows.after + cols.before + cols.after == 0) return map;
@@ -78,7 +64,8 @@ grasp::NetworkMaps<Tensor> GGCNN::forward(const Tensor& x) {
   if (x.dim() != 4) throw ShapeError("GGCNN: input must be [N, C, H, W]");
   const std::int64_t height = x.size(2), width = x.size(3);
   const SidePadding rows = padding_to_kept_side(height), cols = padding_to_kept_side(width);
-  Tensor y = relu((*conv1_)(zero_pad(zero_pad(x, 2, rows), 3, cols)));
+  Tensor y = relu(
+      (*conv1_)(zero_pad(zero_pad(x, 2, rows.before, rows.after), 3, cols.before, cols.after)));
   y = relu((*conv2_)(y));
   y = relu((*conv3_)(y));
   y = relu((*convt1_)(y));

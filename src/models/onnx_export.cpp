@@ -86,8 +86,8 @@ io::OnnxModel onnx_graph(Model& model, const std::vector<std::int64_t>& input_sh
         throw Error("ONNX export of " + model.name() + ": input " + std::to_string(i) + " of " +
                     traced.op_type + " (node " + std::to_string(k) +
                     ") comes from an op ONNX export does not know (it knows Conv, "
-                    "ConvTranspose, BatchNormalization, Relu, MaxPool, Resize, Add and the "
-                    "vector quantizer)");
+                    "ConvTranspose, BatchNormalization, Relu, MaxPool, Resize, Add, Pad, Slice "
+                    "and the vector quantizer)");
       }
     }
     const auto named = output_names.find(traced.output.impl().get());

@@ -72,6 +72,8 @@ TEST(Gradcheck, ShapeOpsIndexAndMatmul) {
   expect_gradients([](const auto& in) { return concat({in[0], in[1]}, 1); }, {x, y});
   expect_gradients([](const auto& in) { return narrow(in[0], 1, 1, 2); }, {x});
   expect_gradients([](const auto& in) { return narrow(in[0], -1, 3, 1); }, {x});
+  expect_gradients([](const auto& in) { return zero_pad(in[0], 1, 2, 1); }, {x});
+  expect_gradients([](const auto& in) { return zero_pad(in[0], -1, 0, 3); }, {x});
   Tensor rows = leaf({5, 3}, gen);
   const Tensor index = Tensor::from_vector({4}, {4, 0, 4, 2});
   expect_gradients([index](const auto& in) { return index_select(in[0], 0, index); }, {rows});

@@ -102,6 +102,10 @@ TEST(Tensor, ShapeOpsForward) {
   EXPECT_EQ(narrow(c, 0, 1, 1).to_vector(), (std::vector<float>{4, 5, 6, 9}));
   EXPECT_THROW(narrow(c, 1, 3, 2), ShapeError);
   EXPECT_THROW(narrow(c, 1, -1, 1), ShapeError);
+  EXPECT_EQ(zero_pad(a, 1, 1, 2).to_vector(),
+            (std::vector<float>{0, 1, 2, 3, 0, 0, 0, 4, 5, 6, 0, 0}));
+  EXPECT_EQ(zero_pad(a, 0, 0, 1).shape(), (Shape{3, 3}));
+  EXPECT_THROW(zero_pad(a, 1, -1, 0), ShapeError);
   Tensor rows = index_select(a, 0, Tensor::from_vector({3}, {1, 1, 0}));
   EXPECT_EQ(rows.to_vector(), (std::vector<float>{4, 5, 6, 4, 5, 6, 1, 2, 3}));
   EXPECT_THROW(index_select(a, 0, Tensor::from_vector({1}, {2})), ShapeError);

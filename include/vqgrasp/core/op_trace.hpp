@@ -1,10 +1,10 @@
 // An op trace for export: while a Trace is open in a thread, each op that other runtimes know
 // (conv2d, conv_transpose2d, batch_norm2d in evaluation, relu, max_pool2d, upsample_bilinear2d,
-// add) records one node in ONNX terms: its ONNX op type, its input and output tensors and its
-// attributes; a layer made of other steps (the vector quantizer) records its own nodes, with a
-// fresh tensor standing for each intermediate value. The ONNX exporter (models/onnx_export) turns a
-// traced forward pass into a graph; a value that no traced op made is how it finds an op it cannot
-// export. With no Trace open an op pays one pointer check.
+// add, zero_pad, narrow) records one node in ONNX terms: its ONNX op type, its input and output
+// tensors and its attributes; a layer made of other steps (the vector quantizer) records its own
+// nodes, with a fresh tensor standing for each intermediate value. The ONNX exporter
+// (models/onnx_export) turns a traced forward pass into a graph; a value that no traced op made is
+// how it finds an op it cannot export. With no Trace open an op pays one pointer check.
 #pragma once
 
 #include <cstdint>
