@@ -8,11 +8,9 @@
 #include <iostream>
 #include <optional>
 
-#include <nlohmann/json.hpp>
 #include "dataset_cli.hpp"
 #include "detection_cli.hpp"
 #include "tool_app.hpp"
-
 #include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
 #include "vqgrasp/data/split_spec.hpp"
@@ -99,9 +97,10 @@ int main(int argc, char** argv) {
   app.add_option("--size", detector_options.input_size,
                  "network input side (default: the checkpoint's, else the crop side)")
       ->check(CLI::Range(32, 4096));
-  app.add_option("--width-calibration", detector_options.width_calibration,
-                 "factor on the width scale (default 0: the checkpoint's, found on the validation "
-                 "images in training; 1: none)")
+  app.add_option(
+         "--width-calibration", detector_options.width_calibration,
+         "factor on the width scale (default 0: the checkpoint's, found on the labelled and "
+         "validation images in training; 1: none)")
       ->check(CLI::Range(0.0, 100.0));
   std::string calibrated_out;
   app.add_option("--write-calibrated", calibrated_out,
@@ -154,7 +153,7 @@ int main(int argc, char** argv) {
       images = split.empty() && !held_out.empty() && !other_dataset
                    ? data::select_ids(dataset, held_out)
                    : select(dataset, split);
-      predict = [&](const data::Sample& s) { return detect::detect_sample(*detector, s); };
+      predict = detect::detector_predictor(*detector);
     } else {
       images = select(dataset, split);
       const detect::PredictionFolder folder(predictions_dir);

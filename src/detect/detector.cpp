@@ -179,6 +179,12 @@ Detection GraspDetector::run(const cv::Mat& bgr, const cv::Mat& depth,
   return detection;
 }
 
+Predictor detector_predictor(const GraspDetector& detector) {
+  return [&detector](const data::Sample& sample) {
+    return std::optional<ImagePrediction>(detect_sample(detector, sample));
+  };
+}
+
 ImagePrediction detect_sample(const GraspDetector& detector, const data::Sample& sample) {
   const cv::Mat image = data::load_image(sample);
   const cv::Mat depth = data::needs_depth(detector.input()) ? data::load_depth(sample) : cv::Mat();

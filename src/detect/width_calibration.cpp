@@ -1,7 +1,6 @@
 // The width calibration: measured on labelled images, written into a checkpoint's metadata.
 #include "vqgrasp/detect/width_calibration.hpp"
 
-#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "vqgrasp/data/preprocessing.hpp"
@@ -22,9 +21,7 @@ std::optional<double> measure_width_calibration(const std::filesystem::path& che
   DetectorOptions raw_widths;
   raw_widths.width_calibration = 1;
   const GraspDetector detector(checkpoint, raw_widths);
-  return width_calibration(evaluate(dataset, images, [&](const data::Sample& sample) {
-    return std::optional<ImagePrediction>(detect_sample(detector, sample));
-  }));
+  return width_calibration(evaluate(dataset, images, detector_predictor(detector)));
 }
 
 void write_width_calibration(const std::filesystem::path& checkpoint, double calibration,

@@ -85,9 +85,6 @@ void check_test_images(const SweepCell& cell, const data::GraspDataset& dataset,
                                        " (another dataset or number of folds); use another --out");
 }
 
-}  // namespace
-
-namespace {
 json outcomes_json(const std::vector<ImageOutcome>& outcomes) {
   json images = json::array();
   for (const ImageOutcome& o : outcomes) images.push_back({{"id", o.id}, {"success", o.success}});
@@ -250,11 +247,8 @@ SweepCell train_cell(const data::GraspDataset& dataset, const data::Split& fold,
   const auto start = Clock::now();
   const auto score = [&](const detect::DetectorOptions& options) {
     const detect::GraspDetector detector(dir / kBestCheckpoint, options);
-    return std::pair{
-        detector.options().width_calibration,
-        detect::evaluate(dataset, fold.test, [&](const data::Sample& sample) {
-          return std::optional<detect::ImagePrediction>(detect::detect_sample(detector, sample));
-        })};
+    return std::pair{detector.options().width_calibration,
+                     detect::evaluate(dataset, fold.test, detect::detector_predictor(detector))};
   };
   const auto outcomes = [](const detect::Evaluation& e) {
     std::vector<ImageOutcome> outcomes;

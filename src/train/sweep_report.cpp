@@ -180,7 +180,7 @@ void write_report(const fs::path& out, const std::string& stem, bool calibrated,
   if (calibrated)
     md +=
         "Every cell scored again with the width calibration its best checkpoint stores (1 / "
-        "the median ratio of detected to true opening on its validation images; "
+        "the median ratio of detected to true opening on its labelled and validation images; "
         "docs/accuracy.md §18). The same checkpoints, uncalibrated: table1.md.\n\n";
   md += "Data `" + context.data + "`, " +
         (cross_validation

@@ -204,9 +204,8 @@ detect::Evaluation validate(const data::GraspDataset& dataset,
   d.input_size = options.sample.crop.output_size;
   d.post_process.width_scale = options.sample.width_scale;
   const detect::GraspDetector detector(std::dynamic_pointer_cast<models::GraspModel>(model), d);
-  const detect::Evaluation e = detect::evaluate(dataset, images, [&](const data::Sample& s) {
-    return std::optional<detect::ImagePrediction>(detect::detect_sample(detector, s));
-  });
+  const detect::Evaluation e =
+      detect::evaluate(dataset, images, detect::detector_predictor(detector));
   model->train();
   return e;
 }

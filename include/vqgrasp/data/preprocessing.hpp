@@ -1,6 +1,6 @@
 // The preprocessing a model was trained with, as checkpoint metadata: the input kind, the crop
 // side, the network input side, the width scale, the name of the input normalisation and the
-// width calibration found on validation. Training writes them; the detector reads them back, so
+// width calibration. Training writes them; the detector reads them back, so
 // an image is prepared exactly as in training.
 #pragma once
 
@@ -25,7 +25,7 @@ struct StoredPreprocessing {
   std::optional<double> width_scale;
   std::optional<std::string> normalisation;
   /// The factor detection multiplies the width scale by ("width_calibration"): 1 / the median
-  /// ratio of detected to true opening on the validation images of the epoch saved.
+  /// ratio of detected to true opening on the images whose labels training used.
   std::optional<double> width_calibration;
 };
 

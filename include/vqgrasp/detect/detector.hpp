@@ -36,7 +36,8 @@ struct DetectorOptions {
   /// Its width_scale 0: the checkpoint's ("width_scale"), else grasp::kDefaultWidthScale.
   grasp::PostProcessOptions post_process{0.0};
   /// The factor detection multiplies the width scale by; 0: the checkpoint's
-  /// ("width_calibration", which training finds on its validation images), else 1 (none).
+  /// ("width_calibration", which training finds on its labelled and validation images), else 1
+  /// (none).
   double width_calibration = 0;
   grasp::PeakOptions peaks;  ///< peaks.max_peaks is the number of grasps returned
   WindowPlacement window = WindowPlacement::kMeanCentre;
@@ -103,5 +104,8 @@ class GraspDetector {
 /// the centre of its positive rectangles (options().window; the image centre when it has none),
 /// a Jacquard sample's whole image resized to the network side (Framing::kWholeImage).
 ImagePrediction detect_sample(const GraspDetector& detector, const data::Sample& sample);
+
+/// detect_sample with `detector` as evaluate's predictor (the detector must outlive it).
+Predictor detector_predictor(const GraspDetector& detector);
 
 }  // namespace vqgrasp::detect
