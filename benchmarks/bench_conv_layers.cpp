@@ -63,6 +63,10 @@ constexpr Layer kLayers[] = {
     {"dil4_5x5_32to32_75", 32, 32, 75, 5, 8, 4},
     {"conv3x3_32to16_150", 32, 16, 150, 3, 1, 1},
     {"conv3x3_16to16_300", 16, 16, 300, 3, 1, 1},
+    // The VQ-VAE's and GR-ConvNet3's 3x3 convolutions at 300 px: their wide layer and the
+    // VQ-VAE's residual blocks.
+    {"conv3x3_128to128_75", 128, 128, 75, 3, 1, 1},
+    {"conv3x3_128to32_75", 128, 32, 75, 3, 1, 1},
     // GGCNN2's four 1x1 heads: one output channel each, or the four as one conv.
     {"head1x1_16to1_300", 16, 1, 300, 1, 0, 1},
     {"heads1x1_16to4_300", 16, 4, 300, 1, 0, 1},

@@ -1,6 +1,8 @@
 // conv2d and conv_transpose2d: shape checks, the kernel calls, and their backward functions.
 #include "vqgrasp/core/conv.hpp"
 
+#include <Eigen/Core>
+
 #include "conv_kernels.hpp"
 #include "vqgrasp/core/autograd.hpp"
 #include "vqgrasp/core/op_trace.hpp"
@@ -24,18 +26,14 @@ void check_bias(const Tensor& bias, std::int64_t channels, const char* op, const
                      std::to_string(channels) + "])");
 }
 
-// Sum of g [N, C, H, W] over N, H, W.
+// Sum of g [N, C, H, W] over N, H, W: each plane by Eigen's vectorised sum, the planes in double.
 Tensor channel_sums(const Tensor& g) {
   const std::int64_t n = g.size(0), c = g.size(1), plane = g.size(2) * g.size(3);
   Tensor out = Tensor::empty({c});
   for (std::int64_t k = 0; k < c; ++k) {
     double total = 0.0;
-    for (std::int64_t b = 0; b < n; ++b) {
-      const float* p = g.data() + (b * c + k) * plane;
-      float partial = 0.0f;
-      for (std::int64_t e = 0; e < plane; ++e) partial += p[e];
-      total += partial;
-    }
+    for (std::int64_t b = 0; b < n; ++b)
+      total += Eigen::Map<const Eigen::ArrayXf>(g.data() + (b * c + k) * plane, plane).sum();
     out.data()[k] = static_cast<float>(total);
   }
   return out;

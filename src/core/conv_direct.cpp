@@ -76,12 +76,14 @@ void fill_band(const ConvGeometry& g, const float* image, std::int64_t y0, const
 }
 
 // One block of output channels at Vectors x kPacket adjacent output columns of one row: `in` is
-// the band at that row and column, `w` the block's packed weights. Writes `channels` (<= kBlock)
-// rows of `columns` values at `out`, `out_plane` apart.
-template <int Vectors>
+// the band at that row and column, `w` the block's packed weights; Width is the window's width
+// when it is not 0. Writes `channels` (<= kBlock) rows of `columns` values at `out`, `out_plane`
+// apart.
+template <int Vectors, int Width>
 void tile(const ConvGeometry& g, const PaddedBand& b, const float* in, const float* w,
           const float* bias, std::int64_t channels, std::int64_t columns, float* out,
           std::int64_t out_plane) {
+  const std::int64_t kernel_width = Width > 0 ? Width : g.kernel_width;
   Packet acc[kBlock][Vectors];
   for (std::int64_t o = 0; o < kBlock; ++o)
     for (int v = 0; v < Vectors; ++v)
@@ -89,7 +91,7 @@ void tile(const ConvGeometry& g, const PaddedBand& b, const float* in, const flo
   for (std::int64_t c = 0; c < g.image_channels; ++c)
     for (std::int64_t i = 0; i < g.kernel_height; ++i) {
       const float* row = in + c * b.plane() + i * g.dilation * b.width;
-      for (std::int64_t j = 0; j < g.kernel_width; ++j, w += kBlock) {
+      for (std::int64_t j = 0; j < kernel_width; ++j, w += kBlock) {
         Packet x[Vectors];
         for (int v = 0; v < Vectors; ++v)
           x[v] = Eigen::internal::ploadu<Packet>(row + j * g.dilation + v * kPacket);
@@ -113,6 +115,17 @@ void tile(const ConvGeometry& g, const PaddedBand& b, const float* in, const flo
     }
 }
 
+// tile's instances for a window width: 3 and 5 fixed at compile time (their tap loops unrolled:
+// 1.3-1.6x faster at 3x3, measured), any other width read from the geometry.
+using Tile = void (*)(const ConvGeometry&, const PaddedBand&, const float*, const float*,
+                      const float*, std::int64_t, std::int64_t, float*, std::int64_t);
+template <int Vectors>
+Tile tile_for(std::int64_t kernel_width) {
+  if (kernel_width == 3) return tile<Vectors, 3>;
+  if (kernel_width == 5) return tile<Vectors, 5>;
+  return tile<Vectors, 0>;
+}
+
 // Every output of rows [y0, y1) of output channel block k from the band.
 void band_rows(const ConvGeometry& g, const PaddedBand& b, const float* band, const float* packed,
                const float* bias, std::int64_t k, std::int64_t y0, std::int64_t y1, float* out) {
@@ -120,25 +133,41 @@ void band_rows(const ConvGeometry& g, const PaddedBand& b, const float* band, co
   const float* w = packed + k * g.patch_size() * kBlock;
   const float* tile_bias = bias != nullptr ? bias + k * kBlock : nullptr;
   float* tile_out = out + k * kBlock * g.column_plane();
+  const Tile wide = tile_for<kWide>(g.kernel_width), narrow = tile_for<1>(g.kernel_width);
   for (std::int64_t y = y0; y < y1; ++y) {
     const float* in = band + (y - y0) * b.width;
     float* row_out = tile_out + y * g.column_width;
     std::int64_t x = 0;
     for (; x + kWide * kPacket <= g.column_width; x += kWide * kPacket)
-      tile<kWide>(g, b, in + x, w, tile_bias, channels, kWide * kPacket, row_out + x,
-                  g.column_plane());
+      wide(g, b, in + x, w, tile_bias, channels, kWide * kPacket, row_out + x, g.column_plane());
     for (; x < g.column_width; x += kPacket)
-      tile<1>(g, b, in + x, w, tile_bias, channels, g.column_width - x, row_out + x,
-              g.column_plane());
+      narrow(g, b, in + x, w, tile_bias, channels, g.column_width - x, row_out + x,
+             g.column_plane());
   }
+}
+
+// im2col copies each input value once per tap of the window, so the larger the window the more
+// the direct kernel saves. Measured (docs/performance.md): from 5x5 on it is faster on both
+// instruction sets; at 3x3 it is 1.3-2.1x faster with AVX-512's 3-vector tiles and, with AVX2's
+// 1-vector tiles, level with 16-32 channels and 0.8x with 128. The forward keeps im2col's at 3x3
+// all the same (docs/performance.md: with it the data-parallel test's EMA run drifts further);
+// the input gradient takes the direct kernel there on AVX-512.
+constexpr std::int64_t kMinimumForwardTaps = 25;
+constexpr std::int64_t kMinimumInputGradientTaps = kWide == 3 ? 9 : 25;
+
+// Whether the direct kernel serves a stride-1 forward of this window.
+bool direct_window(const ConvGeometry& g, std::int64_t minimum_taps) {
+  return g.stride == 1 && g.column_channels >= kBlock &&
+         g.kernel_height * g.kernel_width >= minimum_taps;
 }
 }  // namespace
 
-// im2col copies each input value once per tap of the window, so the larger the window the more
-// the direct kernel saves; measured (docs/performance.md), it is faster from 5x5 on and slower
-// at 3x3, where the GEMM of the copied columns wins.
+std::int64_t direct_backward_image_minimum_taps() {
+  return kMinimumInputGradientTaps;
+}
+
 bool direct_forward_applies(const ConvGeometry& g) {
-  return g.stride == 1 && g.column_channels >= kBlock && g.kernel_height * g.kernel_width >= 25;
+  return direct_window(g, kMinimumForwardTaps);
 }
 
 void direct_forward(const ConvGeometry& g, const float* image, const float* weight,
@@ -188,7 +217,7 @@ bool direct_backward_image_applies(const ConvGeometry& g) {
          g.padding <= g.dilation * (g.kernel_height - 1) &&
          g.column_height == g.image_height + 2 * g.padding - g.dilation * (g.kernel_height - 1) &&
          g.column_width == g.image_width + 2 * g.padding - g.dilation * (g.kernel_width - 1) &&
-         direct_forward_applies(adjoint_geometry(g));
+         direct_window(adjoint_geometry(g), kMinimumInputGradientTaps);
 }
 
 void direct_backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
@@ -262,7 +291,8 @@ constexpr WeightTile kWeightTiles[] = {weight_tile<1>, weight_tile<2>, weight_ti
 }  // namespace
 
 // Measured: 1.5x faster than im2col's for GGCNN2's 5x5 layers, level at 11x11 and dilation 2,
-// slower at 3x3 and dilation 4 (whose input rows the taps read are far apart).
+// slower at 3x3 (0.7-1.1x on AVX-512, so not taken there) and dilation 4 (whose input rows the taps
+// read are far apart).
 bool direct_backward_weight_applies(const ConvGeometry& g) {
   return direct_forward_applies(g) && g.dilation == 1;
 }

@@ -61,9 +61,11 @@ void phase_forward(const ConvGeometry& g, const float* image, const float* weigh
                    const float* bias, float* columns);
 /// backward_image of a stride-1 convolution with a square window whose output covers the whole
 /// input (the "same" and "valid" layers here), as direct_forward of the output gradient through
-/// the flipped, transposed window, where that forward applies (at least 8 image channels, 25
-/// taps).
+/// the flipped, transposed window: for at least 8 image channels and windows of
+/// direct_backward_image_minimum_taps() or more.
 bool direct_backward_image_applies(const ConvGeometry& g);
+/// 9 taps (3x3 windows) where there are 32 vector registers (AVX-512), 25 where there are 16.
+std::int64_t direct_backward_image_minimum_taps();
 void direct_backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
                            float* image_grad);
 /// image_grad = col2im(weight^T * column_grad) (overwritten): phase_backward_image or
@@ -90,8 +92,8 @@ void backward_weight(const ConvGeometry& g, const float* image, const float* col
 void im2col_backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
                             float* weight_grad);
 /// backward_weight summed in vector registers (conv_direct.cpp), for the stride-1 undilated
-/// convolutions direct_forward takes; direct_add_weight_gradient adds one image's (g.batch 1)
-/// and takes any stride-1 geometry with at least one output channel.
+/// convolutions direct_forward takes; direct_add_weight_gradient adds one
+/// image's (g.batch 1) and takes any stride-1 geometry with at least one output channel.
 bool direct_backward_weight_applies(const ConvGeometry& g);
 void direct_backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
                             float* weight_grad);

@@ -55,6 +55,27 @@ void pool_2x2_values(const float* in, std::int64_t W, std::int64_t Ho, std::int6
       o[ox] = nan_max(nan_max(r0[2 * ox], r0[2 * ox + 1]), nan_max(r1[2 * ox], r1[2 * ox + 1]));
   }
 }
+
+// Values and winners (offsets from `first`) of the same windows, tracked for the backward: the
+// scan order of unpadded_window, without branches, so that random data mispredicts none.
+void pool_2x2_winners(const float* in, std::int64_t W, std::int64_t Ho, std::int64_t Wo,
+                      std::int64_t first, float* out, std::int64_t* winners) {
+  for (std::int64_t oy = 0; oy < Ho; ++oy) {
+    const std::int64_t row = 2 * oy * W;
+    for (std::int64_t ox = 0; ox < Wo; ++ox) {
+      const std::int64_t origin = row + 2 * ox;
+      float best = in[origin];
+      std::int64_t best_index = origin;
+      for (const std::int64_t at : {origin + 1, origin + W, origin + W + 1}) {
+        const bool wins = beats(in[at], best);
+        best = wins ? in[at] : best;
+        best_index = wins ? at : best_index;
+      }
+      out[oy * Wo + ox] = best;
+      winners[oy * Wo + ox] = first + best_index;
+    }
+  }
+}
 }  // namespace
 
 Tensor max_pool2d(const Tensor& x, const MaxPool2dOptions& options) {
@@ -81,15 +102,19 @@ Tensor max_pool2d(const Tensor& x, const MaxPool2dOptions& options) {
 #pragma omp parallel for if (N * C > 1)
   for (std::int64_t plane = 0; plane < N * C; ++plane) {
     const float* in = px + plane * H * W;
-    if (!tracked && k == 2 && s == 2 && d == 1 && p == 0) {
-      pool_2x2_values(in, W, Ho, Wo, po + plane * Ho * Wo);
+    if (k == 2 && s == 2 && d == 1 && p == 0) {
+      if (tracked) {
+        pool_2x2_winners(in, W, Ho, Wo, plane * H * W, po + plane * Ho * Wo, pw + plane * Ho * Wo);
+      } else {
+        pool_2x2_values(in, W, Ho, Wo, po + plane * Ho * Wo);
+      }
       continue;
     }
     for (std::int64_t oy = 0; oy < Ho; ++oy)
       for (std::int64_t ox = 0; ox < Wo; ++ox) {
         float best = -std::numeric_limits<float>::infinity();
         std::int64_t best_index = -1;
-        if (p == 0) {  // every window inside the plane (GGCNN2's 2x2 windows)
+        if (p == 0) {  // every window inside the plane
           const std::int64_t origin = oy * s * W + ox * s;
           if (k == 2 && d == 1) {
             unpadded_window<2>(in, origin, W, k, d, best, best_index);

@@ -39,6 +39,19 @@ TEST(Autograd, NoGradScopeRecordsNothing) {
   EXPECT_TRUE(mul(x, 2.0f).requires_grad());
 }
 
+// PyTorch's rule for the winner of a window, which the backward routes the gradient to: the
+// first of equal maxima, and a NaN wins and is replaced by a later NaN.
+TEST(Autograd, MaxPoolGradientGoesToTheFirstTieAndTheLastNaN) {
+  const float nan = std::nanf("");
+  Tensor x = Tensor::from_vector({1, 1, 2, 4}, {1, 3, nan, 5, 3, 2, nan, 0}, true);
+  const Tensor y = max_pool2d(x);
+  const std::vector<float> values = y.to_vector();
+  EXPECT_EQ(values[0], 3.0f);
+  EXPECT_TRUE(std::isnan(values[1]));
+  sum(y).backward();
+  EXPECT_EQ(x.grad().to_vector(), (std::vector<float>{0, 1, 0, 0, 0, 0, 1, 0}));
+}
+
 // Without a gradient to come (NoGradGuard, or an input that needs none) max_pool2d keeps no
 // winning indices: its values must be those of the tracked forward, NaN windows included.
 TEST(Autograd, MaxPoolWithoutAGradientGivesTheTrackedValues) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <Eigen/Core>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -109,21 +110,22 @@ std::vector<ConvGeometry> tiled_geometries() {
           both_direct,       strided_geometry(2)};
 }
 
-// A stride-1 geometry the direct forward takes: 8 to 20 output channels, windows of 25 taps or
-// more, widths from under one vector to several blocks of three vectors.
+// A stride-1 geometry the direct kernel serves (the forward from 25 taps, the input gradient's
+// adjoint from 9 on AVX-512): 8 to 20 output channels, windows 3 to 7 high and 1 to 8 wide (the
+// widths of 3 and 5 it unrolls among them) of 9 taps or more, widths from under one vector to
+// several blocks of three vectors.
 ConvGeometry random_direct_geometry(Generator& gen) {
   ConvGeometry g;
   do {
     g = random_geometry(gen);
     g.stride = 1;
     g.column_channels = 8 + static_cast<std::int64_t>(gen.uniform_int(13));
-    g.kernel_height = 5 + static_cast<std::int64_t>(gen.uniform_int(3));
+    g.kernel_height = 3 + static_cast<std::int64_t>(gen.uniform_int(5));
     g.kernel_width = 1 + static_cast<std::int64_t>(gen.uniform_int(8));
-    if (g.kernel_height * g.kernel_width < 25) g.kernel_width = 5;
     g.image_width = 1 + static_cast<std::int64_t>(gen.uniform_int(110));
     g.column_height = g.image_height + 2 * g.padding - g.dilation * (g.kernel_height - 1);
     g.column_width = g.image_width + 2 * g.padding - g.dilation * (g.kernel_width - 1);
-  } while (g.column_height < 1 || g.column_width < 1);
+  } while (g.column_height < 1 || g.column_width < 1 || g.kernel_height * g.kernel_width < 9);
   return g;
 }
 // A random geometry with stride 2 to 4, dilation 1, windows 1 to 9 (smaller and larger than the
@@ -281,7 +283,7 @@ TEST(ConvKernels, DirectForwardMatchesNaiveOnRandomGeometries) {
   Generator gen(13);
   for (int trial = 0; trial < 40; ++trial) {
     const ConvGeometry g = random_direct_geometry(gen);
-    ASSERT_TRUE(direct_forward_applies(g));
+    ASSERT_EQ(direct_forward_applies(g), g.kernel_height * g.kernel_width >= 25);
     expect_forward_matches_naive(g, gen, direct_forward, "trial " + std::to_string(trial));
   }
   set_num_threads(0);
@@ -399,7 +401,7 @@ TEST(ConvKernels, DirectBackwardWeightMatchesNaiveOnRandomGeometries) {
   g.dilation = 2;
   EXPECT_FALSE(direct_backward_weight_applies(g));
   g.dilation = 1;
-  g.kernel_height = g.kernel_width = 3;
+  g.kernel_height = g.kernel_width = 3;  // im2col's, on both instruction sets
   EXPECT_FALSE(direct_backward_weight_applies(g));
   g.kernel_height = g.kernel_width = 11;
   g.stride = 2;
@@ -407,15 +409,19 @@ TEST(ConvKernels, DirectBackwardWeightMatchesNaiveOnRandomGeometries) {
 }
 
 // The direct input gradient of stride-1 convolutions against the naive one: square windows of
-// 5 to 7 (dilated up to 3), paddings from 0 to the window's reach, 8 to 20 image channels.
+// 3 to 7 (5 to 7 where it does not take 3x3 ones), dilated up to 3, paddings from 0
+// to the window's reach, 8 to 20 image channels.
 TEST(ConvKernels, DirectBackwardImageMatchesNaiveOnRandomGeometries) {
   Generator gen(16);
+  const std::int64_t smallest = direct_backward_image_minimum_taps() <= 9 ? 3 : 5;
   int tested = 0;
   for (int trial = 0; trial < 40; ++trial) {
     ConvGeometry g = random_geometry(gen);
     g.stride = 1;
     g.image_channels = 8 + static_cast<std::int64_t>(gen.uniform_int(13));
-    g.kernel_height = g.kernel_width = 5 + static_cast<std::int64_t>(gen.uniform_int(3));
+    g.kernel_height = g.kernel_width =
+        smallest +
+        static_cast<std::int64_t>(gen.uniform_int(static_cast<std::uint64_t>(8 - smallest)));
     g.padding = static_cast<std::int64_t>(
         gen.uniform_int(static_cast<std::uint64_t>(g.dilation * (g.kernel_height - 1) + 1)));
     g.column_height = g.image_height + 2 * g.padding - g.dilation * (g.kernel_height - 1);
@@ -438,6 +444,14 @@ TEST(ConvKernels, DirectBackwardImageMatchesNaiveOnRandomGeometries) {
   g.kernel_width = 9;  // not square
   g.column_width = g.image_width + 2 * g.padding - (g.kernel_width - 1);
   EXPECT_FALSE(direct_backward_image_applies(g));
+  // 3x3 "same": taken with AVX-512's 32 vector registers, not with AVX2's 16.
+  EXPECT_EQ(direct_backward_image_minimum_taps(),
+            EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 ? 9 : 25);
+  g.kernel_height = g.kernel_width = 3;
+  g.padding = 1;
+  g.column_height = g.image_height;
+  g.column_width = g.image_width;
+  EXPECT_EQ(direct_backward_image_applies(g), direct_backward_image_minimum_taps() == 9);
 }
 
 TEST(ConvKernels, StridedGeometryMatchesNaive) {
