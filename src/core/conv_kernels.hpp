@@ -92,8 +92,8 @@ void backward_weight(const ConvGeometry& g, const float* image, const float* col
 void im2col_backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
                             float* weight_grad);
 /// backward_weight summed in vector registers (conv_direct.cpp), for the stride-1 undilated
-/// convolutions direct_forward takes; direct_add_weight_gradient adds one
-/// image's (g.batch 1) and takes any stride-1 geometry with at least one output channel.
+/// convolutions direct_forward takes; direct_add_weight_gradient adds one image's (g.batch 1)
+/// and takes any stride-1 geometry with at least one output channel.
 bool direct_backward_weight_applies(const ConvGeometry& g);
 void direct_backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
                             float* weight_grad);
