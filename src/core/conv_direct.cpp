@@ -149,11 +149,11 @@ void band_rows(const ConvGeometry& g, const PaddedBand& b, const float* band, co
 // im2col copies each input value once per tap of the window, so the larger the window the more
 // the direct kernel saves. Measured (docs/performance.md): from 5x5 on it is faster on both
 // instruction sets; at 3x3 it is 1.3-2.1x faster with AVX-512's 3-vector tiles and, with AVX2's
-// 1-vector tiles, level with 16-32 channels and 0.8x with 128. The forward keeps im2col's at 3x3
-// all the same (docs/performance.md: with it the data-parallel test's EMA run drifts further);
-// the input gradient takes the direct kernel there on AVX-512.
-constexpr std::int64_t kMinimumForwardTaps = 25;
-constexpr std::int64_t kMinimumInputGradientTaps = kWide == 3 ? 9 : 25;
+// 1-vector tiles, level with 16-32 channels and 0.8x with 128. So the forward and the input
+// gradient take it at 3x3 on AVX-512 only.
+constexpr std::int64_t kMinimumTaps = kWide == 3 ? 9 : 25;
+// The weight gradient's tile (below) is slower than im2col's at 3x3 on both.
+constexpr std::int64_t kMinimumWeightGradientTaps = 25;
 
 // Whether the direct kernel serves a stride-1 forward of this window.
 bool direct_window(const ConvGeometry& g, std::int64_t minimum_taps) {
@@ -162,12 +162,12 @@ bool direct_window(const ConvGeometry& g, std::int64_t minimum_taps) {
 }
 }  // namespace
 
-std::int64_t direct_backward_image_minimum_taps() {
-  return kMinimumInputGradientTaps;
+std::int64_t direct_minimum_taps() {
+  return kMinimumTaps;
 }
 
 bool direct_forward_applies(const ConvGeometry& g) {
-  return direct_window(g, kMinimumForwardTaps);
+  return direct_window(g, kMinimumTaps);
 }
 
 void direct_forward(const ConvGeometry& g, const float* image, const float* weight,
@@ -217,7 +217,7 @@ bool direct_backward_image_applies(const ConvGeometry& g) {
          g.padding <= g.dilation * (g.kernel_height - 1) &&
          g.column_height == g.image_height + 2 * g.padding - g.dilation * (g.kernel_height - 1) &&
          g.column_width == g.image_width + 2 * g.padding - g.dilation * (g.kernel_width - 1) &&
-         direct_window(adjoint_geometry(g), kMinimumInputGradientTaps);
+         direct_window(adjoint_geometry(g), kMinimumTaps);
 }
 
 void direct_backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
@@ -294,7 +294,7 @@ constexpr WeightTile kWeightTiles[] = {weight_tile<1>, weight_tile<2>, weight_ti
 // slower at 3x3 (0.7-1.1x on AVX-512, so not taken there) and dilation 4 (whose input rows the taps
 // read are far apart).
 bool direct_backward_weight_applies(const ConvGeometry& g) {
-  return direct_forward_applies(g) && g.dilation == 1;
+  return direct_window(g, kMinimumWeightGradientTaps) && g.dilation == 1;
 }
 
 void direct_add_weight_gradient(const ConvGeometry& g, const float* image, const float* column_grad,

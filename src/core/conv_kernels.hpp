@@ -50,8 +50,11 @@ void forward(const ConvGeometry& g, const float* image, const float* weight, con
 void im2col_forward(const ConvGeometry& g, const float* image, const float* weight,
                     const float* bias, float* columns);
 /// forward summed tap by tap in vector registers (conv_direct.cpp): for stride 1, at least 8
-/// output channels and windows of 25 taps or more, where it is faster than im2col's.
+/// output channels and windows of direct_minimum_taps() or more, where it is faster than
+/// im2col's.
 bool direct_forward_applies(const ConvGeometry& g);
+/// 9 taps (3x3 windows) where there are 32 vector registers (AVX-512), 25 where there are 16.
+std::int64_t direct_minimum_taps();
 void direct_forward(const ConvGeometry& g, const float* image, const float* weight,
                     const float* bias, float* columns);
 /// forward of a strided window (dilation 1, at least 8 output channels, 25 taps or more) by its
@@ -62,10 +65,8 @@ void phase_forward(const ConvGeometry& g, const float* image, const float* weigh
 /// backward_image of a stride-1 convolution with a square window whose output covers the whole
 /// input (the "same" and "valid" layers here), as direct_forward of the output gradient through
 /// the flipped, transposed window: for at least 8 image channels and windows of
-/// direct_backward_image_minimum_taps() or more.
+/// direct_minimum_taps() or more.
 bool direct_backward_image_applies(const ConvGeometry& g);
-/// 9 taps (3x3 windows) where there are 32 vector registers (AVX-512), 25 where there are 16.
-std::int64_t direct_backward_image_minimum_taps();
 void direct_backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
                            float* image_grad);
 /// image_grad = col2im(weight^T * column_grad) (overwritten): phase_backward_image or

@@ -283,7 +283,7 @@ TEST(ConvKernels, DirectForwardMatchesNaiveOnRandomGeometries) {
   Generator gen(13);
   for (int trial = 0; trial < 40; ++trial) {
     const ConvGeometry g = random_direct_geometry(gen);
-    ASSERT_EQ(direct_forward_applies(g), g.kernel_height * g.kernel_width >= 25);
+    ASSERT_EQ(direct_forward_applies(g), g.kernel_height * g.kernel_width >= direct_minimum_taps());
     expect_forward_matches_naive(g, gen, direct_forward, "trial " + std::to_string(trial));
   }
   set_num_threads(0);
@@ -294,7 +294,9 @@ TEST(ConvKernels, DirectForwardTakesStrideOneWithEightChannelsAndAWideWindow) {
   EXPECT_FALSE(direct_forward_applies(g));  // 4 output channels: the GEMM path
   g.column_channels = 8;
   EXPECT_TRUE(direct_forward_applies(g));
-  g.kernel_height = g.kernel_width = 3;
+  g.kernel_height = g.kernel_width = 3;  // with AVX-512's 32 vector registers only
+  EXPECT_EQ(direct_forward_applies(g), EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32);
+  g.kernel_height = g.kernel_width = 1;
   EXPECT_FALSE(direct_forward_applies(g));
   g.kernel_height = g.kernel_width = 5;
   EXPECT_TRUE(direct_forward_applies(g));
@@ -413,7 +415,7 @@ TEST(ConvKernels, DirectBackwardWeightMatchesNaiveOnRandomGeometries) {
 // to the window's reach, 8 to 20 image channels.
 TEST(ConvKernels, DirectBackwardImageMatchesNaiveOnRandomGeometries) {
   Generator gen(16);
-  const std::int64_t smallest = direct_backward_image_minimum_taps() <= 9 ? 3 : 5;
+  const std::int64_t smallest = direct_minimum_taps() <= 9 ? 3 : 5;
   int tested = 0;
   for (int trial = 0; trial < 40; ++trial) {
     ConvGeometry g = random_geometry(gen);
@@ -445,13 +447,12 @@ TEST(ConvKernels, DirectBackwardImageMatchesNaiveOnRandomGeometries) {
   g.column_width = g.image_width + 2 * g.padding - (g.kernel_width - 1);
   EXPECT_FALSE(direct_backward_image_applies(g));
   // 3x3 "same": taken with AVX-512's 32 vector registers, not with AVX2's 16.
-  EXPECT_EQ(direct_backward_image_minimum_taps(),
-            EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 ? 9 : 25);
+  EXPECT_EQ(direct_minimum_taps(), EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 ? 9 : 25);
   g.kernel_height = g.kernel_width = 3;
   g.padding = 1;
   g.column_height = g.image_height;
   g.column_width = g.image_width;
-  EXPECT_EQ(direct_backward_image_applies(g), direct_backward_image_minimum_taps() == 9);
+  EXPECT_EQ(direct_backward_image_applies(g), direct_minimum_taps() == 9);
 }
 
 TEST(ConvKernels, StridedGeometryMatchesNaive) {

@@ -7,12 +7,15 @@
 // The bounds: the ranks add their shards' gradients in another order than one process adds the
 // batch's, so gradients differ by float rounding (~1e-7 relative). Adam divides each gradient by
 // its running magnitude, so where a gradient's sign rests on that rounding (a sum that cancels to
-// nearly 0) the step differs by up to 2 x the learning rate in that element; and a code choice
-// that is a near-tie can flip, after which phase 1 follows another path. The test therefore
-// compares phase 1 over one step (one batch: its code usage, restarts and EMA statistics are
-// computed before any weight differs, so they must agree exactly or to rounding) and then phase 2
-// over a few steps: every loss within 1e-4 relative, at most 1 % of the weights off by more than
-// 1e-5 and none by more than 2 x learning rate x steps.
+// nearly 0) the step differs by up to 2 x the learning rate in that element. Every loss must
+// agree within 1e-4 relative and every weight within 2 x learning rate x steps. A phase that
+// starts from the same weights as in one process must also end with at most 1 % of the weights
+// off by more than 1e-5: phase 1 over one step (one batch: its code usage, restarts and EMA
+// statistics are computed before any weight differs), and phase 2 over a few steps from the
+// one-process phase 1's VQ-VAE. Both phases in one run are held to the first bounds only: phase 1's
+// rounding moves the frozen encoder's outputs by ~1e-6, enough to flip a code choice that is a
+// near-tie in phase 2, and one flipped code moves thousands of the re-initialised decoder's weights
+// by more than 1e-5.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -67,10 +70,14 @@ void expect_close(double parallel, double alone, double bound, const std::string
       << what << ": " << parallel << " over the ranks, " << alone << " in one process";
 }
 
-void expect_same_training(const TrainOptions& options) {
+// Which weights bound a run is held to (see the top of the file).
+enum class Start { kSameWeights, kAfterPhaseOne };
+
+void expect_same_training(const TrainOptions& options, const std::string& name,
+                          Start start = Start::kSameWeights) {
   const data::GraspDataset& dataset = small_dataset();
   const Communicator& world = Communicator::world();
-  const fs::path dir = rank_dir(options.model + std::to_string(options.model_options.size()));
+  const fs::path dir = rank_dir(name);
   fs::remove_all(dir);
   const TrainingRun alone = train_two_phase(dataset, eight(), options);
   RunOutput output;
@@ -106,7 +113,9 @@ void expect_same_training(const TrainOptions& options) {
   const double largest_step =
       std::max(options.pretrain_learning_rate, options.grasp_learning_rate) * 2.0 * steps;
   EXPECT_LE(difference, largest_step);
-  EXPECT_LE(static_cast<double>(disagreeing), kDisagreeing * static_cast<double>(weights.size()));
+  if (start == Start::kSameWeights) {
+    EXPECT_LE(static_cast<double>(disagreeing), kDisagreeing * static_cast<double>(weights.size()));
+  }
   if (world.size() == 1) {
     EXPECT_EQ(weights, reference);
   }
@@ -125,21 +134,37 @@ void expect_same_training(const TrainOptions& options) {
 class DataParallel : public OneThreadTest {};
 
 TEST_F(DataParallel, Ggcnn2EndsWhereOneProcessEnds) {
-  expect_same_training(parallel_options("ggcnn2"));
+  expect_same_training(parallel_options("ggcnn2"), "ggcnn2");
+}
+
+// A cascade's phase 1 alone, then its phase 2 from the one-process phase 1's VQ-VAE (each phase
+// from the same weights over the ranks as in one process), then both phases in one run.
+void expect_same_cascade_training(const TrainOptions& options, const std::string& name) {
+  TrainOptions first = options;
+  first.pretrain_only = true;
+  expect_same_training(first, name + "-phase1");
+  RunOutput pretrained;
+  pretrained.dir = rank_dir(name + "-pretrained");
+  fs::remove_all(pretrained.dir);
+  train_two_phase(small_dataset(), eight(), first, pretrained);
+  TrainOptions second = options;
+  second.pretrained = pretrained.dir / kPretrainedCheckpoint;
+  expect_same_training(second, name + "-phase2");
+  expect_same_training(options, name + "-both", Start::kAfterPhaseOne);
 }
 
 TEST_F(DataParallel, Rggcnn2WithCodeRestartsEndsWhereOneProcessEnds) {
   TrainOptions o = parallel_options("rggcnn2");
   o.model_options = R"({"vqvae": {"hidden_channels": 32, "num_codes": 64, "code_dim": 16,
                                   "restart_after": 1}})";
-  expect_same_training(o);
+  expect_same_cascade_training(o, "restarts");
 }
 
 TEST_F(DataParallel, Rggcnn2WithAnEmaCodebookEndsWhereOneProcessEnds) {
   TrainOptions o = parallel_options("rggcnn2");
   o.model_options = R"({"vqvae": {"hidden_channels": 32, "num_codes": 64, "code_dim": 16,
                                   "ema": true, "restart_after": 1}})";
-  expect_same_training(o);
+  expect_same_cascade_training(o, "ema");
 }
 
 }  // namespace
