@@ -224,7 +224,7 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("weight_grad_b8_im2col/" + name).c_str(), BM_WeightGradient,
                                  geometry(l, 8), vqgrasp::kernels::im2col_backward_weight)
         ->Unit(benchmark::kMillisecond);
-    if (vqgrasp::kernels::direct_backward_weight_applies(geometry(l, 8)))
+    if (geometry(l, 8).stride == 1)  // where it is not taken too, to show where it loses
       benchmark::RegisterBenchmark(("weight_grad_b8_direct/" + name).c_str(), BM_WeightGradient,
                                    geometry(l, 8), vqgrasp::kernels::direct_backward_weight)
           ->Unit(benchmark::kMillisecond);

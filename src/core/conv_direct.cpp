@@ -3,8 +3,9 @@
 // columns, each input vector loaded once per tap for all the tile's channels. Threads take
 // bands of output rows; each band first copies the input rows it reads into a zero-padded private
 // buffer, so the inner loops have no bounds checks and no thread waits for another inside the call.
-// The weight gradient is summed the same way: 8 output channels times 3 taps of one window row in
-// registers, over every output pixel, one task per (block of output channels, input channels).
+// The weight gradient is summed the same way: 8 output channels (4 with AVX2) times 3 taps of one
+// window row in registers, over every output pixel, one task per (block of output channels, input
+// channels).
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstring>
@@ -24,6 +25,11 @@ constexpr std::int64_t kBlock = 8;
 constexpr int kWide = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 ? 3 : 1;
 constexpr std::int64_t kBandBytes = 256 * 1024;     // a band's padded input rows
 constexpr std::int64_t kMinimumTasksPerThread = 4;  // bands, so that the threads stay busy
+// The private bands, aligned to the widest vector (Eigen's allocator: 64 bytes with AVX-512), so
+// that a band's vectors at multiples of kPacket never straddle a cache line: the weight gradient,
+// which reads its gradient band that way, runs 1.6x faster than from std::vector's 16-byte
+// alignment (measured, docs/performance.md).
+using AlignedFloats = std::vector<float, Eigen::aligned_allocator<float>>;
 
 // Weights repacked as [ceil(O / 8)][C][KH][KW][8], zeros for the missing channels of the last
 // block: the 8 weights one tap multiplies are adjacent.
@@ -152,8 +158,6 @@ void band_rows(const ConvGeometry& g, const PaddedBand& b, const float* band, co
 // 1-vector tiles, level with 16-32 channels and 0.8x with 128. So the forward and the input
 // gradient take it at 3x3 on AVX-512 only.
 constexpr std::int64_t kMinimumTaps = kWide == 3 ? 9 : 25;
-// The weight gradient's tile (below) is slower than im2col's at 3x3 on both.
-constexpr std::int64_t kMinimumWeightGradientTaps = 25;
 
 // Whether the direct kernel serves a stride-1 forward of this window.
 bool direct_window(const ConvGeometry& g, std::int64_t minimum_taps) {
@@ -178,7 +182,7 @@ void direct_forward(const ConvGeometry& g, const float* image, const float* weig
   const PaddedBand full = band_layout(g, rows);
 #pragma omp parallel num_threads(num_threads())
   {
-    std::vector<float> band(static_cast<std::size_t>(g.image_channels * full.plane()));
+    AlignedFloats band(static_cast<std::size_t>(g.image_channels * full.plane()));
 #pragma omp for schedule(dynamic)
     for (std::int64_t task = 0; task < g.batch * bands_per_image; ++task) {
       const std::int64_t n = task / bands_per_image;
@@ -235,9 +239,11 @@ void direct_backward_image(const ConvGeometry& g, const float* column_grad, cons
 }
 
 namespace {
-// The weight gradient's register tile: kBlock output channels times kWeightTaps adjacent taps of
-// one window row, 24 accumulators where there are 32 vector registers, 8 where there are 16.
-constexpr int kWeightTaps = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 ? 3 : 1;
+// The weight gradient's register tile: kWeightOutputs output channels times 3 adjacent taps of
+// one window row, 24 accumulators where there are 32 vector registers, 12 where there are 16 (a
+// block of 8 channels in two halves; 8 channels times 1 tap measured slower).
+constexpr std::int64_t kWeightOutputs = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 ? 8 : 4;
+constexpr int kWeightTaps = 3;
 constexpr std::int64_t kChannelsPerTask = 8;  // input channels per task: one gradient copy each
 constexpr std::int64_t kGradientBandBytes = 512 * 1024;  // a band of 8 channels' gradient rows
 
@@ -254,15 +260,16 @@ void fill_gradient_band(const ConvGeometry& g, const float* column_grad, std::in
                   sizeof(float) * g.column_width);
 }
 
-// Adds to taps (i, j0 .. j0 + Taps - 1) of `channels` output channels' weights for one input
-// channel (`dw` the first's, `dw_channel_stride` apart) the products of a gradient band of `rows`
-// rows with the padded input band `in` that they read, summed in vector registers.
+// Adds to taps (i, j0 .. j0 + Taps - 1) of `channels` (<= kWeightOutputs) output channels'
+// weights for one input channel (`dw` the first's, `dw_channel_stride` apart) the products of
+// their gradient band of `rows` rows (`grad`, `rows` x `width` apart) with the padded input band
+// `in` that they read, summed in vector registers.
 template <int Taps>
 void weight_tile(const ConvGeometry& g, const PaddedBand& b, const float* in, const float* grad,
                  std::int64_t rows, std::int64_t width, std::int64_t i, std::int64_t j0,
                  std::int64_t channels, float* dw, std::int64_t dw_channel_stride) {
-  Packet acc[kBlock][Taps];
-  for (std::int64_t o = 0; o < kBlock; ++o)
+  Packet acc[kWeightOutputs][Taps];
+  for (std::int64_t o = 0; o < kWeightOutputs; ++o)
     for (int t = 0; t < Taps; ++t) acc[o][t] = Eigen::internal::pset1<Packet>(0.0f);
   const std::int64_t plane = rows * width;
   for (std::int64_t y = 0; y < rows; ++y) {
@@ -272,8 +279,8 @@ void weight_tile(const ConvGeometry& g, const PaddedBand& b, const float* in, co
       Packet v[Taps];
       for (int t = 0; t < Taps; ++t)
         v[t] = Eigen::internal::ploadu<Packet>(row + x + t * g.dilation);
-      for (std::int64_t o = 0; o < kBlock; ++o) {
-        const Packet gv = Eigen::internal::ploadu<Packet>(grad_row + o * plane + x);
+      for (std::int64_t o = 0; o < kWeightOutputs; ++o) {
+        const Packet gv = Eigen::internal::pload<Packet>(grad_row + o * plane + x);
         for (int t = 0; t < Taps; ++t) acc[o][t] = Eigen::internal::pmadd(gv, v[t], acc[o][t]);
       }
     }
@@ -290,11 +297,14 @@ using WeightTile = void (*)(const ConvGeometry&, const PaddedBand&, const float*
 constexpr WeightTile kWeightTiles[] = {weight_tile<1>, weight_tile<2>, weight_tile<3>};
 }  // namespace
 
-// Measured: 1.5x faster than im2col's for GGCNN2's 5x5 layers, level at 11x11 and dilation 2,
-// slower at 3x3 (0.7-1.1x on AVX-512, so not taken there) and dilation 4 (whose input rows the taps
-// read are far apart).
+// Measured (docs/performance.md, 2026-12-23): faster than im2col's from 5x5 on (1.2-1.6x) and at
+// 3x3 with up to 32 image channels (1.2-1.4x); slower at 3x3 with 128 image channels, where
+// im2col's GEMM has a deep inner dimension, and at 1x1. Dilated windows with AVX-512's tile only
+// (1.1-1.2x; AVX2's 0.9x).
 bool direct_backward_weight_applies(const ConvGeometry& g) {
-  return direct_window(g, kMinimumWeightGradientTaps) && g.dilation == 1;
+  const std::int64_t taps = g.kernel_height * g.kernel_width;
+  return direct_window(g, 9) && (taps >= 25 || g.image_channels <= 32) &&
+         (g.dilation == 1 || kWeightOutputs == 8);
 }
 
 void direct_add_weight_gradient(const ConvGeometry& g, const float* image, const float* column_grad,
@@ -308,8 +318,8 @@ void direct_add_weight_gradient(const ConvGeometry& g, const float* image, const
   const std::int64_t taps = g.kernel_height * g.kernel_width, stride = g.image_channels * taps;
 #pragma omp parallel num_threads(num_threads())
   {
-    std::vector<float> grad(static_cast<std::size_t>(kBlock * rows * width));
-    std::vector<float> in(static_cast<std::size_t>(full.plane()));
+    AlignedFloats grad(static_cast<std::size_t>(kBlock * rows * width));
+    AlignedFloats in(static_cast<std::size_t>(full.plane()));
 #pragma omp for schedule(dynamic)
     for (std::int64_t task = 0; task < blocks * groups; ++task) {
       const std::int64_t k = task / groups, c_begin = (task % groups) * kChannelsPerTask;
@@ -322,13 +332,15 @@ void direct_add_weight_gradient(const ConvGeometry& g, const float* image, const
         for (std::int64_t c = c_begin; c < c_end; ++c) {
           fill_band(g, image, y0, b, c, c + 1, in.data());
           float* dw = weight_grad + (k * kBlock * g.image_channels + c) * taps;
-          for (std::int64_t i = 0; i < g.kernel_height; ++i)
-            for (std::int64_t j0 = 0; j0 < g.kernel_width;) {
-              const std::int64_t n = std::min<std::int64_t>(kWeightTaps, g.kernel_width - j0);
-              kWeightTiles[n - 1](g, b, in.data(), grad.data(), y1 - y0, width, i, j0, channels, dw,
-                                  stride);
-              j0 += n;
-            }
+          for (std::int64_t o = 0; o < channels; o += kWeightOutputs)
+            for (std::int64_t i = 0; i < g.kernel_height; ++i)
+              for (std::int64_t j0 = 0; j0 < g.kernel_width;) {
+                const std::int64_t n = std::min<std::int64_t>(kWeightTaps, g.kernel_width - j0);
+                kWeightTiles[n - 1](g, b, in.data(), grad.data() + o * (y1 - y0) * width, y1 - y0,
+                                    width, i, j0, std::min(kWeightOutputs, channels - o),
+                                    dw + o * stride, stride);
+                j0 += n;
+              }
         }
       }
     }

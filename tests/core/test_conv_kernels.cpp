@@ -400,10 +400,16 @@ TEST(ConvKernels, DirectBackwardWeightMatchesNaiveOnRandomGeometries) {
   EXPECT_FALSE(direct_backward_weight_applies(g));  // 4 output channels
   g.column_channels = 8;
   EXPECT_TRUE(direct_backward_weight_applies(g));
-  g.dilation = 2;
-  EXPECT_FALSE(direct_backward_weight_applies(g));
+  g.dilation = 2;  // with AVX-512's 32 vector registers only
+  EXPECT_EQ(direct_backward_weight_applies(g), EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32);
   g.dilation = 1;
-  g.kernel_height = g.kernel_width = 3;  // im2col's, on both instruction sets
+  g.kernel_height = g.kernel_width = 3;  // with few image channels, not with many
+  EXPECT_TRUE(direct_backward_weight_applies(g));
+  g.image_channels = 128;
+  EXPECT_FALSE(direct_backward_weight_applies(g));
+  g.kernel_height = g.kernel_width = 5;
+  EXPECT_TRUE(direct_backward_weight_applies(g));
+  g.kernel_height = g.kernel_width = 1;
   EXPECT_FALSE(direct_backward_weight_applies(g));
   g.kernel_height = g.kernel_width = 11;
   g.stride = 2;
