@@ -73,13 +73,16 @@ void expect_close(double parallel, double alone, double bound, const std::string
 // Which weights bound a run is held to (see the top of the file).
 enum class Start { kSameWeights, kAfterPhaseOne };
 
+// `alone_dir`, when given, is where the one-process run writes its folder (this rank's own).
 void expect_same_training(const TrainOptions& options, const std::string& name,
-                          Start start = Start::kSameWeights) {
+                          Start start = Start::kSameWeights, const fs::path& alone_dir = {}) {
   const data::GraspDataset& dataset = small_dataset();
   const Communicator& world = Communicator::world();
   const fs::path dir = rank_dir(name);
   fs::remove_all(dir);
-  const TrainingRun alone = train_two_phase(dataset, eight(), options);
+  RunOutput alone_output;
+  alone_output.dir = alone_dir;
+  const TrainingRun alone = train_two_phase(dataset, eight(), options, alone_output);
   RunOutput output;
   output.dir = dir;
   const TrainingRun parallel = train_two_phase(dataset, eight(), options, output, {}, world);
@@ -142,13 +145,11 @@ TEST_F(DataParallel, Ggcnn2EndsWhereOneProcessEnds) {
 void expect_same_cascade_training(const TrainOptions& options, const std::string& name) {
   TrainOptions first = options;
   first.pretrain_only = true;
-  expect_same_training(first, name + "-phase1");
-  RunOutput pretrained;
-  pretrained.dir = rank_dir(name + "-pretrained");
-  fs::remove_all(pretrained.dir);
-  train_two_phase(small_dataset(), eight(), first, pretrained);
+  const fs::path pretrained = rank_dir(name + "-pretrained");
+  fs::remove_all(pretrained);
+  expect_same_training(first, name + "-phase1", Start::kSameWeights, pretrained);
   TrainOptions second = options;
-  second.pretrained = pretrained.dir / kPretrainedCheckpoint;
+  second.pretrained = pretrained / kPretrainedCheckpoint;
   expect_same_training(second, name + "-phase2");
   expect_same_training(options, name + "-both", Start::kAfterPhaseOne);
 }
