@@ -3,11 +3,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <tuple>
 
 #include "vqgrasp/detect/detector.hpp"
 #include "vqgrasp/detect/evaluation.hpp"
@@ -199,6 +201,10 @@ const std::vector<double>& SweepOptions::ratios_of(const std::string& model) con
   return it == model_ratios.end() ? ratios : it->second;
 }
 
+bool same_ratio(double a, double b) {
+  return std::abs(a - b) < 1e-9;
+}
+
 namespace {
 std::string fold_suffix(int fold) {
   return fold > 0 ? "-fold" + std::to_string(fold) : "";
@@ -213,6 +219,28 @@ fs::path cell_folder(const fs::path& out, const std::string& model, double ratio
 
 fs::path pretrain_folder(const fs::path& out, std::uint64_t seed, int fold) {
   return out / ("pretrain-seed" + std::to_string(seed) + fold_suffix(fold));
+}
+
+SweepResult read_sweep_folder(const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw FileError(dir.string(), "not a sweep folder (no such folder)");
+  SweepResult result;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
+    const fs::path file = entry.path() / "result.json";
+    if (!entry.is_directory() || !fs::exists(file) ||
+        entry.path().filename().string().rfind("pretrain-", 0) == 0)
+      continue;
+    SweepCell cell = read_cell(file);
+    const fs::path own = cell_folder({}, cell.model, cell.ratio, cell.seed, cell.fold);
+    if (own != entry.path().filename())
+      throw FileError(file.string(), "is the result of cell " + own.string() + ", not of " +
+                                         entry.path().filename().string());
+    result.cells.push_back(std::move(cell));
+  }
+  if (result.cells.empty()) throw FileError(dir.string(), "holds no finished sweep cell");
+  std::sort(result.cells.begin(), result.cells.end(), [](const SweepCell& a, const SweepCell& b) {
+    return std::tie(a.seed, a.fold, a.model, a.ratio) < std::tie(b.seed, b.fold, b.model, b.ratio);
+  });
+  return result;
 }
 
 namespace {

@@ -16,6 +16,7 @@
 #include "vqgrasp/support/atomic_file.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/train/options_json.hpp"
+#include "vqgrasp/train/sweep_comparison.hpp"
 
 namespace vqgrasp::train {
 namespace fs = std::filesystem;
@@ -25,10 +26,6 @@ std::string format(const char* pattern, double a, double b = 0, double c = 0) {
   char text[96];
   std::snprintf(text, sizeof text, pattern, a, b, c);
   return text;
-}
-
-bool same_ratio(double a, double b) {
-  return std::abs(a - b) < 1e-9;
 }
 
 template <typename Row>
@@ -126,21 +123,12 @@ std::vector<PairedComparison> paired_comparisons(const SweepResult& result) {
         if (b.model != baseline || !same_ratio(b.ratio, c.ratio) || b.seed != c.seed ||
             b.fold != a.fold)
           continue;
-        std::map<std::string, bool> baseline_success;
-        for (const ImageOutcome& o : b.per_image) baseline_success[o.id] = o.success;
-        if (baseline_success.size() != a.per_image.size())
-          throw ValueError("sweep: " + a.model + " and " + b.model + " scored different images");
-        for (const ImageOutcome& o : a.per_image) {
-          const auto it = baseline_success.find(o.id);
-          if (it == baseline_success.end())
-            throw ValueError("sweep: " + b.model + " did not score " + o.id + ", which " + a.model +
-                             " scored");
-          ++p.images;
-          if (o.success && it->second) ++p.both;
-          if (o.success && !it->second) ++p.only_cascade;
-          if (!o.success && it->second) ++p.only_baseline;
-          if (!o.success && !it->second) ++p.neither;
-        }
+        const PairCounts counts = pair_outcomes(a.per_image, b.per_image, a.model, b.model);
+        p.images += counts.images;
+        p.both += counts.both;
+        p.only_cascade += counts.only_first;
+        p.only_baseline += counts.only_second;
+        p.neither += counts.neither;
       }
     }
     if (p.images == 0) continue;

@@ -5,8 +5,8 @@ endif()
 
 # The command-line tools as a whole: every tool against bad input (docs/reliability.md's table).
 set(vqg_tools make_synthetic_cornell train_rggcnn2 evaluate_iou predict_grasp sweep_ratios
-    cornell_info calibrate_mapping plan_grasp baxter_kinematics simulate_grasp_chain
-    import_checkpoint export_onnx)
+    compare_sweeps cornell_info calibrate_mapping plan_grasp baxter_kinematics
+    simulate_grasp_chain import_checkpoint export_onnx)
 foreach(tool IN LISTS vqg_tools)
   if(NOT TARGET ${tool})
     return()

@@ -87,6 +87,12 @@ class BadInput : public ::testing::Test {
     dir_.write("not_a_folder", "a file\n");
     dir_.write("not_an_image.png", "not an image\n");
     fs::create_directories(w / "empty");
+    dir_.write("sweep/ggcnn2-ratio0.3-seed1/result.json",
+               R"({"model": "ggcnn2", "ratio": 0.3, "seed": 1, "fold": 0, "accuracy": 1, )"
+               R"("ci95": [0.2, 1], "images": 1, "successes": 1, "labelled_images": 1, )"
+               R"("best_val_accuracy": -1, "grasp_epochs": 1, "seconds": 1, )"
+               R"("per_image": [{"id": "01/pcd0100", "success": true}]})");
+    dir_.write("bad_sweep/ggcnn2-ratio0.3-seed1/result.json", R"({"model": "ggcnn2"})");
     fs::copy(w / "data", w / "bad_rectangles", fs::copy_options::recursive);
     dir_.write("bad_rectangles/01/pcd0100cpos.txt", "12.0 abc\n");
     std::string mapping = slurp(w / "rigid.yaml");  // its translation's first number made NaN
@@ -190,6 +196,12 @@ std::vector<Case> cases() {
       {"sweep_ratios", "--out under a regular file",
        "--epochs 1 --batch 2 --crop 240 --size 32 " + data +
            "--models ggcnn2 --ratios 0.5 --out W/not_a_folder/sweep",
+       "not_a_folder"},
+      {"compare_sweeps", "first: no such folder", "W/missing W/sweep", "missing"},
+      {"compare_sweeps", "second: no finished cell", "W/sweep W/empty", "empty"},
+      {"compare_sweeps", "a cell's result.json without its fields", "W/sweep W/bad_sweep",
+       "result.json"},
+      {"compare_sweeps", "--out under a regular file", "W/sweep W/sweep --out W/not_a_folder/c.md",
        "not_a_folder"},
       {"cornell_info", "folder: no such folder", "W/missing", "missing"},
       {"cornell_info", "folder: empty", "W/empty", "empty"},

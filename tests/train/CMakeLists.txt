@@ -1,5 +1,5 @@
 vqg_add_test(test_train SOURCES test_losses.cpp test_two_phase.cpp test_report.cpp
-             test_lr_schedule.cpp test_resume.cpp test_ratio_sweep.cpp
+             test_lr_schedule.cpp test_resume.cpp test_ratio_sweep.cpp test_sweep_comparison.cpp
              LIBS vqgrasp::vqgrasp opencv_imgcodecs nlohmann_json::nlohmann_json)
 
 # Faults: train_rggcnn2 killed at random moments, a full disk, one thread against two. They run
@@ -21,9 +21,11 @@ add_test(NAME tools.train_rggcnn2_end_to_end
 set_tests_properties(tools.train_rggcnn2_end_to_end PROPERTIES TIMEOUT 600)
 
 # sweep_ratios: a 2-model x 2-ratio x 1-seed sweep on tiny synthetic data, its resumption, then a
-# 2-fold cross-validation of 8 more cells (hence the longer timeout, for the sanitized build).
+# 2-fold cross-validation of 8 more cells (hence the longer timeout, for the sanitized build),
+# which compare_sweeps then compares with itself and with the first sweep.
 add_test(NAME tools.sweep_ratios_tiny
          COMMAND ${CMAKE_COMMAND} -DSWEEP=$<TARGET_FILE:sweep_ratios>
+                 -DCOMPARE=$<TARGET_FILE:compare_sweeps>
                  -DMAKE_DATA=$<TARGET_FILE:make_synthetic_cornell>
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_tool
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_sweep_tool.cmake)

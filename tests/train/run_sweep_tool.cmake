@@ -3,7 +3,9 @@
 # paper's RGGCNN2 figure beside its cell), table1.json (4 cells, phase 1 once) and table1.png;
 # then that a second run resumes: every finished cell is read back, and a cell whose result was
 # lost is scored again from its run folder without training anew; then a 2-fold cross-validation
-# (pooled and paired rows over all 12 images, --finished-only, --folds with --split refused).
+# (pooled and paired rows over all 12 images, --finished-only, --folds with --split refused),
+# compared by compare_sweeps with itself (no discordant image; the cell whose result is gone
+# pooled over its one finished fold) and with the first sweep (no cell in common: an error).
 include(${CMAKE_CURRENT_LIST_DIR}/synthetic_data.cmake)
 make_synthetic_data(${WORK_DIR}/data 12 4)
 set(sweep ${SWEEP} --data ${WORK_DIR}/data --split kfold:4:0 --models ggcnn2,rggcnn2
@@ -115,4 +117,22 @@ execute_process(COMMAND ${SWEEP} --folds 2 --split image RESULT_VARIABLE status 
                 ERROR_VARIABLE err)
 if(NOT status EQUAL 2 OR NOT err MATCHES "--folds and --split")
   message(FATAL_ERROR "--folds with --split should be a usage error (exit 2), got ${status}: ${err}")
+endif()
+
+# compare_sweeps on the cross-validation against itself: every pooled row pairs each image with
+# itself (0 / 0 discordant, p 1, no option differs); ggcnn2 at ratio 1 lost fold 2's result above.
+execute_process(COMMAND ${COMPARE} ${WORK_DIR}/folds ${WORK_DIR}/folds --first-label a
+                        --second-label b --out ${WORK_DIR}/compare.md
+                RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+file(READ ${WORK_DIR}/compare.md written)
+if(NOT status EQUAL 0 OR NOT out STREQUAL written
+   OR NOT out MATCHES "\\| ggcnn2 \\| 0.5 \\| 1 \\| 1, 2 \\| 12 \\| [0-9.]+ % \\([0-9.]+-[0-9.]+\\), [0-9]+ \\| [^|]+ \\| 0 / 0 \\| 1 \\|"
+   OR NOT out MATCHES "\\| ggcnn2 \\| 1 \\| 1 \\| 1 \\| 6 \\|"
+   OR NOT out MATCHES "- rggcnn2 at ratio 1, seed 1: none")
+  message(FATAL_ERROR "compare_sweeps of a sweep with itself (${status}):\n${out}\n${err}")
+endif()
+execute_process(COMMAND ${COMPARE} ${WORK_DIR}/folds ${WORK_DIR}/sweep RESULT_VARIABLE status
+                OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT status EQUAL 1 OR NOT err MATCHES "no finished cell in common")
+  message(FATAL_ERROR "compare_sweeps of sweeps without a common cell (${status}): ${err}")
 endif()

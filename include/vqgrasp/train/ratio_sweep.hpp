@@ -96,12 +96,21 @@ struct SweepResult {
   std::vector<PretrainRun> pretrain;  ///< the phase 1 runs that exist, in sweep order
 };
 
+/// Whether two labelled ratios name the same cell (equal to 1e-9).
+bool same_ratio(double a, double b);
+
 /// The folder of a cell ("<model>-ratio<r>-seed<s>", with "-fold<f>" in a cross-validation) and
 /// of a phase 1 ("pretrain-seed<s>", "pretrain-seed<s>-fold<f>").
 std::filesystem::path cell_folder(const std::filesystem::path& out, const std::string& model,
                                   double ratio, std::uint64_t seed, int fold = 0);
 std::filesystem::path pretrain_folder(const std::filesystem::path& out, std::uint64_t seed,
                                       int fold = 0);
+
+/// The finished cells of a sweep folder, read back from each cell folder's result.json (the
+/// phase-1 folders skipped), in sweep order: seed, fold, model, ratio. FileError naming `dir`
+/// when it is not a folder or holds no finished cell, or naming a result.json that is not a cell
+/// result or lies in another cell's folder.
+SweepResult read_sweep_folder(const std::filesystem::path& dir);
 
 /// Called after each finished cell (read back or trained) with the result so far; over several
 /// ranks, once on the root with every rank's cells.
