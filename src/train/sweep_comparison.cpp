@@ -91,10 +91,9 @@ std::vector<SettingsComparison> compare_sweeps(const SweepResult& first,
       row.ratio = a.ratio;
       row.seed = a.seed;
       row.folds = {a.fold};
-      const std::string name =
-          a.model + " ratio " + std::to_string(a.ratio) + " fold " + std::to_string(a.fold);
+      const std::string name = cell_folder({}, a.model, a.ratio, a.seed, a.fold).string();
       row.pairs = pair_outcomes(a.per_image, b.per_image, "the first sweep's " + name,
-                                "the second sweep's");
+                                "the second sweep's " + name);
       row.first_successes = row.pairs.both + row.pairs.only_first;
       row.second_successes = row.pairs.both + row.pairs.only_second;
       row.first_epochs = a.grasp_epochs;

@@ -4,6 +4,7 @@
 // and the Markdown report's rows.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -166,7 +167,9 @@ TEST(CompareSweeps, PairsTheCellsBothFinishedPerFoldAndPooled) {
 
   second.cells[1].per_image.pop_back();
   second.cells[1].images = 3;
-  EXPECT_NE(expect_error([&] { compare_sweeps(first, second); }).find("scored different images"),
+  EXPECT_NE(expect_error([&] { compare_sweeps(first, second); })
+                .find("the first sweep's ggcnn2-ratio0.3-seed1-fold1 and the second sweep's "
+                      "ggcnn2-ratio0.3-seed1-fold1 scored different images (4 and 3)"),
             std::string::npos);
 }
 
