@@ -94,8 +94,6 @@ std::vector<SettingsComparison> compare_sweeps(const SweepResult& first,
       const std::string name = cell_folder({}, a.model, a.ratio, a.seed, a.fold).string();
       row.pairs = pair_outcomes(a.per_image, b.per_image, "the first sweep's " + name,
                                 "the second sweep's " + name);
-      row.first_successes = row.pairs.both + row.pairs.only_first;
-      row.second_successes = row.pairs.both + row.pairs.only_second;
       row.first_epochs = a.grasp_epochs;
       row.second_epochs = b.grasp_epochs;
       row.first_seconds = a.seconds;
@@ -119,8 +117,6 @@ std::vector<SettingsComparison> pool_comparisons(const std::vector<SettingsCompa
       it->seed = f.seed;
     }
     it->folds.insert(it->folds.end(), f.folds.begin(), f.folds.end());
-    it->first_successes += f.first_successes;
-    it->second_successes += f.second_successes;
     it->first_epochs += f.first_epochs;
     it->second_epochs += f.second_epochs;
     it->first_seconds += f.first_seconds;
@@ -154,8 +150,8 @@ std::string fold_list(const std::vector<int>& folds) {
 std::string row_text(const SettingsComparison& r) {
   std::ostringstream s;
   s << "| " << r.model << " | " << r.ratio << " | " << r.seed << " | " << fold_list(r.folds)
-    << " | " << r.pairs.images << " | " << percent(r.first_successes, r.pairs.images) << " | "
-    << percent(r.second_successes, r.pairs.images) << " | " << r.pairs.only_first << " / "
+    << " | " << r.pairs.images << " | " << percent(r.first_successes(), r.pairs.images) << " | "
+    << percent(r.second_successes(), r.pairs.images) << " | " << r.pairs.only_first << " / "
     << r.pairs.only_second << " | " << std::setprecision(2) << r.pairs.p_value << " | "
     << r.first_epochs << " / " << r.second_epochs << " | " << std::fixed << std::setprecision(1)
     << r.first_seconds / 60 << " / " << r.second_seconds / 60 << " |\n";

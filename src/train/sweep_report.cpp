@@ -116,24 +116,20 @@ std::vector<PairedComparison> paired_comparisons(const SweepResult& result) {
     for (const PairedComparison& p : out)
       seen = seen || (p.cascade == c.model && same_ratio(p.ratio, c.ratio) && p.seed == c.seed);
     if (seen) continue;
-    PairedComparison p{c.model, baseline, c.ratio, c.seed};
+    PairCounts total;
     for (const SweepCell& a : result.cells) {
       if (a.model != c.model || !same_ratio(a.ratio, c.ratio) || a.seed != c.seed) continue;
       for (const SweepCell& b : result.cells) {
         if (b.model != baseline || !same_ratio(b.ratio, c.ratio) || b.seed != c.seed ||
             b.fold != a.fold)
           continue;
-        const PairCounts counts = pair_outcomes(a.per_image, b.per_image, a.model, b.model);
-        p.images += counts.images;
-        p.both += counts.both;
-        p.only_cascade += counts.only_first;
-        p.only_baseline += counts.only_second;
-        p.neither += counts.neither;
+        total.add(pair_outcomes(a.per_image, b.per_image, a.model, b.model));
       }
     }
-    if (p.images == 0) continue;
-    p.p_value =
-        grasp::mcnemar_exact_p(static_cast<int>(p.only_cascade), static_cast<int>(p.only_baseline));
+    if (total.images == 0) continue;
+    const PairedComparison p{c.model,       baseline,     c.ratio,          c.seed,
+                             total.images,  total.both,   total.only_first, total.only_second,
+                             total.neither, total.p_value};
     out.push_back(p);
   }
   return out;

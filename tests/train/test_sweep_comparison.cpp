@@ -146,8 +146,8 @@ TEST(CompareSweeps, PairsTheCellsBothFinishedPerFoldAndPooled) {
   EXPECT_EQ(g.model, "ggcnn2");
   EXPECT_EQ(g.folds, (std::vector<int>{1, 2}));
   EXPECT_EQ(g.pairs.images, 8u);
-  EXPECT_EQ(g.first_successes, 4u);
-  EXPECT_EQ(g.second_successes, 4u);
+  EXPECT_EQ(g.first_successes(), 4u);
+  EXPECT_EQ(g.second_successes(), 4u);
   EXPECT_EQ(g.pairs.only_first, 2u);   // fold 1 image 1, fold 2 image 1
   EXPECT_EQ(g.pairs.only_second, 2u);  // fold 1 image 2, fold 2 image 3
   EXPECT_EQ(g.pairs.both + g.pairs.only_first + g.pairs.only_second + g.pairs.neither, 8u);

@@ -34,13 +34,16 @@ struct SettingsComparison {
   double ratio = 0;
   std::uint64_t seed = 0;
   std::vector<int> folds;
-  std::size_t first_successes = 0, second_successes = 0;
   int first_epochs = 0, second_epochs = 0;  ///< phase-2 epochs run (summed when pooled)
   double first_seconds = 0, second_seconds = 0;
   PairCounts pairs;  ///< only_first: images only the first sweep's cell gets right
   /// The recorded options that differ, "crop.output_size: 224 / 300" (first / second), or a note
   /// that a sweep's cell did not record them; empty when every recorded option agrees.
   std::vector<std::string> differing_options;
+
+  /// Each sweep's successes on the paired images.
+  std::size_t first_successes() const { return pairs.both + pairs.only_first; }
+  std::size_t second_successes() const { return pairs.both + pairs.only_second; }
 };
 
 /// Per model, ratio, seed and fold present in both sweeps, in the first sweep's order.
