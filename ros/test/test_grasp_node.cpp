@@ -312,6 +312,7 @@ TEST_F(GraspNodeTest, BadMessagesAreLoggedPublishNothingAndTheNodeGoesOn) {
   std::string w = warning_for(1);
   EXPECT_NE(w.find("no camera_info on /grasp_bad_in/camera_info yet"), std::string::npos) << w;
   EXPECT_NE(w.find("refused (1 so far)"), std::string::npos) << w;
+  ASSERT_GE(status.size(), 1u);
   EXPECT_EQ(status.messages()[0]->data.rfind("refused: ", 0), 0u);
   publish_camera_info();
   // 2. A colour image of a depth encoding.
@@ -335,6 +336,9 @@ TEST_F(GraspNodeTest, BadMessagesAreLoggedPublishNothingAndTheNodeGoesOn) {
   // 5. A good frame still gives its pose.
   publish(colour_of("0100", 5), depth_of("0100", 5));
   ASSERT_TRUE(poses.wait_for(1)) << node->log();
+  // The node publishes the pose before the status, and the two topics' connections keep no
+  // order between them: the fifth status may come after the pose.
+  ASSERT_TRUE(status.wait_for(5)) << node->log();
   EXPECT_EQ(status.messages()[4]->data, "planned");
   EXPECT_EQ(poses.size(), 1u);
   EXPECT_TRUE(node->running());
