@@ -1,7 +1,8 @@
 // Every GGCNN2 convolution shape: the forward at batch 8 (training) and 1 (inference) by each
 // kernel, the im2col GEMM and the direct one, and the backward (input and weight gradients) at
 // batch 8 (and the input gradient alone by im2col and by the direct kernel); GGCNN's and the
-// VQ-VAE's transposed convolutions by im2col + col2im and by output phase; in GFLOP/s and as a
+// VQ-VAE's transposed convolutions by im2col + col2im and by output phase (a GEMM or the direct
+// kernel per phase), and the strided layers' forward and gradients; in GFLOP/s and as a
 // fraction of the machine's Eigen float matrix-multiply rate, measured first in the same run (a
 // 2048^3 product at the same thread count).
 //
@@ -70,6 +71,8 @@ constexpr Layer kLayers[] = {
     // GGCNN2's four 1x1 heads: one output channel each, or the four as one conv.
     {"head1x1_16to1_300", 16, 1, 300, 1, 0, 1},
     {"heads1x1_16to4_300", 16, 4, 300, 1, 0, 1},
+    // GGCNN's four 2x2 heads as one conv, on its last transposed convolution's 301 x 301.
+    {"ggcnn_heads2x2_32to4_301", 32, 4, 301, 2, 0, 1},
 };
 
 ConvGeometry geometry(const Layer& l, std::int64_t batch) {
@@ -78,7 +81,7 @@ ConvGeometry geometry(const Layer& l, std::int64_t batch) {
   g.image_channels = l.in_channels;
   g.image_height = g.image_width = l.size;
   g.column_channels = l.out_channels;
-  g.column_height = g.column_width = l.size;
+  g.column_height = g.column_width = l.size + 2 * l.padding - l.dilation * (l.kernel - 1);
   g.kernel_height = g.kernel_width = l.kernel;
   g.padding = l.padding;
   g.dilation = l.dilation;
@@ -214,10 +217,10 @@ int main(int argc, char** argv) {
       benchmark::RegisterBenchmark((prefix + "_im2col/" + name).c_str(), BM_ConvForward,
                                    geometry(l, batch), vqgrasp::kernels::im2col_forward)
           ->Unit(benchmark::kMillisecond);
-      if (vqgrasp::kernels::direct_forward_applies(geometry(l, batch)))
-        benchmark::RegisterBenchmark((prefix + "_direct/" + name).c_str(), BM_ConvForward,
-                                     geometry(l, batch), vqgrasp::kernels::direct_forward)
-            ->Unit(benchmark::kMillisecond);
+      // on every layer, where it is not taken too, to show where it loses
+      benchmark::RegisterBenchmark((prefix + "_direct/" + name).c_str(), BM_ConvForward,
+                                   geometry(l, batch), vqgrasp::kernels::direct_forward)
+          ->Unit(benchmark::kMillisecond);
     }
     benchmark::RegisterBenchmark(("backward/" + name).c_str(), BM_ConvBackward, l)
         ->Unit(benchmark::kMillisecond);
@@ -228,14 +231,13 @@ int main(int argc, char** argv) {
       benchmark::RegisterBenchmark(("weight_grad_b8_direct/" + name).c_str(), BM_WeightGradient,
                                    geometry(l, 8), vqgrasp::kernels::direct_backward_weight)
           ->Unit(benchmark::kMillisecond);
-    if (vqgrasp::kernels::direct_backward_image_applies(geometry(l, 8))) {
-      benchmark::RegisterBenchmark(("input_grad_b8_im2col/" + name).c_str(), BM_InputGradient, l,
-                                   vqgrasp::kernels::im2col_backward_image)
-          ->Unit(benchmark::kMillisecond);
-      benchmark::RegisterBenchmark(("input_grad_b8_direct/" + name).c_str(), BM_InputGradient, l,
-                                   vqgrasp::kernels::direct_backward_image)
-          ->Unit(benchmark::kMillisecond);
-    }
+    // Every layer's output covers its input, as direct_backward_image needs.
+    benchmark::RegisterBenchmark(("input_grad_b8_im2col/" + name).c_str(), BM_InputGradient, l,
+                                 vqgrasp::kernels::im2col_backward_image)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("input_grad_b8_direct/" + name).c_str(), BM_InputGradient, l,
+                                 vqgrasp::kernels::direct_backward_image)
+        ->Unit(benchmark::kMillisecond);
   }
   for (const TransposedLayer& l : kTransposedLayers)
     for (std::int64_t batch : {8, 1}) {
@@ -246,6 +248,10 @@ int main(int argc, char** argv) {
       benchmark::RegisterBenchmark((prefix + "_phases/" + l.name).c_str(), BM_TransposedForward, l,
                                    batch, vqgrasp::kernels::phase_backward_image)
           ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark((prefix + "_phases_direct/" + l.name).c_str(),
+                                   BM_TransposedForward, l, batch,
+                                   vqgrasp::kernels::phase_direct_backward_image)
+          ->Unit(benchmark::kMillisecond);
     }
   for (const TransposedLayer& l : kStridedForwardLayers) {
     benchmark::RegisterBenchmark(("strided_forward_b8_im2col/" + std::string(l.name)).c_str(),
@@ -253,6 +259,14 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("strided_forward_b8_phases/" + std::string(l.name)).c_str(),
                                  BM_ConvForward, geometry(l, 8), vqgrasp::kernels::phase_forward)
+        ->Unit(benchmark::kMillisecond);
+    // Their input gradient: backward_image, as a transposed convolution's forward.
+    benchmark::RegisterBenchmark(("strided_input_grad_b8_phases/" + std::string(l.name)).c_str(),
+                                 BM_TransposedForward, l, 8, vqgrasp::kernels::phase_backward_image)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(
+        ("strided_input_grad_b8_phases_direct/" + std::string(l.name)).c_str(),
+        BM_TransposedForward, l, 8, vqgrasp::kernels::phase_direct_backward_image)
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("strided_weight_grad_b8_im2col/" + std::string(l.name)).c_str(),
                                  BM_WeightGradient, geometry(l, 8),

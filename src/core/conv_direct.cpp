@@ -66,18 +66,22 @@ std::int64_t rows_per_band(const ConvGeometry& g) {
   return std::clamp<std::int64_t>(std::min(fit, busy), 1, g.column_height);
 }
 
-// Copies image rows [y0 - padding, ...) of channels [c_begin, c_end) into the band buffer,
-// zero-padded (its width, at least the output's plus the window's, is at least the image's plus
-// both paddings).
-void fill_band(const ConvGeometry& g, const float* image, std::int64_t y0, const PaddedBand& b,
-               std::int64_t c_begin, std::int64_t c_end, float* band) {
+// Copies image rows [y0 - top, ...) of channels [c_begin, c_end) into the band buffer, each
+// shifted right by `left` columns, zeros around (a row's columns past the band's width are never
+// read, so they are left out).
+void fill_band(const ConvGeometry& g, const float* image, std::int64_t y0, std::int64_t top,
+               std::int64_t left, const PaddedBand& b, std::int64_t c_begin, std::int64_t c_end,
+               float* band) {
   std::fill(band, band + (c_end - c_begin) * b.plane(), 0.0f);
+  const std::int64_t x_begin = std::clamp<std::int64_t>(-left, 0, g.image_width);
+  const std::int64_t x_end = std::clamp<std::int64_t>(b.width - left, x_begin, g.image_width);
   for (std::int64_t c = c_begin; c < c_end; ++c)
     for (std::int64_t r = 0; r < b.rows; ++r) {
-      const std::int64_t iy = y0 - g.padding + r;
+      const std::int64_t iy = y0 - top + r;
       if (iy < 0 || iy >= g.image_height) continue;
-      std::memcpy(band + (c - c_begin) * b.plane() + r * b.width + g.padding,
-                  image + (c * g.image_height + iy) * g.image_width, sizeof(float) * g.image_width);
+      std::memcpy(band + (c - c_begin) * b.plane() + r * b.width + left + x_begin,
+                  image + (c * g.image_height + iy) * g.image_width + x_begin,
+                  sizeof(float) * (x_end - x_begin));
     }
 }
 
@@ -132,23 +136,24 @@ Tile tile_for(std::int64_t kernel_width) {
   return tile<Vectors, 0>;
 }
 
-// Every output of rows [y0, y1) of output channel block k from the band.
+// Every output of `rows` rows of output channel block k from the band, into `out` (the band's
+// first row of output channel 0; channels `out_plane` apart).
 void band_rows(const ConvGeometry& g, const PaddedBand& b, const float* band, const float* packed,
-               const float* bias, std::int64_t k, std::int64_t y0, std::int64_t y1, float* out) {
+               const float* bias, std::int64_t k, std::int64_t rows, float* out,
+               std::int64_t out_plane) {
   const std::int64_t channels = std::min(kBlock, g.column_channels - k * kBlock);
   const float* w = packed + k * g.patch_size() * kBlock;
   const float* tile_bias = bias != nullptr ? bias + k * kBlock : nullptr;
-  float* tile_out = out + k * kBlock * g.column_plane();
+  float* tile_out = out + k * kBlock * out_plane;
   const Tile wide = tile_for<kWide>(g.kernel_width), narrow = tile_for<1>(g.kernel_width);
-  for (std::int64_t y = y0; y < y1; ++y) {
-    const float* in = band + (y - y0) * b.width;
+  for (std::int64_t y = 0; y < rows; ++y) {
+    const float* in = band + y * b.width;
     float* row_out = tile_out + y * g.column_width;
     std::int64_t x = 0;
     for (; x + kWide * kPacket <= g.column_width; x += kWide * kPacket)
-      wide(g, b, in + x, w, tile_bias, channels, kWide * kPacket, row_out + x, g.column_plane());
+      wide(g, b, in + x, w, tile_bias, channels, kWide * kPacket, row_out + x, out_plane);
     for (; x < g.column_width; x += kPacket)
-      narrow(g, b, in + x, w, tile_bias, channels, g.column_width - x, row_out + x,
-             g.column_plane());
+      narrow(g, b, in + x, w, tile_bias, channels, g.column_width - x, row_out + x, out_plane);
   }
 }
 
@@ -164,6 +169,17 @@ bool direct_window(const ConvGeometry& g, std::int64_t minimum_taps) {
   return g.stride == 1 && g.column_channels >= kBlock &&
          g.kernel_height * g.kernel_width >= minimum_taps;
 }
+
+// An undilated stride-1 window of 4 taps or more into fewer output channels than a block (GGCNN's
+// and GR-ConvNet3's 2x2 heads, 32 -> 4): im2col's GEMM then has 1-7 rows, and the direct kernel,
+// with part of its block idle, is still faster (measured on AVX-512, docs/performance.md,
+// 2026-12-23: the 2x2 heads' forward 1.2x and weight gradient 1.7x, 5x5 16 -> 4 and 11x11 3 -> 4
+// 1.9-2.3x); with 1x1 windows it loses (0.5-0.8x). The input gradient's adjoint takes these
+// windows too (direct_backward_image_applies).
+bool few_outputs_window(const ConvGeometry& g) {
+  return g.stride == 1 && g.dilation == 1 && g.column_channels < kBlock &&
+         g.kernel_height * g.kernel_width >= 4;
+}
 }  // namespace
 
 std::int64_t direct_minimum_taps() {
@@ -171,28 +187,43 @@ std::int64_t direct_minimum_taps() {
 }
 
 bool direct_forward_applies(const ConvGeometry& g) {
-  return direct_window(g, kMinimumTaps);
+  return direct_window(g, kMinimumTaps) || few_outputs_window(g);
+}
+
+DirectWindow make_direct_window(const ConvGeometry& g, std::int64_t top, std::int64_t left,
+                                const float* weight) {
+  return {g, top, left, pack_weights(g, weight)};
+}
+
+std::int64_t direct_band_floats(const DirectWindow& w, std::int64_t rows) {
+  return w.geometry.image_channels * band_layout(w.geometry, rows).plane();
+}
+
+void direct_band(const DirectWindow& w, const float* image, const float* bias, std::int64_t y0,
+                 std::int64_t y1, float* band, float* out, std::int64_t out_plane) {
+  const ConvGeometry& g = w.geometry;
+  const PaddedBand b = band_layout(g, y1 - y0);
+  fill_band(g, image, y0, w.top, w.left, b, 0, g.image_channels, band);
+  for (std::int64_t k = 0; k * kBlock < g.column_channels; ++k)
+    band_rows(g, b, band, w.packed.data(), bias, k, y1 - y0, out, out_plane);
 }
 
 void direct_forward(const ConvGeometry& g, const float* image, const float* weight,
                     const float* bias, float* columns) {
-  const std::vector<float> packed = pack_weights(g, weight);
+  const DirectWindow w = make_direct_window(g, g.padding, g.padding, weight);
   const std::int64_t rows = rows_per_band(g);
   const std::int64_t bands_per_image = (g.column_height + rows - 1) / rows;
-  const PaddedBand full = band_layout(g, rows);
 #pragma omp parallel num_threads(num_threads())
   {
-    AlignedFloats band(static_cast<std::size_t>(g.image_channels * full.plane()));
+    AlignedFloats band(static_cast<std::size_t>(direct_band_floats(w, rows)));
 #pragma omp for schedule(dynamic)
     for (std::int64_t task = 0; task < g.batch * bands_per_image; ++task) {
       const std::int64_t n = task / bands_per_image;
       const std::int64_t y0 = (task % bands_per_image) * rows;
       const std::int64_t y1 = std::min(y0 + rows, g.column_height);
-      const PaddedBand b = band_layout(g, y1 - y0);
-      fill_band(g, image + n * g.image_size(), y0, b, 0, g.image_channels, band.data());
-      float* out = columns + n * g.column_channels * g.column_plane();
-      for (std::int64_t k = 0; k * kBlock < g.column_channels; ++k)
-        band_rows(g, b, band.data(), packed.data(), bias, k, y0, y1, out);
+      direct_band(w, image + n * g.image_size(), bias, y0, y1, band.data(),
+                  columns + n * g.column_channels * g.column_plane() + y0 * g.column_width,
+                  g.column_plane());
     }
   }
 }
@@ -216,12 +247,15 @@ ConvGeometry adjoint_geometry(const ConvGeometry& g) {
 
 bool direct_backward_image_applies(const ConvGeometry& g) {
   // The adjoint's output is the image only when the image is exactly the size the window reaches
-  // (a transposed convolution's output padding makes it larger).
+  // (a transposed convolution's output padding makes it larger). For few_outputs_window's
+  // windows im2col's GEMM has an inner dimension of 1-7 and the direct adjoint wins (GGCNN's 2x2
+  // heads 2.8x, 5x5 16 -> 4 5.3x); 1x1 ones (1.1x, GGCNN2's heads) are left to im2col.
   return g.stride == 1 && g.kernel_height == g.kernel_width &&
          g.padding <= g.dilation * (g.kernel_height - 1) &&
          g.column_height == g.image_height + 2 * g.padding - g.dilation * (g.kernel_height - 1) &&
          g.column_width == g.image_width + 2 * g.padding - g.dilation * (g.kernel_width - 1) &&
-         direct_window(adjoint_geometry(g), kMinimumTaps);
+         (direct_window(adjoint_geometry(g), kMinimumTaps) ||
+          (few_outputs_window(g) && direct_window(adjoint_geometry(g), 1)));
 }
 
 void direct_backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
@@ -300,11 +334,12 @@ constexpr WeightTile kWeightTiles[] = {weight_tile<1>, weight_tile<2>, weight_ti
 // Measured (docs/performance.md, 2026-12-23): faster than im2col's from 5x5 on (1.2-1.6x) and at
 // 3x3 with up to 32 image channels (1.2-1.4x); slower at 3x3 with 128 image channels, where
 // im2col's GEMM has a deep inner dimension, and at 1x1. Dilated windows with AVX-512's tile only
-// (1.1-1.2x; AVX2's 0.9x).
+// (1.1-1.2x; AVX2's 0.9x). And the few-output windows of few_outputs_window.
 bool direct_backward_weight_applies(const ConvGeometry& g) {
   const std::int64_t taps = g.kernel_height * g.kernel_width;
-  return direct_window(g, 9) && (taps >= 25 || g.image_channels <= 32) &&
-         (g.dilation == 1 || kWeightOutputs == 8);
+  return (direct_window(g, 9) && (taps >= 25 || g.image_channels <= 32) &&
+          (g.dilation == 1 || kWeightOutputs == 8)) ||
+         few_outputs_window(g);
 }
 
 void direct_add_weight_gradient(const ConvGeometry& g, const float* image, const float* column_grad,
@@ -330,7 +365,7 @@ void direct_add_weight_gradient(const ConvGeometry& g, const float* image, const
         const PaddedBand b = band_layout(g, y1 - y0);
         fill_gradient_band(g, column_grad, k, y0, y1, width, grad.data());
         for (std::int64_t c = c_begin; c < c_end; ++c) {
-          fill_band(g, image, y0, b, c, c + 1, in.data());
+          fill_band(g, image, y0, g.padding, g.padding, b, c, c + 1, in.data());
           float* dw = weight_grad + (k * kBlock * g.image_channels + c) * taps;
           for (std::int64_t o = 0; o < channels; o += kWeightOutputs)
             for (std::int64_t i = 0; i < g.kernel_height; ++i)

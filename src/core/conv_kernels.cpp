@@ -162,7 +162,9 @@ void im2col_forward(const ConvGeometry& g, const float* image, const float* weig
 
 void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
                     float* image_grad) {
-  if (phase_backward_image_applies(g)) {
+  if (phase_direct_backward_image_applies(g)) {
+    phase_direct_backward_image(g, column_grad, weight, image_grad);
+  } else if (phase_backward_image_applies(g)) {
     phase_backward_image(g, column_grad, weight, image_grad);
   } else if (direct_backward_image_applies(g)) {
     direct_backward_image(g, column_grad, weight, image_grad);

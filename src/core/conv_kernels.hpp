@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 namespace vqgrasp::kernels {
 
@@ -50,13 +51,30 @@ void forward(const ConvGeometry& g, const float* image, const float* weight, con
 void im2col_forward(const ConvGeometry& g, const float* image, const float* weight,
                     const float* bias, float* columns);
 /// forward summed tap by tap in vector registers (conv_direct.cpp): for stride 1, at least 8
-/// output channels and windows of direct_minimum_taps() or more, where it is faster than
-/// im2col's.
+/// output channels and windows of direct_minimum_taps() or more, and for undilated windows of 4
+/// taps or more into fewer than 8 channels (GGCNN's 2x2 heads), where it is faster than im2col's.
 bool direct_forward_applies(const ConvGeometry& g);
 /// 9 taps (3x3 windows) where there are 32 vector registers (AVX-512), 25 where there are 16.
 std::int64_t direct_minimum_taps();
 void direct_forward(const ConvGeometry& g, const float* image, const float* weight,
                     const float* bias, float* columns);
+/// direct_forward's parts, for the phase kernels, whose windows are shifted by a different number
+/// of rows and columns in each phase: a stride-1 window (`geometry`'s padding unused) whose first
+/// tap for output (0, 0) reads image position (-top, -left), its weights packed for the register
+/// tiles.
+struct DirectWindow {
+  ConvGeometry geometry;
+  std::int64_t top = 0, left = 0;
+  std::vector<float> packed;
+};
+DirectWindow make_direct_window(const ConvGeometry& g, std::int64_t top, std::int64_t left,
+                                const float* weight);
+/// The floats of direct_band's buffer for `rows` output rows.
+std::int64_t direct_band_floats(const DirectWindow& w, std::int64_t rows);
+/// Output rows [y0, y1) of one image (+ bias[o] when bias is not null) into `out`, row y0 of
+/// output channel o at out + o * out_plane; `band` holds direct_band_floats(w, y1 - y0) floats.
+void direct_band(const DirectWindow& w, const float* image, const float* bias, std::int64_t y0,
+                 std::int64_t y1, float* band, float* out, std::int64_t out_plane);
 /// forward of a strided window (dilation 1, at least 8 output channels, 25 taps or more) by its
 /// image's phases (conv_phases.cpp): direct_forward of a stride-1 image of stride^2 x C channels.
 bool phase_forward_applies(const ConvGeometry& g);
@@ -65,12 +83,14 @@ void phase_forward(const ConvGeometry& g, const float* image, const float* weigh
 /// backward_image of a stride-1 convolution with a square window whose output covers the whole
 /// input (the "same" and "valid" layers here), as direct_forward of the output gradient through
 /// the flipped, transposed window: for at least 8 image channels and windows of
-/// direct_minimum_taps() or more.
+/// direct_minimum_taps() or more, and for undilated windows of 4 taps or more from fewer than 8
+/// column channels.
 bool direct_backward_image_applies(const ConvGeometry& g);
 void direct_backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
                            float* image_grad);
-/// image_grad = col2im(weight^T * column_grad) (overwritten): phase_backward_image or
-/// direct_backward_image where one applies, else im2col_backward_image.
+/// image_grad = col2im(weight^T * column_grad) (overwritten): phase_direct_backward_image,
+/// phase_backward_image or direct_backward_image where one applies (in that order), else
+/// im2col_backward_image.
 void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
                     float* image_grad);
 /// backward_image by tiles of output rows: weight^T times the column gradient into a column
@@ -84,6 +104,12 @@ void im2col_backward_image(const ConvGeometry& g, const float* column_grad, cons
 bool phase_backward_image_applies(const ConvGeometry& g);
 void phase_backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
                           float* image_grad);
+/// The same phases, each summed by the direct kernel (conv_direct.cpp) as a stride-1 convolution
+/// of the column gradient with its flipped sub-kernel, shifted by the phase's own rows and
+/// columns, into a private band then copied to its pixels: no gathered buffer and no GEMM.
+bool phase_direct_backward_image_applies(const ConvGeometry& g);
+void phase_direct_backward_image(const ConvGeometry& g, const float* column_grad,
+                                 const float* weight, float* image_grad);
 /// weight_grad = column_grad * im2col(image)^T summed over the batch (overwritten):
 /// phase_backward_weight or direct_backward_weight where one applies, else
 /// im2col_backward_weight.
@@ -92,9 +118,9 @@ void backward_weight(const ConvGeometry& g, const float* image, const float* col
 /// backward_weight by tiles of output rows: the column gradient times each tile's column buffer.
 void im2col_backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
                             float* weight_grad);
-/// backward_weight summed in vector registers (conv_direct.cpp), for the stride-1 undilated
-/// convolutions direct_forward takes; direct_add_weight_gradient adds one image's (g.batch 1)
-/// and takes any stride-1 geometry with at least one output channel.
+/// backward_weight summed in vector registers (conv_direct.cpp), for the stride-1 windows where it
+/// measured faster than im2col's (the rule's comment says which); direct_add_weight_gradient adds
+/// one image's (g.batch 1) and takes any stride-1 geometry with at least one output channel.
 bool direct_backward_weight_applies(const ConvGeometry& g);
 void direct_backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
                             float* weight_grad);

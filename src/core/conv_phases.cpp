@@ -7,6 +7,11 @@
 // 9x9 stride-3 transposed convolution, the inner dimension of each product grows from its 16
 // input channels to 16 x 9, and the buffer per output pixel shrinks from 32 x 81 values to 144.
 //
+// The phases' products are either a GEMM of the gathered column values each tap reads
+// (phase_backward_image) or, for wider windows of few channels, the direct kernel's stride-1
+// convolution of the column gradient, shifted by each phase's own rows and columns, whose rows
+// are interleaved into whole image rows (phase_direct_backward_image).
+//
 // The forward of a strided window splits the other way: the image's s x s phases become s^2 x C
 // channels of a stride-1 image, read by a sub-kernel of ceil(k / s)^2 taps, which the direct
 // kernel sums without a column buffer (phase_forward).
@@ -157,6 +162,132 @@ void phase_backward_image(const ConvGeometry& g, const float* column_grad, const
           for (std::int64_t x = 0; x < p.col.count; ++x) row[x * g.stride] = *src++;
         }
       }
+    }
+  }
+}
+
+namespace {
+constexpr std::int64_t kDirectBandBytes = 256 * 1024;  // a task's input band and output rows
+
+// One phase of backward_image as a stride-1 convolution for the direct kernel: its image is the
+// column gradient, its output the phase's pixels [image channels][row.count][col.count], and its
+// window the phase's sub-kernel flipped (tap m of the phase reads column q + offset - m, so the
+// flipped window's first tap reads q - (taps - 1 - offset)).
+DirectWindow direct_window(const ConvGeometry& g, const AxisPhase& row, const AxisPhase& col,
+                           const float* weight) {
+  ConvGeometry w;
+  w.image_channels = g.column_channels;
+  w.image_height = g.column_height;
+  w.image_width = g.column_width;
+  w.column_channels = g.image_channels;
+  w.column_height = row.count;
+  w.column_width = col.count;
+  w.kernel_height = row.taps;
+  w.kernel_width = col.taps;
+  std::vector<float> flipped(static_cast<std::size_t>(w.column_channels * w.patch_size()));
+  float* f = flipped.data();
+  for (std::int64_t c = 0; c < g.image_channels; ++c)
+    for (std::int64_t o = 0; o < g.column_channels; ++o)
+      for (std::int64_t m = row.taps - 1; m >= 0; --m)
+        for (std::int64_t l = col.taps - 1; l >= 0; --l) {
+          const std::int64_t i = row.first_tap + m * g.stride, j = col.first_tap + l * g.stride;
+          *f++ = weight[((o * g.image_channels + c) * g.kernel_height + i) * g.kernel_width + j];
+        }
+  return make_direct_window(w, row.taps - 1 - row.offset, col.taps - 1 - col.offset,
+                            flipped.data());
+}
+
+// The phases of one phase row a: its column phases b = 0 .. s - 1, a window for each that has
+// taps, and the rows of a task (its input band and the row's outputs within kDirectBandBytes).
+struct DirectPhaseRow {
+  AxisPhase row;
+  std::vector<AxisPhase> cols;
+  std::vector<DirectWindow> windows;  // of cols[b], empty where it has no taps
+  std::int64_t rows_per_task = 1;
+};
+
+DirectPhaseRow direct_phase_row(const ConvGeometry& g, std::int64_t a, const float* weight) {
+  DirectPhaseRow r;
+  r.row = axis_phase(a, g.stride, g.padding, g.kernel_height, g.image_height);
+  std::int64_t band_row = 0, fixed = 0;
+  for (std::int64_t b = 0; b < g.stride; ++b) {
+    r.cols.push_back(axis_phase(b, g.stride, g.padding, g.kernel_width, g.image_width));
+    const AxisPhase& col = r.cols.back();
+    if (r.row.taps == 0 || col.taps == 0 || col.count == 0) {
+      r.windows.emplace_back();
+      continue;
+    }
+    r.windows.push_back(direct_window(g, r.row, col, weight));
+    const std::int64_t one = direct_band_floats(r.windows.back(), 1);
+    band_row = std::max(band_row, direct_band_floats(r.windows.back(), 2) - one);
+    fixed = std::max(fixed, one);
+  }
+  // one band of R rows holds fixed + (R - 1) band_row floats, the outputs R per_row - band_row
+  const std::int64_t per_row = band_row + g.image_channels * g.image_width;
+  r.rows_per_task = std::clamp<std::int64_t>((kDirectBandBytes / 4 - fixed + band_row) / per_row, 1,
+                                             std::max<std::int64_t>(r.row.count, 1));
+  return r;
+}
+}  // namespace
+
+// Measured (docs/performance.md, 2026-12-23, AVX-512): faster than the gathered GEMM for the 9x9
+// and 5x5 windows of GGCNN's transposed convolutions and strided layers (8-32 channels; 1.2-1.7x),
+// slower for its 3x3 ones (1 to 4 taps a phase; 0.7-0.9x) and the VQ-VAE's 4x4 128 -> 64 (0.9x).
+bool phase_direct_backward_image_applies(const ConvGeometry& g) {
+  return phase_backward_image_applies(g) && g.column_channels <= 32 &&
+         g.kernel_height * g.kernel_width >= 25;
+}
+
+void phase_direct_backward_image(const ConvGeometry& g, const float* column_grad,
+                                 const float* weight, float* image_grad) {
+  std::vector<DirectPhaseRow> phase_rows;
+  std::vector<Task> tasks;
+  std::int64_t band_floats = 0, out_floats = 0;
+  for (std::int64_t a = 0; a < std::min(g.stride, g.image_height); ++a) {
+    phase_rows.push_back(direct_phase_row(g, a, weight));
+    const DirectPhaseRow& r = phase_rows.back();
+    for (const DirectWindow& w : r.windows)
+      band_floats = std::max(band_floats, direct_band_floats(w, r.rows_per_task));
+    out_floats = std::max(out_floats, g.image_channels * r.rows_per_task * g.image_width);
+    for (std::int64_t n = 0; n < g.batch; ++n)
+      for (std::int64_t q = 0; q < r.row.count; q += r.rows_per_task)
+        tasks.push_back({phase_rows.size() - 1, n, q, std::min(q + r.rows_per_task, r.row.count)});
+  }
+#pragma omp parallel num_threads(num_threads())
+  {
+    std::vector<float> band(static_cast<std::size_t>(band_floats));
+    std::vector<float> out(static_cast<std::size_t>(out_floats));
+    std::vector<const float*> sums(static_cast<std::size_t>(g.stride));
+#pragma omp for schedule(dynamic)
+    for (std::size_t k = 0; k < tasks.size(); ++k) {
+      const Task& t = tasks[k];
+      const DirectPhaseRow& r = phase_rows[t.phase];
+      const std::int64_t rows = t.q_end - t.q_begin;
+      // Each column phase's sums [image channels][rows][col.count], one after the other.
+      float* next = out.data();
+      for (std::size_t b = 0; b < r.cols.size(); ++b) {
+        sums[b] = nullptr;
+        if (r.windows[b].packed.empty()) continue;
+        const std::int64_t size = rows * r.cols[b].count;
+        direct_band(r.windows[b], column_grad + t.n * g.column_channels * g.column_plane(), nullptr,
+                    t.q_begin, t.q_end, band.data(), next, size);
+        sums[b] = next;
+        next += g.image_channels * size;
+      }
+      // Interleaved into whole image rows, each pixel written once (0 where no tap reaches).
+      for (std::int64_t c = 0; c < g.image_channels; ++c)
+        for (std::int64_t q = t.q_begin; q < t.q_end; ++q) {
+          float* pixels = image_grad +
+                          ((t.n * g.image_channels + c) * g.image_height + r.row.a + q * g.stride) *
+                              g.image_width;
+          for (std::size_t b = 0; b < r.cols.size(); ++b) {
+            const std::int64_t count = r.cols[b].count;
+            const float* src =
+                sums[b] != nullptr ? sums[b] + (c * rows + q - t.q_begin) * count : nullptr;
+            for (std::int64_t x = 0; x < count; ++x)
+              pixels[static_cast<std::int64_t>(b) + x * g.stride] = src != nullptr ? src[x] : 0.0f;
+          }
+        }
     }
   }
 }

@@ -291,7 +291,6 @@ TEST(ConvKernels, DirectForwardMatchesNaiveOnRandomGeometries) {
 
 TEST(ConvKernels, DirectForwardTakesStrideOneWithEightChannelsAndAWideWindow) {
   ConvGeometry g = tiled_geometry(1);
-  EXPECT_FALSE(direct_forward_applies(g));  // 4 output channels: the GEMM path
   g.column_channels = 8;
   EXPECT_TRUE(direct_forward_applies(g));
   g.kernel_height = g.kernel_width = 3;  // with AVX-512's 32 vector registers only
@@ -329,6 +328,42 @@ TEST(ConvKernels, PhaseBackwardImageMatchesNaiveOnRandomGeometries) {
   g.dilation = 1;
   g.stride = 1;
   EXPECT_FALSE(phase_backward_image_applies(g));
+}
+
+// The phases summed by the direct kernel against the naive backward_image: the random strided
+// geometries above with 1 to 20 image channels (the direct kernel's output channels: part blocks,
+// one and two blocks of 8) and 1 to 12 column channels, and images up to 160 wide, so that a
+// phase's rows span AVX-512's three-vector tiles and the one-vector ones after them.
+TEST(ConvKernels, PhaseDirectBackwardImageMatchesNaiveOnRandomGeometries) {
+  Generator gen(21);
+  int tested = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    ConvGeometry g = random_strided_geometry(gen);
+    g.image_channels = 1 + static_cast<std::int64_t>(gen.uniform_int(20));
+    g.column_channels = 1 + static_cast<std::int64_t>(gen.uniform_int(12));
+    if (trial % 4 == 0) {
+      g.image_width = 100 + static_cast<std::int64_t>(gen.uniform_int(60));
+      g.column_width = (g.image_width + 2 * g.padding - g.kernel_width) / g.stride + 1;
+    }
+    if (g.column_height < 1 || g.column_width < 1) continue;
+    ++tested;
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    expect_backward_image_matches_naive(g, gen, phase_direct_backward_image);
+  }
+  set_num_threads(0);
+  EXPECT_GT(tested, 60);
+  ConvGeometry g = strided_geometry(1);
+  EXPECT_TRUE(phase_direct_backward_image_applies(g));
+  g.column_channels = 64;  // the VQ-VAE decoder's: the gathered GEMM
+  EXPECT_FALSE(phase_direct_backward_image_applies(g));
+  EXPECT_TRUE(phase_backward_image_applies(g));
+  g.column_channels = 16;
+  g.kernel_height = g.kernel_width = 4;  // 1 to 4 taps a phase: the gathered GEMM
+  EXPECT_FALSE(phase_direct_backward_image_applies(g));
+  g.kernel_height = g.kernel_width = 5;
+  EXPECT_TRUE(phase_direct_backward_image_applies(g));
+  g.image_channels = 3;
+  EXPECT_FALSE(phase_direct_backward_image_applies(g));
 }
 
 // The phase-split forward and weight gradient of strided windows against the naive ones: strides 2
@@ -397,7 +432,6 @@ TEST(ConvKernels, DirectBackwardWeightMatchesNaiveOnRandomGeometries) {
   set_num_threads(0);
   EXPECT_GT(tested, 35);
   ConvGeometry g = tiled_geometry(1);
-  EXPECT_FALSE(direct_backward_weight_applies(g));  // 4 output channels
   g.column_channels = 8;
   EXPECT_TRUE(direct_backward_weight_applies(g));
   g.dilation = 2;  // with AVX-512's 32 vector registers only
@@ -459,6 +493,53 @@ TEST(ConvKernels, DirectBackwardImageMatchesNaiveOnRandomGeometries) {
   g.column_height = g.image_height;
   g.column_width = g.image_width;
   EXPECT_EQ(direct_backward_image_applies(g), direct_minimum_taps() == 9);
+}
+
+// Stride-1 windows into 1 to 7 output channels (less than one block of the direct kernel), 1x1 to
+// 4x4 among them GGCNN's 2x2 heads: the direct forward, weight gradient and input gradient against
+// the naive ones, at 1 and 3 threads; and which of them each kernel takes.
+TEST(ConvKernels, FewOutputChannelsByTheDirectKernel) {
+  Generator gen(23);
+  int tested = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    ConvGeometry g = random_geometry(gen);
+    g.stride = 1;
+    g.dilation = 1;
+    g.column_channels = 1 + static_cast<std::int64_t>(gen.uniform_int(7));
+    g.image_channels = 8 + static_cast<std::int64_t>(gen.uniform_int(17));
+    g.kernel_height = g.kernel_width = 1 + static_cast<std::int64_t>(gen.uniform_int(4));
+    g.padding =
+        static_cast<std::int64_t>(gen.uniform_int(static_cast<std::uint64_t>(g.kernel_height)));
+    g.image_width = 1 + static_cast<std::int64_t>(gen.uniform_int(110));
+    g.column_height = g.image_height + 2 * g.padding - (g.kernel_height - 1);
+    g.column_width = g.image_width + 2 * g.padding - (g.kernel_width - 1);
+    if (g.column_height < 1 || g.column_width < 1) continue;
+    ++tested;
+    const std::string what = "trial " + std::to_string(trial);
+    SCOPED_TRACE(what);
+    EXPECT_EQ(direct_forward_applies(g), g.kernel_height >= 2);
+    EXPECT_EQ(direct_backward_weight_applies(g), g.kernel_height >= 2);
+    EXPECT_EQ(direct_backward_image_applies(g), g.kernel_height >= 2);
+    expect_forward_matches_naive(g, gen, direct_forward, what);
+    expect_backward_weight_matches_naive(g, gen, direct_backward_weight, what);
+    expect_backward_image_matches_naive(g, gen, direct_backward_image);
+  }
+  set_num_threads(0);
+  EXPECT_GT(tested, 30);
+  // GGCNN's four 2x2 heads as one convolution, 32 -> 4 channels from its 301 x 301 maps.
+  ConvGeometry heads;
+  heads.image_channels = 32;
+  heads.column_channels = 4;
+  heads.kernel_height = heads.kernel_width = 2;
+  heads.image_height = heads.image_width = 301;
+  heads.column_height = heads.column_width = 300;
+  EXPECT_TRUE(direct_forward_applies(heads));
+  EXPECT_TRUE(direct_backward_weight_applies(heads));
+  EXPECT_TRUE(direct_backward_image_applies(heads));
+  heads.dilation = 2;
+  heads.column_height = heads.column_width = 299;
+  EXPECT_FALSE(direct_forward_applies(heads));
+  EXPECT_FALSE(direct_backward_weight_applies(heads));
 }
 
 TEST(ConvKernels, StridedGeometryMatchesNaive) {
