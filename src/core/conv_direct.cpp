@@ -172,10 +172,11 @@ bool direct_window(const ConvGeometry& g, std::int64_t minimum_taps) {
 
 // An undilated stride-1 window of 4 taps or more into fewer output channels than a block (GGCNN's
 // and GR-ConvNet3's 2x2 heads, 32 -> 4): im2col's GEMM then has 1-7 rows, and the direct kernel,
-// with part of its block idle, is still faster (measured on AVX-512, docs/performance.md,
-// 2026-12-23: the 2x2 heads' forward 1.2x and weight gradient 1.7x, 5x5 16 -> 4 and 11x11 3 -> 4
-// 1.9-2.3x); with 1x1 windows it loses (0.5-0.8x). The input gradient's adjoint takes these
-// windows too (direct_backward_image_applies).
+// with part of its block idle, is still faster (measured, docs/performance.md, 2026-12-23: the
+// 2x2 heads' weight gradient 1.7x on AVX-512 and 1.8x on AVX2, 5x5 16 -> 4 and 11x11 3 -> 4
+// 1.9-2.3x on AVX-512; the heads' forward 1.4x on AVX-512 only, AVX2's one-vector tile 0.84x);
+// with 1x1 windows it loses (0.5-0.8x). The input gradient's adjoint takes these windows too
+// (direct_backward_image_applies).
 bool few_outputs_window(const ConvGeometry& g) {
   return g.stride == 1 && g.dilation == 1 && g.column_channels < kBlock &&
          g.kernel_height * g.kernel_width >= 4;
@@ -187,7 +188,7 @@ std::int64_t direct_minimum_taps() {
 }
 
 bool direct_forward_applies(const ConvGeometry& g) {
-  return direct_window(g, kMinimumTaps) || few_outputs_window(g);
+  return direct_window(g, kMinimumTaps) || (kWide == 3 && few_outputs_window(g));
 }
 
 DirectWindow make_direct_window(const ConvGeometry& g, std::int64_t top, std::int64_t left,
@@ -249,7 +250,8 @@ bool direct_backward_image_applies(const ConvGeometry& g) {
   // The adjoint's output is the image only when the image is exactly the size the window reaches
   // (a transposed convolution's output padding makes it larger). For few_outputs_window's
   // windows im2col's GEMM has an inner dimension of 1-7 and the direct adjoint wins (GGCNN's 2x2
-  // heads 2.8x, 5x5 16 -> 4 5.3x); 1x1 ones (1.1x, GGCNN2's heads) are left to im2col.
+  // heads 2.5x on AVX-512, 1.7x on AVX2; 5x5 16 -> 4 5.3x); 1x1 ones (1.0-1.1x, GGCNN2's heads)
+  // are left to im2col.
   return g.stride == 1 && g.kernel_height == g.kernel_width &&
          g.padding <= g.dilation * (g.kernel_height - 1) &&
          g.column_height == g.image_height + 2 * g.padding - g.dilation * (g.kernel_height - 1) &&

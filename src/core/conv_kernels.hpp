@@ -51,8 +51,9 @@ void forward(const ConvGeometry& g, const float* image, const float* weight, con
 void im2col_forward(const ConvGeometry& g, const float* image, const float* weight,
                     const float* bias, float* columns);
 /// forward summed tap by tap in vector registers (conv_direct.cpp): for stride 1, at least 8
-/// output channels and windows of direct_minimum_taps() or more, and for undilated windows of 4
-/// taps or more into fewer than 8 channels (GGCNN's 2x2 heads), where it is faster than im2col's.
+/// output channels and windows of direct_minimum_taps() or more, and on AVX-512 for undilated
+/// windows of 4 taps or more into fewer than 8 channels (GGCNN's 2x2 heads), where it is faster
+/// than im2col's.
 bool direct_forward_applies(const ConvGeometry& g);
 /// 9 taps (3x3 windows) where there are 32 vector registers (AVX-512), 25 where there are 16.
 std::int64_t direct_minimum_taps();
@@ -106,7 +107,8 @@ void phase_backward_image(const ConvGeometry& g, const float* column_grad, const
                           float* image_grad);
 /// The same phases, each summed by the direct kernel (conv_direct.cpp) as a stride-1 convolution
 /// of the column gradient with its flipped sub-kernel, shifted by the phase's own rows and
-/// columns, into a private band then copied to its pixels: no gathered buffer and no GEMM.
+/// columns, into a private band then copied to its pixels: no gathered buffer and no GEMM
+/// (taken on AVX-512 only).
 bool phase_direct_backward_image_applies(const ConvGeometry& g);
 void phase_direct_backward_image(const ConvGeometry& g, const float* column_grad,
                                  const float* weight, float* image_grad);

@@ -230,12 +230,14 @@ DirectPhaseRow direct_phase_row(const ConvGeometry& g, std::int64_t a, const flo
 }
 }  // namespace
 
-// Measured (docs/performance.md, 2026-12-23, AVX-512): faster than the gathered GEMM for the 9x9
-// and 5x5 windows of GGCNN's transposed convolutions and strided layers (8-32 channels; 1.2-1.7x),
-// slower for its 3x3 ones (1 to 4 taps a phase; 0.7-0.9x) and the VQ-VAE's 4x4 128 -> 64 (0.9x).
+// Measured (docs/performance.md, 2026-12-23): with AVX-512's three-vector tiles, faster than the
+// gathered GEMM for the 9x9 and 5x5 windows of GGCNN's transposed convolutions and strided layers
+// (8-32 channels; 1.2-1.5x), level for its 3x3 ones (1 to 4 taps a phase) and slower for the
+// VQ-VAE's 4x4 128 -> 64 (0.9x); with AVX2's one-vector tiles slower or level everywhere
+// (0.7-1.0x).
 bool phase_direct_backward_image_applies(const ConvGeometry& g) {
-  return phase_backward_image_applies(g) && g.column_channels <= 32 &&
-         g.kernel_height * g.kernel_width >= 25;
+  return EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 && phase_backward_image_applies(g) &&
+         g.column_channels <= 32 && g.kernel_height * g.kernel_width >= 25;
 }
 
 void phase_direct_backward_image(const ConvGeometry& g, const float* column_grad,

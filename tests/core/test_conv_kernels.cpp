@@ -352,8 +352,10 @@ TEST(ConvKernels, PhaseDirectBackwardImageMatchesNaiveOnRandomGeometries) {
   }
   set_num_threads(0);
   EXPECT_GT(tested, 60);
+  // Taken with AVX-512's 32 vector registers only.
+  const bool wide_tiles = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32;
   ConvGeometry g = strided_geometry(1);
-  EXPECT_TRUE(phase_direct_backward_image_applies(g));
+  EXPECT_EQ(phase_direct_backward_image_applies(g), wide_tiles);
   g.column_channels = 64;  // the VQ-VAE decoder's: the gathered GEMM
   EXPECT_FALSE(phase_direct_backward_image_applies(g));
   EXPECT_TRUE(phase_backward_image_applies(g));
@@ -361,7 +363,7 @@ TEST(ConvKernels, PhaseDirectBackwardImageMatchesNaiveOnRandomGeometries) {
   g.kernel_height = g.kernel_width = 4;  // 1 to 4 taps a phase: the gathered GEMM
   EXPECT_FALSE(phase_direct_backward_image_applies(g));
   g.kernel_height = g.kernel_width = 5;
-  EXPECT_TRUE(phase_direct_backward_image_applies(g));
+  EXPECT_EQ(phase_direct_backward_image_applies(g), wide_tiles);
   g.image_channels = 3;
   EXPECT_FALSE(phase_direct_backward_image_applies(g));
 }
@@ -486,8 +488,10 @@ TEST(ConvKernels, DirectBackwardImageMatchesNaiveOnRandomGeometries) {
   g.kernel_width = 9;  // not square
   g.column_width = g.image_width + 2 * g.padding - (g.kernel_width - 1);
   EXPECT_FALSE(direct_backward_image_applies(g));
-  // 3x3 "same": taken with AVX-512's 32 vector registers, not with AVX2's 16.
+  // 3x3 "same" from a block of column channels: taken with AVX-512's 32 vector registers, not
+  // with AVX2's 16 (from fewer, by both: FewOutputChannelsByTheDirectKernel).
   EXPECT_EQ(direct_minimum_taps(), EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 ? 9 : 25);
+  g.column_channels = 8;
   g.kernel_height = g.kernel_width = 3;
   g.padding = 1;
   g.column_height = g.image_height;
@@ -497,7 +501,8 @@ TEST(ConvKernels, DirectBackwardImageMatchesNaiveOnRandomGeometries) {
 
 // Stride-1 windows into 1 to 7 output channels (less than one block of the direct kernel), 1x1 to
 // 4x4 among them GGCNN's 2x2 heads: the direct forward, weight gradient and input gradient against
-// the naive ones, at 1 and 3 threads; and which of them each kernel takes.
+// the naive ones, at 1 and 3 threads; and which of them each kernel takes (the forward on AVX-512
+// only).
 TEST(ConvKernels, FewOutputChannelsByTheDirectKernel) {
   Generator gen(23);
   int tested = 0;
@@ -517,7 +522,8 @@ TEST(ConvKernels, FewOutputChannelsByTheDirectKernel) {
     ++tested;
     const std::string what = "trial " + std::to_string(trial);
     SCOPED_TRACE(what);
-    EXPECT_EQ(direct_forward_applies(g), g.kernel_height >= 2);
+    EXPECT_EQ(direct_forward_applies(g),
+              g.kernel_height >= 2 && EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32);
     EXPECT_EQ(direct_backward_weight_applies(g), g.kernel_height >= 2);
     EXPECT_EQ(direct_backward_image_applies(g), g.kernel_height >= 2);
     expect_forward_matches_naive(g, gen, direct_forward, what);
@@ -533,7 +539,7 @@ TEST(ConvKernels, FewOutputChannelsByTheDirectKernel) {
   heads.kernel_height = heads.kernel_width = 2;
   heads.image_height = heads.image_width = 301;
   heads.column_height = heads.column_width = 300;
-  EXPECT_TRUE(direct_forward_applies(heads));
+  EXPECT_EQ(direct_forward_applies(heads), EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32);
   EXPECT_TRUE(direct_backward_weight_applies(heads));
   EXPECT_TRUE(direct_backward_image_applies(heads));
   heads.dilation = 2;
