@@ -291,6 +291,8 @@ TEST(ConvKernels, DirectForwardMatchesNaiveOnRandomGeometries) {
 
 TEST(ConvKernels, DirectForwardTakesStrideOneWithEightChannelsAndAWideWindow) {
   ConvGeometry g = tiled_geometry(1);
+  // 4 output channels: the direct kernel with AVX-512's wide tiles, im2col's GEMM with AVX2's.
+  EXPECT_EQ(direct_forward_applies(g), EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32);
   g.column_channels = 8;
   EXPECT_TRUE(direct_forward_applies(g));
   g.kernel_height = g.kernel_width = 3;  // with AVX-512's 32 vector registers only
@@ -434,6 +436,7 @@ TEST(ConvKernels, DirectBackwardWeightMatchesNaiveOnRandomGeometries) {
   set_num_threads(0);
   EXPECT_GT(tested, 35);
   ConvGeometry g = tiled_geometry(1);
+  EXPECT_TRUE(direct_backward_weight_applies(g));  // 4 output channels (few_outputs_window)
   g.column_channels = 8;
   EXPECT_TRUE(direct_backward_weight_applies(g));
   g.dilation = 2;  // with AVX-512's 32 vector registers only
