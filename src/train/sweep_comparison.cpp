@@ -19,7 +19,10 @@ void PairCounts::add(const PairCounts& other) {
   only_first += other.only_first;
   only_second += other.only_second;
   neither += other.neither;
-  p_value = grasp::mcnemar_exact_p(static_cast<int>(only_first), static_cast<int>(only_second));
+}
+
+double PairCounts::p_value() const {
+  return grasp::mcnemar_exact_p(static_cast<int>(only_first), static_cast<int>(only_second));
 }
 
 PairCounts pair_outcomes(const std::vector<ImageOutcome>& first,
@@ -42,8 +45,6 @@ PairCounts pair_outcomes(const std::vector<ImageOutcome>& first,
     if (!o.success && it->second) ++p.only_second;
     if (!o.success && !it->second) ++p.neither;
   }
-  p.p_value =
-      grasp::mcnemar_exact_p(static_cast<int>(p.only_first), static_cast<int>(p.only_second));
   return p;
 }
 
@@ -152,7 +153,7 @@ std::string row_text(const SettingsComparison& r) {
   s << "| " << r.model << " | " << r.ratio << " | " << r.seed << " | " << fold_list(r.folds)
     << " | " << r.pairs.images << " | " << percent(r.first_successes(), r.pairs.images) << " | "
     << percent(r.second_successes(), r.pairs.images) << " | " << r.pairs.only_first << " / "
-    << r.pairs.only_second << " | " << std::setprecision(2) << r.pairs.p_value << " | "
+    << r.pairs.only_second << " | " << std::setprecision(2) << r.pairs.p_value() << " | "
     << r.first_epochs << " / " << r.second_epochs << " | " << std::fixed << std::setprecision(1)
     << r.first_seconds / 60 << " / " << r.second_seconds / 60 << " |\n";
   return s.str();

@@ -127,9 +127,9 @@ std::vector<PairedComparison> paired_comparisons(const SweepResult& result) {
       }
     }
     if (total.images == 0) continue;
-    const PairedComparison p{c.model,       baseline,     c.ratio,          c.seed,
-                             total.images,  total.both,   total.only_first, total.only_second,
-                             total.neither, total.p_value};
+    const PairedComparison p{c.model,       baseline,       c.ratio,          c.seed,
+                             total.images,  total.both,     total.only_first, total.only_second,
+                             total.neither, total.p_value()};
     out.push_back(p);
   }
   return out;

@@ -61,11 +61,11 @@ TEST(PairOutcomes, CountsEveryImageByIdAndTestsTheDiscordantOnes) {
   EXPECT_EQ(p.only_first, 2u);
   EXPECT_EQ(p.only_second, 1u);
   EXPECT_EQ(p.neither, 2u);
-  EXPECT_DOUBLE_EQ(p.p_value, grasp::mcnemar_exact_p(2, 1));
+  EXPECT_DOUBLE_EQ(p.p_value(), grasp::mcnemar_exact_p(2, 1));
   PairCounts sum = p;
   sum.add(p);
   EXPECT_EQ(sum.images, 14u);
-  EXPECT_DOUBLE_EQ(sum.p_value, grasp::mcnemar_exact_p(4, 2));
+  EXPECT_DOUBLE_EQ(sum.p_value(), grasp::mcnemar_exact_p(4, 2));
 
   const SweepCell shorter = cell("ggcnn2", 0.3, 1, "110110");
   EXPECT_NE(expect_error([&] {
@@ -151,7 +151,7 @@ TEST(CompareSweeps, PairsTheCellsBothFinishedPerFoldAndPooled) {
   EXPECT_EQ(g.pairs.only_first, 2u);   // fold 1 image 1, fold 2 image 1
   EXPECT_EQ(g.pairs.only_second, 2u);  // fold 1 image 2, fold 2 image 3
   EXPECT_EQ(g.pairs.both + g.pairs.only_first + g.pairs.only_second + g.pairs.neither, 8u);
-  EXPECT_DOUBLE_EQ(g.pairs.p_value, 1.0);
+  EXPECT_DOUBLE_EQ(g.pairs.p_value(), 1.0);
   EXPECT_EQ(g.first_epochs, 21 + 22);
   EXPECT_EQ(g.differing_options.size(), 2u);  // each named once over the two folds
 

@@ -15,9 +15,10 @@ namespace vqgrasp::train {
 /// Two detectors' outcomes on the same images.
 struct PairCounts {
   std::size_t images = 0, both = 0, only_first = 0, only_second = 0, neither = 0;
-  double p_value = 1;  ///< McNemar's exact test on only_first against only_second
 
-  /// Adds `other`'s images (p_value is recomputed from the summed counts).
+  /// McNemar's exact test on only_first against only_second.
+  double p_value() const;
+  /// Adds `other`'s images.
   void add(const PairCounts& other);
 };
 
