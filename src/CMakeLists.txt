@@ -17,6 +17,16 @@ vqg_configure_library(vqgrasp_support)
 # No public header of support needs Eigen (build_info reports its SIMD) or OpenMP (threads).
 target_link_libraries(vqgrasp_support PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
 add_subdirectory(support)
+# The commit the binaries are built from (build_info's commit), looked up at every build.
+set(VQG_SOURCE_COMMIT_FILE "${PROJECT_BINARY_DIR}/src/support/source_commit.cpp")
+add_custom_target(vqgrasp_source_commit
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                          -DOUT=${VQG_SOURCE_COMMIT_FILE}
+                          -P ${PROJECT_SOURCE_DIR}/cmake/WriteSourceCommit.cmake
+                  BYPRODUCTS ${VQG_SOURCE_COMMIT_FILE}
+                  COMMENT "Looking up the source commit" VERBATIM)
+target_sources(vqgrasp_support PRIVATE ${VQG_SOURCE_COMMIT_FILE})
+add_dependencies(vqgrasp_support vqgrasp_source_commit)
 
 add_library(vqgrasp_kinematics)
 add_library(vqgrasp::kinematics ALIAS vqgrasp_kinematics)

@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
                      "--data");
   source->require_option(1);
   app.add_option("--split", split,
-                 "all | image | object | kfold:K:I (default: a checkpoint's held-out images, "
+                 "all | image | object | kfold:K:I[:S] (default: a checkpoint's held-out images, "
                  "else all)");
   app.add_option("--top-n", top_n, "an image succeeds when any of its first N grasps is correct")
       ->check(tools::at_least(1));

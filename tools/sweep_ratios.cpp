@@ -1,13 +1,17 @@
 // sweep_ratios: the paper's Table 1 as one command. Models x labelled ratios x seeds on one split
 // of one Cornell-format folder (the built-in synthetic set by default), or on every fold of a
-// k-fold cross-validation (--folds K); phase 1 once per seed and fold, reused by every cascade at
-// every ratio; every cell scored on its fold's test images from its best-on-validation
-// checkpoint. Writes table1.md, table1.json and table1.png into --out, after every cell; run it
+// k-fold cross-validation (--folds K, contiguous or, with --fold-seed, shuffled folds); phase 1
+// once per seed and fold, reused by every cascade at every ratio; every cell scored on its fold's
+// test images (and on an out-of-domain folder) from its best-on-validation and last checkpoints
+// and its snapshots (--snapshot-epochs: the budget curve). Writes table1.md, table1.json and
+// table1.png into --out, after every cell; run it
 // again with the same --out to resume an interrupted sweep. Under `mpirun -np N` (a build with
 // VQG_WITH_MPI) the runs are spread over the ranks and rank 0 writes the table.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "dataset_cli.hpp"
@@ -54,9 +58,26 @@ int main(int argc, char** argv) {
                  "part, scores its test part (default: image for Cornell, object for Jacquard)");
   int folds = 0;
   app.add_option("--folds", folds,
-                 "cross-validation: K folds of contiguous images, each tested once per cell "
+                 "cross-validation: K folds (of contiguous images unless --fold-seed), each tested "
+                 "once per cell "
                  "(instead of --split)")
       ->check(tools::at_least(2));
+  std::uint64_t fold_seed = 0;
+  CLI::Option* fold_seed_flag = app.add_option(
+      "--fold-seed", fold_seed,
+      "with --folds: folds of the images shuffled with this seed (image-wise, the paper's "
+      "protocol) instead of contiguous blocks");
+  std::string snapshots, out_of_domain_dir;
+  app.add_option("--snapshot-epochs", snapshots,
+                 "comma-separated phase-2 epochs after which each cell keeps and scores a snapshot "
+                 "of its weights (the budget curve, budget.md/png; needs a constant learning rate "
+                 "and --patience 0)");
+  app.add_option("--score-checkpoint", sweep.score_checkpoint,
+                 "the checkpoint that gives a cell's figures: best (on validation), last, or "
+                 "epochE (a snapshot)");
+  app.add_option("--out-of-domain", out_of_domain_dir,
+                 "also score every checkpoint on all images of this Cornell or Jacquard folder "
+                 "(table1_out_of_domain.md/json/png)");
   app.add_option("--models", models,
                  "comma-separated models, each optionally with its own ratios "
                  "(ggcnn:1 or rggcnn:0.3:1 instead of --ratios)");
@@ -96,6 +117,13 @@ int main(int argc, char** argv) {
     if (sweep.models.empty() || sweep.ratios.empty())
       throw UsageError("--models and --ratios need at least one value each");
     if (folds > 0 && !split.empty()) throw UsageError("--folds and --split exclude each other");
+    if (*fold_seed_flag && folds == 0) throw UsageError("--fold-seed needs --folds");
+    for (const double epoch : tools::parse_number_list(snapshots, "--snapshot-epochs")) {
+      if (epoch != std::floor(epoch) || epoch < 1 || epoch > 1e9)
+        throw UsageError("--snapshot-epochs: " + std::to_string(epoch) +
+                         " is not a positive whole number of epochs");
+      sweep.snapshot_epochs.push_back(static_cast<int>(epoch));
+    }
     const fs::path data_path = data_dir.empty() ? data::default_dataset() : fs::path(data_dir);
     const data::GraspDataset dataset = tools::open_dataset(data_path, dataset_args);
     std::vector<data::Split> parts;
@@ -103,8 +131,10 @@ int main(int argc, char** argv) {
       if (static_cast<std::size_t>(folds) > dataset.size())
         throw UsageError("--folds: " + std::to_string(folds) + " folds of " +
                          std::to_string(dataset.size()) + " images");
-      parts = data::k_fold(dataset.size(), folds);
-      split = "kfold:" + std::to_string(folds);
+      const std::optional<std::uint64_t> shuffle =
+          *fold_seed_flag ? std::optional<std::uint64_t>(fold_seed) : std::nullopt;
+      parts = data::k_fold(dataset.size(), folds, shuffle);
+      split = "kfold:" + std::to_string(folds) + (shuffle ? ":" + std::to_string(fold_seed) : "");
     } else {
       if (split.empty()) split = data::default_split(dataset.kind());
       if (split == "all")
@@ -113,9 +143,16 @@ int main(int argc, char** argv) {
     }
     std::size_t test_images = 0;
     for (const data::Split& p : parts) test_images += p.test.size();
-    const train::SweepContext context{fs::absolute(data_path).lexically_normal().string(), split,
-                                      parts.front().train.size(), test_images,
-                                      static_cast<int>(parts.size())};
+    const train::SweepContext context{
+        fs::absolute(data_path).lexically_normal().string(),
+        split,
+        parts.front().train.size(),
+        test_images,
+        static_cast<int>(parts.size()),
+        *fold_seed_flag ? std::optional<std::uint64_t>(fold_seed) : std::nullopt};
+    std::optional<data::GraspDataset> out_of_domain;
+    if (!out_of_domain_dir.empty())
+      out_of_domain.emplace(tools::open_dataset(out_of_domain_dir, tools::DatasetArgs{}));
     const Communicator& ranks = Communicator::world();
     const tools::NewOutputFolder guard(out_dir);
     if (ranks.is_root()) {
@@ -139,7 +176,7 @@ int main(int argc, char** argv) {
         [&](const train::SweepResult& so_far) {
           train::write_sweep_report(out_dir, so_far, sweep, context);
         },
-        ranks);
+        ranks, out_of_domain ? &*out_of_domain : nullptr);
     if (!ranks.is_root()) return 0;  // the root reports every rank's cells
     std::cout << "table: " << (fs::path(out_dir) / "table1.md").string()
               << "\nplot: " << (fs::path(out_dir) / "table1.png").string() << "\n";

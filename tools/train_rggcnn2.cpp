@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
            app.add_option("--data", data_dir,
                           "Cornell or Jacquard folder (default: the built-in synthetic set)"),
            app.add_option("--split", split,
-                          "all, image, object or kfold:K:I (training part is used; default: "
+                          "all, image, object or kfold:K:I[:S] (training part is used; default: "
                           "image for Cornell, object for Jacquard)"),
            app.add_option("--labelled-ratio", options.labelled_ratio,
                           "share of the training images whose labels phase 2 uses, in (0, 1]")

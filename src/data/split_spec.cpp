@@ -5,13 +5,16 @@
 #include <filesystem>
 #include <map>
 #include <numeric>
+#include <optional>
+#include <vector>
 
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::data {
 namespace {
 [[noreturn]] void bad(const std::string& spec, const std::string& why) {
-  throw ValueError("split '" + spec + "': " + why + " (expected all, image, object or kfold:K:I)");
+  throw ValueError("split '" + spec + "': " + why +
+                   " (expected all, image, object, kfold:K:I or kfold:K:I:S)");
 }
 
 int parse_int(const std::string& text, const std::string& spec) {
@@ -36,15 +39,26 @@ Split make_split(const GraspDataset& dataset, const std::string& spec) {
     return split_object_wise(dataset_objects(dataset));
   }
   if (spec.rfind("kfold:", 0) == 0) {
-    const std::string rest = spec.substr(6);
-    const std::size_t colon = rest.find(':');
-    if (colon == std::string::npos) bad(spec, "a k-fold split needs K and I");
-    const int k = parse_int(rest.substr(0, colon), spec);
-    const int i = parse_int(rest.substr(colon + 1), spec);
+    std::vector<std::string> fields;
+    for (std::size_t start = 6;;) {
+      const std::size_t colon = spec.find(':', start);
+      fields.push_back(spec.substr(start, colon - start));
+      if (colon == std::string::npos) break;
+      start = colon + 1;
+    }
+    if (fields.size() < 2 || fields.size() > 3) bad(spec, "a k-fold split needs K and I (and S)");
+    const int k = parse_int(fields[0], spec);
+    const int i = parse_int(fields[1], spec);
     if (k < 2 || static_cast<std::size_t>(k) > n)
       bad(spec, "K must lie in [2, " + std::to_string(n) + "] for this dataset");
     if (i < 0 || i >= k) bad(spec, "I must lie in [0, K)");
-    return k_fold(n, k)[static_cast<std::size_t>(i)];
+    std::optional<std::uint64_t> seed;
+    if (fields.size() == 3) {
+      const int s = parse_int(fields[2], spec);
+      if (s < 0) bad(spec, "the shuffle seed S must not be negative");
+      seed = static_cast<std::uint64_t>(s);
+    }
+    return k_fold(n, k, seed)[static_cast<std::size_t>(i)];
   }
   bad(spec, "unknown split");
 }

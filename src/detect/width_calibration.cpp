@@ -9,19 +9,21 @@
 
 namespace vqgrasp::detect {
 
-std::optional<double> width_calibration(const Evaluation& evaluation, double used) {
+std::optional<double> width_calibration(const Evaluation& evaluation, double used,
+                                        std::size_t min_images) {
   const OpeningRatios& ratios = evaluation.opening_ratios;
-  if (ratios.images == 0 || !(ratios.median > 0)) return std::nullopt;
+  if (ratios.images == 0 || ratios.images < min_images || !(ratios.median > 0)) return std::nullopt;
   return used / ratios.median;
 }
 
 std::optional<double> measure_width_calibration(const std::filesystem::path& checkpoint,
                                                 const data::GraspDataset& dataset,
-                                                const std::vector<std::size_t>& images) {
+                                                const std::vector<std::size_t>& images,
+                                                std::size_t min_images) {
   DetectorOptions raw_widths;
   raw_widths.width_calibration = 1;
   const GraspDetector detector(checkpoint, raw_widths);
-  return width_calibration(evaluate(dataset, images, detector_predictor(detector)));
+  return width_calibration(evaluate(dataset, images, detector_predictor(detector)), 1, min_images);
 }
 
 void write_width_calibration(const std::filesystem::path& checkpoint, double calibration,

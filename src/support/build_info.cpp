@@ -41,6 +41,7 @@ BuildInfo build_info() {
 #else
   info.compiler = "unknown";
 #endif
+  info.commit = source_commit();
   return info;
 }
 
@@ -48,6 +49,7 @@ std::string describe_build() {
   const BuildInfo info = build_info();
   std::ostringstream s;
   s << "vqgrasp " << info.version << "\n"
+    << "commit: " << info.commit << "\n"
     << "build type: " << info.build_type << (info.optimised ? "" : " (assertions on)") << "\n"
     << "simd: " << info.simd << " (" << info.float_packet_size << " floats per packet)\n"
     << "threads: " << info.threads << "\n"

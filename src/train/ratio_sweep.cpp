@@ -8,13 +8,16 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <optional>
 #include <tuple>
 
 #include "vqgrasp/detect/detector.hpp"
 #include "vqgrasp/detect/evaluation.hpp"
+#include "vqgrasp/grasp/metric.hpp"
 #include "vqgrasp/models/registry.hpp"
 #include "vqgrasp/support/atomic_file.hpp"
+#include "vqgrasp/support/build_info.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/train/options_json.hpp"
 #include "vqgrasp/train/report.hpp"
@@ -82,15 +85,21 @@ void check_test_images(const SweepCell& cell, const data::GraspDataset& dataset,
   for (std::size_t k = 0; same && k < test.size(); ++k)
     same = cell.per_image[k].id == image_id(dataset[test[k]].folder, dataset[test[k]].name);
   if (!same)
-    throw FileError(file.string(), "was scored on other test images than this fold's " +
-                                       std::to_string(test.size()) +
-                                       " (another dataset or number of folds); use another --out");
+    throw FileError(
+        file.string(),
+        "was scored on other test images than this fold's " + std::to_string(test.size()) +
+            " (another dataset, number of folds or fold assignment); use another --out");
 }
 
 json outcomes_json(const std::vector<ImageOutcome>& outcomes) {
   json images = json::array();
   for (const ImageOutcome& o : outcomes) images.push_back({{"id", o.id}, {"success", o.success}});
   return images;
+}
+
+std::size_t count_successes(const std::vector<ImageOutcome>& outcomes) {
+  return static_cast<std::size_t>(std::count_if(outcomes.begin(), outcomes.end(),
+                                                [](const ImageOutcome& o) { return o.success; }));
 }
 
 std::vector<ImageOutcome> parse_outcomes(const json& images) {
@@ -122,7 +131,25 @@ std::string sweep_cell_json(const SweepCell& c) {
                        {"successes", k->successes},
                        {"per_image", outcomes_json(k->per_image)}};
   if (!c.options.empty()) j["options"] = json::parse(c.options);
+  j["scored_from"] = c.scored_from;
+  if (!c.out_of_domain.empty()) j["out_of_domain"] = c.out_of_domain;
+  if (!c.binary.empty()) j["binary"] = c.binary;
+  if (!c.checkpoints.empty()) {
+    json checkpoints = json::array();
+    for (const CheckpointScores& k : c.checkpoints)
+      checkpoints.push_back({{"name", k.name},
+                             {"epoch", k.epoch},
+                             {"successes", k.successes},
+                             {"per_image", outcomes_json(k.per_image)},
+                             {"out_of_domain_successes", k.out_of_domain_successes},
+                             {"out_of_domain_per_image", outcomes_json(k.out_of_domain)}});
+    j["checkpoints"] = checkpoints;
+  }
   return j.dump();
+}
+
+std::string snapshot_name(int epoch) {
+  return "epoch" + std::to_string(epoch);
 }
 
 namespace {
@@ -152,6 +179,23 @@ SweepCell parse_cell(const std::string& text, const std::string& source) {
           k.at("successes").get<std::size_t>(),    parse_outcomes(k.at("per_image"))};
     }
     if (j.contains("options")) c.options = j.at("options").dump();
+    c.scored_from = j.value("scored_from", "best");
+    c.out_of_domain = j.value("out_of_domain", "");
+    c.binary = j.value("binary", "");
+    for (const json& k : j.value("checkpoints", json::array())) {
+      CheckpointScores scores{k.at("name").get<std::string>(),
+                              k.at("epoch").get<int>(),
+                              k.at("successes").get<std::size_t>(),
+                              parse_outcomes(k.at("per_image")),
+                              k.at("out_of_domain_successes").get<std::size_t>(),
+                              parse_outcomes(k.at("out_of_domain_per_image"))};
+      if (scores.per_image.size() != c.images ||
+          count_successes(scores.per_image) != scores.successes ||
+          count_successes(scores.out_of_domain) != scores.out_of_domain_successes)
+        throw FileError(source, "not a sweep cell result: checkpoint '" + scores.name +
+                                    "' has outcomes that do not add up to its counts");
+      c.checkpoints.push_back(std::move(scores));
+    }
     for (const std::size_t outcomes :
          {c.per_image.size(), c.calibrated ? c.calibrated->per_image.size() : c.images})
       if (outcomes != c.images)
@@ -171,13 +215,16 @@ SweepCell read_cell(const fs::path& path) {
 
 using OptionsView = json (*)(const TrainOptions&);
 
-// Trains into `dir`, or resumes the run cut off there: FileError naming its last checkpoint when
+// Trains into `dir` (with snapshots after `snapshot_epochs`), or resumes the run cut off there:
+// FileError naming its last checkpoint when
 // that run's options, seen through `deciding`, differ from `options`.
 TrainingRun train_or_resume(const data::GraspDataset& dataset,
                             const std::vector<std::size_t>& train, const TrainOptions& options,
-                            const fs::path& dir, OptionsView deciding) {
+                            const fs::path& dir, OptionsView deciding,
+                            const std::vector<int>& snapshot_epochs = {}) {
   RunOutput output;
   output.dir = dir;
+  output.snapshot_epochs = snapshot_epochs;
   const fs::path last = dir / kLastCheckpoint;
   if (!fs::exists(last)) return train_two_phase(dataset, train, options, output);
   const models::CheckpointInfo info = models::read_checkpoint_info(last);
@@ -195,6 +242,51 @@ std::string ratio_text(double ratio) {
   return text;
 }
 }  // namespace
+
+namespace {
+// The cell's figures (images, successes, accuracy and its Wilson interval) from `per_image`.
+void set_figures(SweepCell& c, const std::vector<ImageOutcome>& per_image) {
+  c.per_image = per_image;
+  c.images = per_image.size();
+  c.successes = count_successes(per_image);
+  c.accuracy = c.images > 0 ? static_cast<double>(c.successes) / static_cast<double>(c.images) : 0;
+  const grasp::Interval ci =
+      grasp::wilson_interval(static_cast<int>(c.successes), static_cast<int>(c.images));
+  c.ci_low = ci.low;
+  c.ci_high = ci.high;
+}
+}  // namespace
+
+SweepCell scored_from(const SweepCell& cell, const std::string& name) {
+  if (cell.scored_from == name) return cell;
+  const auto k = std::find_if(cell.checkpoints.begin(), cell.checkpoints.end(),
+                              [&](const CheckpointScores& c) { return c.name == name; });
+  if (k == cell.checkpoints.end())
+    throw ValueError("sweep: cell " +
+                     cell_folder({}, cell.model, cell.ratio, cell.seed, cell.fold).string() +
+                     " did not score its checkpoint '" + name + "'");
+  SweepCell c = cell;
+  c.scored_from = name;
+  set_figures(c, k->per_image);
+  if (name != "best") c.calibrated.reset();  // the best checkpoint's calibration
+  return c;
+}
+
+SweepResult out_of_domain_view(const SweepResult& result) {
+  SweepResult view;
+  view.pretrain = result.pretrain;
+  for (const SweepCell& cell : result.cells) {
+    const auto k =
+        std::find_if(cell.checkpoints.begin(), cell.checkpoints.end(),
+                     [&](const CheckpointScores& c) { return c.name == cell.scored_from; });
+    if (cell.out_of_domain.empty() || k == cell.checkpoints.end()) continue;
+    SweepCell c = cell;
+    set_figures(c, k->out_of_domain);
+    c.calibrated.reset();
+    view.cells.push_back(std::move(c));
+  }
+  return view;
+}
 
 const std::vector<double>& SweepOptions::ratios_of(const std::string& model) const {
   const auto it = model_ratios.find(model);
@@ -266,53 +358,90 @@ TrainOptions cell_options(const SweepOptions& options, const json& base_options,
   return o;
 }
 
-// Trains (or resumes) the cell in `dir` on the fold's training images and scores its best
-// checkpoint on the fold's test images, with the widths uncalibrated and calibrated. Its wall time
-// is its epochs' (those before a resumption included) and the scoring's.
-SweepCell train_cell(const data::GraspDataset& dataset, const data::Split& fold, int fold_number,
-                     const TrainOptions& o, const fs::path& dir) {
-  const TrainingRun run = train_or_resume(dataset, fold.train, o, dir, deciding_options);
-  const auto start = Clock::now();
-  const auto score = [&](const detect::DetectorOptions& options) {
-    const detect::GraspDetector detector(dir / kBestCheckpoint, options);
-    return std::pair{detector.options().width_calibration,
-                     detect::evaluate(dataset, fold.test, detect::detector_predictor(detector))};
-  };
-  const auto outcomes = [](const detect::Evaluation& e) {
-    std::vector<ImageOutcome> outcomes;
-    for (const detect::ImageResult& image : e.images)
-      outcomes.push_back({image_id(image.folder, image.id), image.score.success});
-    return outcomes;
-  };
-  // Table 1's figures: the raw widths (width calibration 1); then with the stored calibration.
+// What scores each cell's checkpoints: the fold's test images, and every image of the
+// out-of-domain set when there is one.
+struct CellScoring {
+  const data::GraspDataset& dataset;
+  const data::Split& fold;
+  const data::GraspDataset* out_of_domain;
+};
+
+std::vector<ImageOutcome> outcomes_of(const detect::Evaluation& e) {
+  std::vector<ImageOutcome> outcomes;
+  for (const detect::ImageResult& image : e.images)
+    outcomes.push_back({image_id(image.folder, image.id), image.score.success});
+  return outcomes;
+}
+
+// The checkpoint at `path` scored with the widths raw (Table 1's figures).
+CheckpointScores score_checkpoint(const fs::path& path, const std::string& name, int epoch,
+                                  const CellScoring& scoring) {
   detect::DetectorOptions raw_widths;
   raw_widths.width_calibration = 1;
-  const detect::Evaluation e = score(raw_widths).second;
-  const auto [calibration, k] = score({});
+  const detect::GraspDetector detector(path, raw_widths);
+  const detect::Evaluation e =
+      detect::evaluate(scoring.dataset, scoring.fold.test, detect::detector_predictor(detector));
+  CheckpointScores k;
+  k.name = name;
+  k.epoch = epoch;
+  k.per_image = outcomes_of(e);
+  k.successes = count_successes(k.per_image);
+  if (scoring.out_of_domain) {
+    std::vector<std::size_t> every(scoring.out_of_domain->size());
+    std::iota(every.begin(), every.end(), std::size_t{0});
+    const detect::Evaluation o =
+        detect::evaluate(*scoring.out_of_domain, every, detect::detector_predictor(detector));
+    k.out_of_domain = outcomes_of(o);
+    k.out_of_domain_successes = count_successes(k.out_of_domain);
+  }
+  return k;
+}
+
+// Trains (or resumes) the cell in `dir` on the fold's training images and scores its best and
+// last checkpoints and its snapshots (the widths raw), the best one also with its stored width
+// calibration; `options.score_checkpoint` gives the cell's figures. Its wall time is its epochs'
+// (those before a resumption included) and the scoring's.
+SweepCell train_cell(const CellScoring& scoring, int fold_number, const TrainOptions& o,
+                     const SweepOptions& options, const fs::path& dir) {
+  const TrainingRun run = train_or_resume(scoring.dataset, scoring.fold.train, o, dir,
+                                          deciding_options, options.snapshot_epochs);
+  const auto start = Clock::now();
   SweepCell cell;
   cell.model = o.model;
   cell.ratio = o.labelled_ratio;
   cell.seed = o.seed;
   cell.fold = fold_number;
   cell.options = deciding_options(o).dump();
-  cell.accuracy = e.summary.accuracy;
-  cell.ci_low = e.summary.ci95.low;
-  cell.ci_high = e.summary.ci95.high;
-  cell.images = static_cast<std::size_t>(e.summary.images);
-  cell.successes = static_cast<std::size_t>(e.summary.successes);
+  cell.binary = build_info().commit;
+  cell.images = scoring.fold.test.size();
   cell.labelled_images = run.partition.labelled.size();
   cell.best_val_accuracy = run.best_val_accuracy;
   for (const EpochRecord& r : run.history) {
     cell.grasp_epochs += r.phase == "grasp" ? 1 : 0;
     cell.seconds += r.seconds;
   }
-  cell.per_image = outcomes(e);
-  cell.calibrated = CalibratedScores{calibration,
+  if (scoring.out_of_domain)
+    cell.out_of_domain = scoring.out_of_domain->root().lexically_normal().filename().string();
+  const fs::path best = dir / kBestCheckpoint;
+  cell.checkpoints.push_back(score_checkpoint(
+      best, "best", static_cast<int>(models::read_checkpoint_info(best).epoch), scoring));
+  cell.checkpoints.push_back(
+      score_checkpoint(dir / kLastCheckpoint, "last", cell.grasp_epochs, scoring));
+  for (const int epoch : options.snapshot_epochs)
+    cell.checkpoints.push_back(
+        score_checkpoint(snapshot_path(dir, epoch), snapshot_name(epoch), epoch, scoring));
+  // The best checkpoint again with the width calibration it stores.
+  const detect::GraspDetector calibrated(best);
+  const detect::Evaluation k =
+      detect::evaluate(scoring.dataset, scoring.fold.test, detect::detector_predictor(calibrated));
+  cell.calibrated = CalibratedScores{calibrated.options().width_calibration,
                                      k.summary.accuracy,
                                      k.summary.ci95.low,
                                      k.summary.ci95.high,
                                      static_cast<std::size_t>(k.summary.successes),
-                                     outcomes(k)};
+                                     outcomes_of(k)};
+  cell.scored_from = "";  // scored_from() below fills the figures in from the checkpoint
+  cell = scored_from(cell, options.score_checkpoint);
   cell.seconds += seconds_since(start);
   write_text_atomically(dir / kCellResult, sweep_cell_json(cell) + "\n");
   return cell;
@@ -399,11 +528,65 @@ void write_pretrain_result(const fs::path& dir, std::uint64_t seed, int fold, co
       json{{"seed", seed}, {"fold", fold}, {"seconds", seconds}, {"options", options}}.dump() +
           "\n");
 }
+// ValueError when the snapshots or the scored checkpoint asked for cannot be had: a snapshot
+// outside phase 2's epochs, or with a learning rate or an end that depends on the run's length
+// (a snapshot must hold what a shorter run ends with), or a checkpoint no cell scores.
+void check_scoring(const SweepOptions& options) {
+  const TrainOptions& t = options.train;
+  for (const int epoch : options.snapshot_epochs)
+    if (epoch < 1 || epoch > t.grasp_epochs)
+      throw ValueError("sweep: snapshot epoch " + std::to_string(epoch) +
+                       " is outside phase 2's epochs 1-" + std::to_string(t.grasp_epochs));
+  if (!options.snapshot_epochs.empty() &&
+      (t.lr_schedule.to_string() != "constant" || t.patience > 0))
+    throw ValueError("sweep: snapshots need a constant learning rate and no early stopping (not " +
+                     t.lr_schedule.to_string() + ", patience " + std::to_string(t.patience) +
+                     "), so that each holds what a run of its length ends with");
+  const std::string& name = options.score_checkpoint;
+  bool known = name == "best" || name == "last";
+  for (const int epoch : options.snapshot_epochs) known = known || name == snapshot_name(epoch);
+  if (!known)
+    throw ValueError("sweep: no cell scores a checkpoint '" + name +
+                     "' (best, last, or epochE for a snapshot asked for)");
+}
+
+// FileError naming `file` when the finished cell lacks a snapshot or the out-of-domain scores
+// asked for now.
+void check_cell_scoring(const SweepCell& cell, const SweepOptions& options,
+                        const data::GraspDataset* out_of_domain, const fs::path& file) {
+  const auto scored = [&](const std::string& name) {
+    return (name == "best" && cell.scored_from == "best") ||
+           std::any_of(cell.checkpoints.begin(), cell.checkpoints.end(),
+                       [&](const CheckpointScores& k) { return k.name == name; });
+  };
+  for (const int epoch : options.snapshot_epochs)
+    if (!scored(snapshot_name(epoch)))
+      throw FileError(file.string(), "finished without the snapshot " + snapshot_name(epoch) +
+                                         " asked for now; use another --out");
+  if (!scored(options.score_checkpoint))
+    throw FileError(file.string(), "finished without scoring its checkpoint '" +
+                                       options.score_checkpoint + "'; use another --out");
+  if (!out_of_domain) return;
+  const std::string name = out_of_domain->root().lexically_normal().filename().string();
+  bool same = cell.out_of_domain == name && !cell.checkpoints.empty();
+  for (const CheckpointScores& k : cell.checkpoints) {
+    same = same && k.out_of_domain.size() == out_of_domain->size();
+    for (std::size_t i = 0; same && i < k.out_of_domain.size(); ++i)
+      same =
+          k.out_of_domain[i].id == image_id((*out_of_domain)[i].folder, (*out_of_domain)[i].name);
+  }
+  if (!same)
+    throw FileError(file.string(),
+                    "was not scored on the out-of-domain images of " + name + " asked for now (" +
+                        (cell.out_of_domain.empty() ? "none" : "'" + cell.out_of_domain + "'") +
+                        " there); use another --out");
+}
 }  // namespace
 
 SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data::Split>& folds,
                       const SweepOptions& options, const fs::path& out,
-                      const SweepCallback& on_cell, const Communicator& ranks) {
+                      const SweepCallback& on_cell, const Communicator& ranks,
+                      const data::GraspDataset* out_of_domain) {
   for (const std::string& name : options.models) {
     const models::ModelEntry* entry = models::find_model(name);
     if (!entry || !entry->is_grasp_model)
@@ -417,6 +600,7 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
   if (options.finished_only && ranks.size() > 1)
     throw ValueError("sweep: reading the finished cells alone needs one process, not " +
                      std::to_string(ranks.size()));
+  check_scoring(options);
   if (folds.empty()) throw ValueError("sweep: no split to train and test on");
   for (const data::Split& fold : folds)
     if (fold.test.empty()) throw ValueError("sweep: a split has no test images");
@@ -518,7 +702,8 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
       ++unchecked;
     else
       check_options(json::parse(cell.options), deciding_options(cell_options_of(place)), file);
-    known[i] = std::move(cell);
+    check_cell_scoring(cell, options, out_of_domain, file);
+    known[i] = scored_from(cell, options.score_checkpoint);
   }
   const auto known_cells = [&] {
     std::vector<SweepCell> cells;
@@ -538,7 +723,8 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
       if (options.finished_only) continue;
       std::cerr << who + ": cell " + std::to_string(i + 1) + "/" + std::to_string(total) + ": " +
                        name + "\n";
-      known[i] = train_cell(dataset, fold_split(place.fold), place.fold, cell_options_of(place),
+      known[i] = train_cell({dataset, fold_split(place.fold), out_of_domain}, place.fold,
+                            cell_options_of(place), options,
                             cell_folder(out, place.model, place.ratio, place.seed, place.fold));
       trained_seconds += known[i]->seconds;
       ++trained_here;

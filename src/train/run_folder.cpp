@@ -2,6 +2,7 @@
 // reading a run back for resuming.
 #include "vqgrasp/train/run_folder.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -44,9 +45,16 @@ std::string training_images_stamp(const data::GraspDataset& dataset,
   return text;
 }
 
+fs::path snapshot_path(const fs::path& dir, int epoch) {
+  return dir / ("snapshot-epoch" + std::to_string(epoch) + ".safetensors");
+}
+
 RunFolder::RunFolder(const RunOutput& output, const TrainOptions& options,
                      const std::string& train_stamp)
-    : dir_(output.dir), info_(output.info), options_(options) {
+    : dir_(output.dir),
+      info_(output.info),
+      options_(options),
+      snapshot_epochs_(output.snapshot_epochs) {
   fs::create_directories(dir_);
   for (auto& [key, value] : data::preprocessing_metadata(options.sample)) info_.extra[key] = value;
   info_.labelled_ratio = options.labelled_ratio;
@@ -77,6 +85,12 @@ void RunFolder::save_epoch(const models::Model& model, const optim::Optimizer& o
       if (accuracy) best.extra["val_accuracy"] = nlohmann::json(*accuracy).dump();
       best.extra.erase("history");
       models::save_checkpoint(dir_ / kBestCheckpoint, model, best);
+    }
+    if (std::find(snapshot_epochs_.begin(), snapshot_epochs_.end(), record.epoch) !=
+        snapshot_epochs_.end()) {
+      models::CheckpointInfo snapshot = info;
+      snapshot.extra.erase("history");
+      models::save_checkpoint(snapshot_path(dir_, record.epoch), model, snapshot);
     }
   }
   info.extra["resume"] = resume_state;

@@ -1,5 +1,6 @@
 // table1.md, table1.json and table1.png of a ratio sweep (and table1_calibrated.*, the same with
-// the widths calibrated, once every cell has those scores).
+// the widths calibrated, once every cell has those scores; table1_out_of_domain.*, the same on the
+// out-of-domain images; budget.md and .png when the cells kept snapshots).
 #include "vqgrasp/train/sweep_report.hpp"
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include "vqgrasp/models/registry.hpp"
 #include "vqgrasp/support/atomic_file.hpp"
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/train/budget_curve.hpp"
 #include "vqgrasp/train/options_json.hpp"
 #include "vqgrasp/train/sweep_comparison.hpp"
 
@@ -136,11 +138,23 @@ std::vector<PairedComparison> paired_comparisons(const SweepResult& result) {
 }
 
 namespace {
-// The report of `result` as <stem>.md, .json and .png; `calibrated`: its cells hold the scores
-// with the widths calibrated (the title and the chart say so).
-void write_report(const fs::path& out, const std::string& stem, bool calibrated,
+// Which scores a report's cells hold.
+enum class Scores { kRaw, kCalibrated, kOutOfDomain };
+
+// The checkpoint a cell's figures come from, in words.
+std::string checkpoint_words(const std::string& name) {
+  if (name == "best") return "best-on-validation checkpoint";
+  if (name == "last") return "last checkpoint";
+  return "snapshot after phase-2 epoch " + name.substr(5);
+}
+
+// The report of `result` as <stem>.md, .json and .png; `scores` says which its cells hold (the
+// title and the chart say so).
+void write_report(const fs::path& out, const std::string& stem, Scores scores,
                   const SweepResult& result, const SweepOptions& options,
                   const SweepContext& context) {
+  const bool calibrated = scores == Scores::kCalibrated;
+  const bool out_of_domain = scores == Scores::kOutOfDomain;
   const int folds = std::max(context.folds, 1);
   const bool cross_validation = folds > 1;
   const std::vector<PooledCell> pooled = pool_folds(result);
@@ -160,24 +174,41 @@ void write_report(const fs::path& out, const std::string& stem, bool calibrated,
 
   // table1.md
   std::string md = "# Table 1: accuracy against the labelled ratio" +
-                   std::string(calibrated ? ", the widths calibrated" : "") + "\n\n";
+                   std::string(calibrated      ? ", the widths calibrated"
+                               : out_of_domain ? ", out of domain"
+                                               : "") +
+                   "\n\n";
   if (calibrated)
     md +=
         "Every cell scored again with the width calibration its best checkpoint stores (1 / "
-        "the median ratio of detected to true opening on its labelled and validation images; "
+        "the median ratio of detected to true opening on the images training measured it on: "
+        "the labelled and validation images in cells trained before 2026-12-24, the validation "
+        "images alone since, when at least 20 of them have a detection, else none; "
         "docs/accuracy.md §18). The same checkpoints, uncalibrated: table1.md.\n\n";
+  const std::string assignment =
+      context.fold_seed
+          ? "folds of the images shuffled with seed " + std::to_string(*context.fold_seed) +
+                " (image-wise, the paper's protocol: other views of a test object "
+                "may be in training)"
+          : std::string("folds of contiguous images, close to object-wise");
+  std::string scored_on = std::to_string(context.test_images) + " test images in all";
+  if (out_of_domain && !result.cells.empty())
+    scored_on = "every cell scored not on its test images but on all " +
+                std::to_string(result.cells.front().images) + " images of `" +
+                result.cells.front().out_of_domain +
+                "` (out of domain, the same images for every fold's model; pooled over folds, "
+                "each image counts once per fold)";
   md += "Data `" + context.data + "`, " +
-        (cross_validation
-             ? std::to_string(folds) +
-                   "-fold cross-validation (folds of contiguous images; every image is a test "
-                   "image exactly once per cell): " +
-                   std::to_string(context.train_images) + " training images per fold"
-             : "split `" + context.split + "`: " + std::to_string(context.train_images) +
-                   " training images") +
+        (cross_validation ? std::to_string(folds) + "-fold cross-validation (" + assignment +
+                                "; every image is a test image exactly once per cell): " +
+                                std::to_string(context.train_images) + " training images per fold"
+                          : "split `" + context.split +
+                                "`: " + std::to_string(context.train_images) + " training images") +
         " (a share " + format("%g", t.validation_share) + " of them held back for validation), " +
-        std::to_string(context.test_images) +
-        " test images in all, scored with the Cornell metric (top-1, IoU > 0.25, angle within 30 "
-        "degrees) from each cell's best-on-validation checkpoint.\n\n";
+        scored_on +
+        ", scored with the Cornell metric (top-1, IoU > 0.25, angle within 30 degrees) from each "
+        "cell's " +
+        checkpoint_words(options.score_checkpoint) + ".\n\n";
   md += "Budget per run: phase 1 " + std::to_string(t.pretrain_epochs) + " epochs once per seed" +
         (cross_validation ? " and fold" : "") + " (shared by the cascades), phase 2 " +
         std::to_string(t.grasp_epochs) + " epochs of " +
@@ -225,13 +256,14 @@ void write_report(const fs::path& out, const std::string& stem, bool calibrated,
         if (c->folds < static_cast<std::size_t>(folds))
           cell += format(" (%.0f/%.0f folds)", static_cast<double>(c->folds), folds);
       }
-      if (const std::optional<double> paper = paper_accuracy(model, r))
+      if (const std::optional<double> paper = paper_accuracy(model, r); paper && !out_of_domain)
         cell += format(" [%.1f]", *paper);
       md += cell + " |";
     }
     md += "\n";
   }
-  md += "\nThe paper also reports RGGCNN at 85.4–89.9 % over the ratios.\n\n";
+  md += out_of_domain ? "\nThe paper reports no out-of-domain figures.\n\n"
+                      : "\nThe paper also reports RGGCNN at 85.4–89.9 % over the ratios.\n\n";
   if (cross_validation) {
     md +=
         "## Per fold\n\nMean ± sd of the per-fold accuracies (%) of the first seed, over the "
@@ -360,6 +392,7 @@ void write_report(const fs::path& out, const std::string& stem, bool calibrated,
     if (!s.x.empty()) series.push_back(s);
   }
   for (const std::string& model : {std::string("rggcnn2"), std::string("ggcnn")}) {
+    if (out_of_domain) break;  // the paper's figures are Cornell's
     io::Series paper;
     paper.label = model + " (paper)";
     paper.markers_only = true;
@@ -371,7 +404,8 @@ void write_report(const fs::path& out, const std::string& stem, bool calibrated,
     if (!paper.x.empty()) series.push_back(paper);
   }
   const cv::Mat chart = io::draw_line_chart(
-      series, {"Cornell accuracy against the labelled ratio" +
+      series, {std::string(out_of_domain ? "Out-of-domain" : "Cornell") +
+                   " accuracy against the labelled ratio" +
                    std::string(calibrated ? ", widths calibrated" : "") +
                    std::string(several ? " (mean, error bars ±1 sd)" : " (95% Wilson CI)"),
                "labelled ratio", "accuracy (%)", 800, 500, false, 0, 1.05});
@@ -387,7 +421,12 @@ void write_report(const fs::path& out, const std::string& stem, bool calibrated,
 
 void write_sweep_report(const fs::path& out, const SweepResult& result, const SweepOptions& options,
                         const SweepContext& context) {
-  write_report(out, "table1", false, result, options, context);
+  write_report(out, "table1", Scores::kRaw, result, options, context);
+  write_budget_report(out, result, options);
+  const SweepResult out_of_domain = out_of_domain_view(result);
+  if (!out_of_domain.cells.empty())
+    write_report(out, "table1_out_of_domain", Scores::kOutOfDomain, out_of_domain, options,
+                 context);
   if (result.cells.empty() ||
       !std::all_of(result.cells.begin(), result.cells.end(),
                    [](const SweepCell& c) { return c.calibrated.has_value(); }))
@@ -401,7 +440,7 @@ void write_sweep_report(const fs::path& out, const SweepResult& result, const Sw
     c.successes = k.successes;
     c.per_image = k.per_image;
   }
-  write_report(out, "table1_calibrated", true, calibrated, options, context);
+  write_report(out, "table1_calibrated", Scores::kCalibrated, calibrated, options, context);
 }
 
 }  // namespace vqgrasp::train

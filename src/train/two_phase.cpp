@@ -297,18 +297,20 @@ void load_pretrained(models::Cascade& cascade, const std::filesystem::path& path
   }
 }
 
-// The width calibration of best.safetensors, measured on every image whose labels the run used
-// (the labelled share and validation: ~9 validation images alone gave factors 30 % off on real
-// folds, docs/accuracy.md §18) and stored in it; none when nothing there has a detection.
-void calibrate_best_width(const data::GraspDataset& dataset, const TrainingRun& run,
-                          const std::filesystem::path& dir) {
-  const std::filesystem::path best = dir / kBestCheckpoint;
-  if (!std::filesystem::exists(best)) return;
-  std::vector<std::size_t> labelled = run.partition.labelled;
-  labelled.insert(labelled.end(), run.validation.begin(), run.validation.end());
-  if (const std::optional<double> calibration =
-          detect::measure_width_calibration(best, dataset, labelled))
-    detect::write_width_calibration(best, *calibration, best);
+// The width calibration of best.safetensors and of last.safetensors, each measured on the
+// validation images alone (never trained on: a converged net fits its training images' widths,
+// and a factor measured there shrinks its rectangles elsewhere, docs/accuracy.md §18) and stored
+// in it; none when fewer than detect::kMinCalibrationImages of them have a detection, so both
+// checkpoints of a run are scored the same way.
+void calibrate_widths(const data::GraspDataset& dataset, const TrainingRun& run,
+                      const std::filesystem::path& dir) {
+  for (const char* name : {kBestCheckpoint, kLastCheckpoint}) {
+    const std::filesystem::path checkpoint = dir / name;
+    if (!std::filesystem::exists(checkpoint) || run.validation.empty()) continue;
+    if (const std::optional<double> calibration = detect::measure_width_calibration(
+            checkpoint, dataset, run.validation, detect::kMinCalibrationImages))
+      detect::write_width_calibration(checkpoint, *calibration, checkpoint);
+  }
 }
 
 TrainingRun run_training(const data::GraspDataset& dataset, const std::vector<std::size_t>& train,
@@ -459,7 +461,7 @@ TrainingRun run_training(const data::GraspDataset& dataset, const std::vector<st
         return {{"val_accuracy", scores[0]}, {"val_ci_low", scores[1]}, {"val_ci_high", scores[2]}};
       },
       run, context);
-  if (go_on && folder) calibrate_best_width(dataset, run, output.dir);
+  if (go_on && folder) calibrate_widths(dataset, run, output.dir);
   return finish(go_on);
 }
 }  // namespace

@@ -29,14 +29,18 @@ TEST_F(ImageSelection, SplitSpellings) {
   EXPECT_EQ(select_images(dataset, "image").size(), 2u);
   EXPECT_EQ(select_images(dataset, "kfold:4:3"), k_fold(20, 4)[3].test);
   EXPECT_EQ(select_images(dataset, "kfold:4:3").size(), 5u);
+  // With a seed: the folds of the shuffled images, another test set than the contiguous one.
+  EXPECT_EQ(select_images(dataset, "kfold:4:3:7"), k_fold(20, 4, 7)[3].test);
+  EXPECT_EQ(select_images(dataset, "kfold:4:3:7").size(), 5u);
+  EXPECT_NE(select_images(dataset, "kfold:4:3:7"), select_images(dataset, "kfold:4:3"));
   // Object-wise over folders: one folder is one object, too few to split.
   EXPECT_THROW(select_images(dataset, "object"), Error);
 }
 
 TEST_F(ImageSelection, BadSpellingsAreValueErrors) {
   const GraspDataset dataset(kCornell / "01");
-  for (const char* bad :
-       {"images", "kfold:4", "kfold:x:1", "kfold:4:4", "kfold:1:0", "kfold:30:0", "kfold:4:-1", ""})
+  for (const char* bad : {"images", "kfold:4", "kfold:x:1", "kfold:4:4", "kfold:1:0", "kfold:30:0",
+                          "kfold:4:-1", "kfold:4:1:-2", "kfold:4:1:x", "kfold:4:1:2:3", ""})
     EXPECT_THROW(select_images(dataset, bad), ValueError) << bad;
 }
 

@@ -1,5 +1,7 @@
-// The build report names version, build type, SIMD and threads; thread count is settable.
+// The build report names version, commit, build type, SIMD and threads; thread count is settable.
 #include <gtest/gtest.h>
+
+#include <regex>
 
 #include "vqgrasp/support/build_info.hpp"
 #include "vqgrasp/support/threads.hpp"
@@ -16,6 +18,9 @@ TEST(BuildInfo, DescribesTheBuild) {
   const BuildInfo info = build_info();
   EXPECT_GE(info.float_packet_size, 1);
   EXPECT_EQ(text.find("warning") != std::string::npos, !info.optimised);
+  // The commit it was built from: the tests are built from a git checkout.
+  EXPECT_TRUE(std::regex_match(info.commit, std::regex("[0-9a-f]{12}(-dirty)?"))) << info.commit;
+  EXPECT_NE(text.find("commit: " + info.commit + "\n"), std::string::npos) << text;
 }
 
 TEST(Threads, SetAndRestore) {

@@ -136,3 +136,41 @@ execute_process(COMMAND ${COMPARE} ${WORK_DIR}/folds ${WORK_DIR}/sweep RESULT_VA
 if(NOT status EQUAL 1 OR NOT err MATCHES "no finished cell in common")
   message(FATAL_ERROR "compare_sweeps of sweeps without a common cell (${status}): ${err}")
 endif()
+
+# The image-wise protocol: folds of the 12 images shuffled with a seed, GGCNN2 trained 2 epochs
+# with a snapshot after the first, its figures from the last checkpoint, every checkpoint also
+# scored on 3 other images: the budget curve and the out-of-domain table are written, and the
+# table names the shuffled folds.
+execute_process(COMMAND ${MAKE_DATA} --out ${WORK_DIR}/other --count 3 --seed 9
+                RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "make_synthetic_cornell failed: ${err}")
+endif()
+set(image_wise ${SWEEP} --data ${WORK_DIR}/data --folds 2 --fold-seed 3 --models ggcnn2
+               --ratios 0.5 --epochs 2 --batches-per-epoch 2 --batch 3 --crop 240 --size 64 --workers 1
+               --val-share 0.2
+               --snapshot-epochs 1 --score-checkpoint last --out-of-domain ${WORK_DIR}/other
+               --out ${WORK_DIR}/image_wise --threads 1)
+execute_process(COMMAND ${image_wise} RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "the image-wise sweep failed (${status}): ${err}")
+endif()
+file(READ ${WORK_DIR}/image_wise/table1.md md)
+file(READ ${WORK_DIR}/image_wise/budget.md budget)
+file(READ ${WORK_DIR}/image_wise/table1_out_of_domain.md ood)
+if(NOT md MATCHES "shuffled with seed 3" OR NOT md MATCHES "from each cell's last checkpoint"
+   OR NOT budget MATCHES "\\| 1 \\| 2 \\| [0-9.]+ \\| [0-9]+/12 = "
+   OR NOT ood MATCHES "on all 3 images of `other`"
+   OR NOT EXISTS ${WORK_DIR}/image_wise/budget.png
+   OR NOT EXISTS ${WORK_DIR}/image_wise/ggcnn2-ratio0.5-seed1-fold2/snapshot-epoch1.safetensors)
+  message(FATAL_ERROR "unexpected image-wise report:\n${md}\n${budget}\n${ood}")
+endif()
+execute_process(COMMAND ${image_wise} RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT status EQUAL 0 OR err MATCHES "epoch 1/")
+  message(FATAL_ERROR "the finished image-wise sweep ran again (${status}): ${err}")
+endif()
+execute_process(COMMAND ${SWEEP} --fold-seed 3 RESULT_VARIABLE status OUTPUT_QUIET
+                ERROR_VARIABLE err)
+if(NOT status EQUAL 2 OR NOT err MATCHES "--fold-seed needs --folds")
+  message(FATAL_ERROR "--fold-seed without --folds should be a usage error, got ${status}: ${err}")
+endif()

@@ -1,20 +1,28 @@
 // The cross-validated ratio sweep on a small synthetic set: every image is a test image exactly
 // once per cell, the pooled and paired figures add up from the per-image outcomes, phase 1 runs
 // once per fold, a second run finds every cell done and trains nothing, and a finished run asked
-// for with other options is refused.
+// for with other options is refused. The image-wise protocol: shuffled folds, snapshots from one
+// run that equal shorter runs, the last checkpoint's figures, the out-of-domain scores.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 
 #include "small_run.hpp"
 #include "vqgrasp/data/splits.hpp"
+#include "vqgrasp/detect/detector.hpp"
+#include "vqgrasp/detect/evaluation.hpp"
 #include "vqgrasp/grasp/metric.hpp"
+#include "vqgrasp/models/checkpoint.hpp"
+#include "vqgrasp/support/build_info.hpp"
 #include "vqgrasp/support/error.hpp"
+#include "vqgrasp/train/budget_curve.hpp"
 #include "vqgrasp/train/ratio_sweep.hpp"
+#include "vqgrasp/train/run_folder.hpp"
 #include "vqgrasp/train/sweep_report.hpp"
 
 namespace vqgrasp::train {
@@ -194,6 +202,172 @@ TEST_F(CrossValidatedSweep, ScoresEveryImageOncePerCellAndPairsThem) {
       << calibrated_md;
   EXPECT_TRUE(fs::exists(out / "table1_calibrated.json"));
   EXPECT_TRUE(fs::exists(out / "table1_calibrated.png"));
+}
+
+TEST_F(CrossValidatedSweep, ImageWiseFoldsWithSnapshotsScoredOutOfDomain) {
+  const data::GraspDataset& dataset = small_dataset();
+  // Shuffled folds: every image tested once, the same for the same seed, not the contiguous ones.
+  const std::vector<data::Split> folds = data::k_fold(dataset.size(), 2, 5);
+  std::multiset<std::size_t> tested;
+  for (const data::Split& f : folds) {
+    tested.insert(f.test.begin(), f.test.end());
+    EXPECT_EQ(f.train.size() + f.test.size(), dataset.size());
+  }
+  ASSERT_EQ(tested.size(), dataset.size());
+  EXPECT_EQ(std::set<std::size_t>(tested.begin(), tested.end()).size(), dataset.size());
+  EXPECT_EQ(data::k_fold(dataset.size(), 2, 5)[0].test, folds[0].test);
+  EXPECT_NE(data::k_fold(dataset.size(), 2)[0].test, folds[0].test);
+
+  const fs::path ood_dir = testing::process_scratch_folder() / "out_of_domain";
+  data::write_synthetic_dataset(ood_dir, {11, 4});
+  const data::GraspDataset out_of_domain(ood_dir);
+  SweepOptions options;
+  options.models = {"ggcnn2", "rggcnn2"};
+  options.ratios = {0.5};
+  options.train = small_options();
+  options.train.grasp_epochs = 3;
+  options.train.validation_share = 0.25;
+  options.snapshot_epochs = {1, 2};
+  options.score_checkpoint = "last";
+  const fs::path out = testing::process_scratch_folder() / "image_wise_sweep";
+  const SweepResult result =
+      run_sweep(dataset, folds, options, out, {}, Communicator::self(), &out_of_domain);
+  ASSERT_EQ(result.cells.size(), 4u);
+  for (const SweepCell& c : result.cells) {
+    EXPECT_EQ(c.scored_from, "last");
+    EXPECT_EQ(c.out_of_domain, "out_of_domain");
+    EXPECT_EQ(c.binary, build_info().commit);
+    EXPECT_FALSE(c.calibrated.has_value());  // the best checkpoint's calibration
+    ASSERT_EQ(c.checkpoints.size(), 4u);
+    EXPECT_EQ(c.checkpoints[0].name, "best");
+    EXPECT_EQ(c.checkpoints[1].name, "last");
+    EXPECT_EQ(c.checkpoints[1].epoch, 3);
+    EXPECT_EQ(c.checkpoints[2].name, "epoch1");
+    EXPECT_EQ(c.checkpoints[3].name, "epoch2");
+    // The figures are the last checkpoint's; every checkpoint scored every out-of-domain image.
+    EXPECT_EQ(c.successes, c.checkpoints[1].successes);
+    for (std::size_t i = 0; i < c.images; ++i)
+      EXPECT_EQ(c.per_image[i].success, c.checkpoints[1].per_image[i].success);
+    for (const CheckpointScores& k : c.checkpoints) {
+      EXPECT_EQ(k.per_image.size(), c.images);
+      ASSERT_EQ(k.out_of_domain.size(), out_of_domain.size());
+      EXPECT_EQ(k.out_of_domain[0].id, out_of_domain[0].name);
+    }
+  }
+
+  // A snapshot holds what a run of its length ends with, so its score is that run's: the fold-2
+  // GGCNN2 cell's epoch-2 snapshot against the same cell trained for 2 epochs alone.
+  const fs::path cell_dir = cell_folder(out, "ggcnn2", 0.5, 1, 2);
+  TrainOptions shorter = options.train;
+  shorter.model = "ggcnn2";
+  shorter.labelled_ratio = 0.5;
+  shorter.seed = 1;
+  shorter.grasp_epochs = 2;
+  RunOutput output;
+  output.dir = testing::process_scratch_folder() / "two_epochs";
+  train_two_phase(dataset, folds[1].train, shorter, output);
+  const auto shorter_model = models::load_model(output.dir / kLastCheckpoint);
+  const auto snapshot = models::load_model(snapshot_path(cell_dir, 2));
+  EXPECT_EQ(values_of(*shorter_model), values_of(*snapshot));
+  detect::DetectorOptions raw;
+  raw.width_calibration = 1;
+  const detect::GraspDetector detector(output.dir / kLastCheckpoint, raw);
+  const detect::Evaluation e =
+      detect::evaluate(dataset, folds[1].test, detect::detector_predictor(detector));
+  const SweepCell& cell = result.cells[2];
+  ASSERT_EQ(cell.model, "ggcnn2");
+  ASSERT_EQ(cell.fold, 2);
+  ASSERT_EQ(e.images.size(), cell.images);
+  for (std::size_t i = 0; i < e.images.size(); ++i)
+    EXPECT_EQ(e.images[i].score.success, cell.checkpoints[3].per_image[i].success);
+
+  // Run again: nothing trains; read back with another checkpoint, its figures.
+  const auto written = fs::last_write_time(cell_dir / "result.json");
+  SweepOptions at_epoch1 = options;
+  at_epoch1.score_checkpoint = "epoch1";
+  const SweepResult again =
+      run_sweep(dataset, folds, at_epoch1, out, {}, Communicator::self(), &out_of_domain);
+  EXPECT_EQ(fs::last_write_time(cell_dir / "result.json"), written);
+  ASSERT_EQ(again.cells.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(again.cells[i].scored_from, "epoch1");
+    EXPECT_EQ(again.cells[i].successes, result.cells[i].checkpoints[2].successes);
+  }
+  // Asked for what the cells lack: another out-of-domain set, none, a snapshot not kept.
+  const auto expect_refused = [&](const SweepOptions& o, const data::GraspDataset* ood,
+                                  const std::string& words) {
+    try {
+      run_sweep(dataset, folds, o, out, {}, Communicator::self(), ood);
+      ADD_FAILURE() << "read back cells that lack " << words;
+    } catch (const FileError& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("result.json"), std::string::npos) << e.what();
+    }
+  };
+  expect_refused(options, &dataset, "out-of-domain images of small_dataset");
+  SweepOptions third = options;
+  third.snapshot_epochs = {1, 3};
+  expect_refused(third, &out_of_domain, "snapshot epoch3");
+  // The contiguous folds' test images are others.
+  try {
+    run_sweep(dataset, data::k_fold(dataset.size(), 2), options, out, {}, Communicator::self(),
+              &out_of_domain);
+    ADD_FAILURE() << "read back shuffled folds' cells as contiguous ones";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("fold assignment"), std::string::npos) << e.what();
+  }
+  // Snapshots that cannot hold a shorter run's weights, or a checkpoint no cell scores.
+  for (const auto& change : std::vector<std::function<void(SweepOptions&)>>{
+           [](SweepOptions& o) { o.train.patience = 2; },
+           [](SweepOptions& o) { o.train.lr_schedule = LrSchedule::parse("cosine"); },
+           [](SweepOptions& o) { o.snapshot_epochs = {0}; },
+           [](SweepOptions& o) { o.snapshot_epochs = {4}; },
+           [](SweepOptions& o) { o.score_checkpoint = "epoch3"; }}) {
+    SweepOptions bad = options;
+    change(bad);
+    EXPECT_THROW(run_sweep(dataset, folds, bad, out), ValueError);
+  }
+
+  // The out-of-domain view and the budget curve, pooled over both folds.
+  const SweepResult view = out_of_domain_view(result);
+  ASSERT_EQ(view.cells.size(), 4u);
+  EXPECT_EQ(view.cells[0].images, out_of_domain.size());
+  EXPECT_EQ(view.cells[0].successes, result.cells[0].checkpoints[1].out_of_domain_successes);
+  const std::vector<BudgetCurve> curves = budget_curves(result);
+  ASSERT_EQ(curves.size(), 2u);
+  for (const BudgetCurve& c : curves) {
+    EXPECT_EQ(c.folds, 2u);
+    ASSERT_EQ(c.snapshots.size(), 2u);
+    EXPECT_EQ(c.snapshots[1].epoch, 2);
+    std::size_t successes = 0;
+    for (const SweepCell& cell : result.cells)
+      if (cell.model == c.model) successes += cell.checkpoints[3].successes;
+    EXPECT_EQ(c.snapshots[1].successes, successes);
+    EXPECT_EQ(c.snapshots[1].images, dataset.size());
+    EXPECT_EQ(c.snapshots[1].out_of_domain_images, 2 * out_of_domain.size());
+    // The pairing with the snapshot before accounts for the change in successes.
+    const PairCounts& gain = c.snapshots[1].gain;
+    EXPECT_EQ(gain.images, dataset.size());
+    EXPECT_EQ(static_cast<long>(c.snapshots[1].successes) - static_cast<long>(gain.only_first),
+              static_cast<long>(c.snapshots[0].successes) - static_cast<long>(gain.only_second));
+    EXPECT_EQ(c.best_against_last.images, dataset.size());
+  }
+  SweepContext context{"synthetic", "kfold:2:5", 5, 10, 2};
+  context.fold_seed = 5;
+  write_sweep_report(out, result, options, context);
+  std::ifstream md_in(out / "table1.md");
+  const std::string md(std::istreambuf_iterator<char>(md_in), {});
+  EXPECT_NE(md.find("shuffled with seed 5"), std::string::npos) << md;
+  EXPECT_NE(md.find("last checkpoint"), std::string::npos) << md;
+  std::ifstream ood_in(out / "table1_out_of_domain.md");
+  const std::string ood(std::istreambuf_iterator<char>(ood_in), {});
+  EXPECT_NE(ood.find("all 4 images of `out_of_domain`"), std::string::npos) << ood;
+  std::ifstream budget_in(out / "budget.md");
+  const std::string budget(std::istreambuf_iterator<char>(budget_in), {});
+  EXPECT_NE(budget.find("## rggcnn2, labelled ratio 0.5, seed 1 (2 folds"), std::string::npos)
+      << budget;
+  EXPECT_TRUE(fs::exists(out / "budget.png"));
+  EXPECT_FALSE(fs::exists(out / "table1_calibrated.md"));
 }
 
 TEST_F(CrossValidatedSweep, ACellMissingAFoldIsMarkedIncomplete) {

@@ -167,38 +167,60 @@ TEST(TwoPhase, ValidationImagesAreHeldBackAndScoredAfterEveryGraspEpoch) {
   EXPECT_THROW(train_two_phase(small_dataset(), train, o), ValueError);
 }
 
-// After phase 2, best.safetensors gets the width calibration measured on every image whose
-// labels the run used (the labelled share and validation), and the detector applies it. Phase 2
-// starts from the PyTorch GGCNN2 fixture at learning rate 0, which detects grasps on the real
-// Cornell images (test_predict_grasp), so there is an opening to measure.
-TEST(TwoPhase, TheBestCheckpointStoresTheWidthCalibrationOfItsLabelledImages) {
+// After phase 2, best.safetensors and last.safetensors get the width calibration measured on the
+// validation images alone (never trained on), and the detector applies it; with fewer than
+// kMinCalibrationImages validation images that detect a grasp, neither stores one, so both are
+// scored with the raw widths. Phase 2 starts from the PyTorch GGCNN2 fixture at learning rate 0,
+// which detects grasps on the real Cornell images (test_predict_grasp), so there is an opening
+// to measure.
+TEST(TwoPhase, BothCheckpointsStoreTheWidthCalibrationOfTheValidationImagesAlone) {
   const std::filesystem::path cornell =
-      std::filesystem::path(VQG_SHARED_DATA_DIR) / "cornell" / "01";
+      std::filesystem::path(VQG_SHARED_DATA_DIR) / "cornell_real" / "01";
   if (!std::filesystem::exists(cornell)) GTEST_SKIP() << "no real Cornell samples at " << cornell;
   const data::GraspDataset dataset(cornell);
   TrainOptions o = small_options();
   o.model = "ggcnn2";
   o.init = std::filesystem::path(VQG_FIXTURE_DIR) / "models" / "ggcnn2_checkpoint.safetensors";
   o.sample.crop = {};  // 300 x 300, as test_predict_grasp detects
-  o.labelled_ratio = 1;
-  o.validation_share = 0.25;
+  o.labelled_ratio = 0.1;
+  o.validation_share = 0.3;
   o.grasp_epochs = 1;
   o.grasp_batches_per_epoch = 1;
   o.grasp_learning_rate = 0;
-  std::vector<std::size_t> train(12);
+  std::vector<std::size_t> train(80);
   for (std::size_t i = 0; i < train.size(); ++i) train[i] = i;
   RunOutput output;
   output.dir = testing::process_scratch_folder() / "width-calibration";
   const TrainingRun run = train_two_phase(dataset, train, o, output);
-  const std::filesystem::path best = output.dir / "best.safetensors";
-  std::vector<std::size_t> labelled = run.partition.labelled;
-  labelled.insert(labelled.end(), run.validation.begin(), run.validation.end());
-  const std::optional<double> measured = detect::measure_width_calibration(best, dataset, labelled);
-  ASSERT_TRUE(measured.has_value()) << "nothing detected on the labelled images";
+  ASSERT_EQ(run.validation.size(), 24u);
+  const std::optional<double> measured = detect::measure_width_calibration(
+      output.dir / "best.safetensors", dataset, run.validation, detect::kMinCalibrationImages);
+  ASSERT_TRUE(measured.has_value()) << "fewer than 20 validation images with a detection";
   EXPECT_GT(*measured, 0);
-  const models::CheckpointInfo info = models::read_checkpoint_info(best);
-  EXPECT_EQ(std::stod(info.extra.at("width_calibration")), *measured);
-  EXPECT_EQ(detect::GraspDetector(best).options().width_calibration, *measured);
+  // Not the factor of the images it trained on (the labelled ones).
+  const std::optional<double> on_labelled = detect::measure_width_calibration(
+      output.dir / "best.safetensors", dataset, run.partition.labelled);
+  ASSERT_TRUE(on_labelled.has_value());
+  EXPECT_NE(*on_labelled, *measured);
+  for (const char* name : {"best.safetensors", "last.safetensors"}) {
+    const std::filesystem::path checkpoint = output.dir / name;
+    const models::CheckpointInfo info = models::read_checkpoint_info(checkpoint);
+    EXPECT_EQ(std::stod(info.extra.at("width_calibration")), *measured) << name;
+    EXPECT_EQ(detect::GraspDetector(checkpoint).options().width_calibration, *measured) << name;
+  }
+
+  // 12 training images: 4 held back for validation, too few to measure from.
+  o.labelled_ratio = 1;
+  train.resize(12);
+  output.dir = testing::process_scratch_folder() / "width-calibration-few";
+  const TrainingRun few = train_two_phase(dataset, train, o, output);
+  ASSERT_EQ(few.validation.size(), 4u);
+  for (const char* name : {"best.safetensors", "last.safetensors"}) {
+    const std::filesystem::path checkpoint = output.dir / name;
+    EXPECT_EQ(models::read_checkpoint_info(checkpoint).extra.count("width_calibration"), 0u)
+        << name;
+    EXPECT_EQ(detect::GraspDetector(checkpoint).options().width_calibration, 1.0) << name;
+  }
 }
 
 TEST(TwoPhase, EpochsSinceBestCountsTheGraspEpochsThatDidNotRaiseIt) {

@@ -1,6 +1,7 @@
 // A split written as text, as the tools take it and checkpoints store it: "all", "image"
 // (first 90% train / last 10% test), "object" (by z.txt object list when the dataset has one, else
-// by folder), or "kfold:K:I" (fold I of K tests). The same text gives the same split. Also the
+// by folder), "kfold:K:I" (fold I of K contiguous folds tests) or "kfold:K:I:S" (the same of
+// the images shuffled with seed S). The same text gives the same split. Also the
 // images an evaluation scores: the test part of such a split, or a list of held-out sample ids
 // (as a training run records them).
 #pragma once
@@ -19,7 +20,9 @@ Split make_split(const GraspDataset& dataset, const std::string& spec);
 
 /// The test part of make_split(dataset, split): "all" is every image; "image" and "object" the
 /// test part of split_image_wise / split_object_wise with their default 0.9 training fraction,
-/// unshuffled; "kfold:K:I" fold I of k_fold(n, K). Positions in dataset.samples(), sorted.
+/// unshuffled; "kfold:K:I" fold I of k_fold(n, K) (contiguous folds), "kfold:K:I:S" fold I
+/// of k_fold(n, K, S) (folds of images shuffled with seed S: the image-wise protocol). Positions in
+/// dataset.samples(), sorted.
 std::vector<std::size_t> select_images(const GraspDataset& dataset, const std::string& split);
 
 /// The positions of the samples with these ids (Cornell "0100" or its name "pcd0100"; Jacquard

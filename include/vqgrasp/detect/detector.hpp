@@ -36,7 +36,7 @@ struct DetectorOptions {
   /// Its width_scale 0: the checkpoint's ("width_scale"), else grasp::kDefaultWidthScale.
   grasp::PostProcessOptions post_process{0.0};
   /// The factor detection multiplies the width scale by; 0: the checkpoint's
-  /// ("width_calibration", which training finds on its labelled and validation images), else 1
+  /// ("width_calibration", which training finds on its validation images), else 1
   /// (none).
   double width_calibration = 0;
   grasp::PeakOptions peaks;  ///< peaks.max_peaks is the number of grasps returned

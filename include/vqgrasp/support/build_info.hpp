@@ -1,5 +1,6 @@
-// What this build of vqgrasp is: version, build type, the SIMD Eigen uses, threads. Printed by
-// every tool's --build-info, and a warning when a Debug build runs (it is many times slower).
+// What this build of vqgrasp is: version, commit, build type, the SIMD Eigen uses, threads.
+// Printed by every tool's --build-info, and a warning when a Debug build runs (it is many times
+// slower).
 #pragma once
 
 #include <iosfwd>
@@ -17,7 +18,13 @@ struct BuildInfo {
   bool with_spqr;          ///< SuiteSparseQR linked (GPL-2+).
   bool with_mpi;           ///< the communicator spans mpirun's ranks (VQG_WITH_MPI).
   std::string compiler;
+  /// The source tree's git commit it was built from (12 hex digits, "-dirty" when tracked files
+  /// differed from it), "unknown" outside a git checkout.
+  std::string commit;
 };
+
+/// The commit of BuildInfo (generated at build time by cmake/WriteSourceCommit.cmake).
+const char* source_commit();
 
 BuildInfo build_info();
 

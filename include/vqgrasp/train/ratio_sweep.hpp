@@ -2,8 +2,10 @@
 // on every fold of a cross-validation (each image a test image exactly once per cell). Per seed
 // and fold, phase 1 runs once on every training image (labels unused) and its VQ-VAE is reused by
 // every cascade at every ratio; each cell trains phase 2 on its labelled share and is scored on
-// the fold's test images, from its best-on-validation checkpoint, with evaluate_iou's detector
-// and metric (top-1, exact IoU), keeping every image's outcome for paired tests. Every run has
+// the fold's test images (and, when given, on every image of an out-of-domain set), from its
+// best-on-validation and last checkpoints and from snapshots taken at given epochs of the same
+// run, with evaluate_iou's detector and metric (top-1, exact IoU), keeping every image's outcome
+// for paired tests; one of those checkpoints gives the cell's figures. Every run has
 // its own folder under the sweep's, so an interrupted sweep resumes: finished cells are read
 // back (from their result.json alone), a cell or phase 1 cut off mid-way is resumed from its last
 // checkpoint, and a phase 1 whose cells are all finished is not needed again. Each result.json
@@ -38,6 +40,14 @@ struct SweepOptions {
   /// model, ratio, seed, pretrained and pretrain_only are set per run. Its model_options'
   /// "vqvae" object (if any) configures the shared VQ-VAE.
   TrainOptions train;
+  /// Phase-2 epochs after which each cell keeps a snapshot of its weights and scores it: at a
+  /// constant learning rate and without early stopping (ValueError otherwise), a snapshot holds
+  /// the weights a run of that many epochs ends with, so one long run gives a budget curve.
+  std::vector<int> snapshot_epochs;
+  /// The checkpoint that gives a cell's figures: "best" (best on validation), "last", or a
+  /// snapshot's snapshot_name(E). A finished cell read back with another choice gives that
+  /// checkpoint's figures, when it scored it.
+  std::string score_checkpoint = "best";
 
   /// The ratios `model` runs at: its model_ratios entry, else `ratios`.
   const std::vector<double>& ratios_of(const std::string& model) const;
@@ -57,6 +67,20 @@ struct CalibratedScores {
   std::vector<ImageOutcome> per_image;  ///< in test order
 };
 
+/// One checkpoint of a cell, scored with the widths raw: on the fold's test images and on every
+/// image of the out-of-domain set (none without one).
+struct CheckpointScores {
+  std::string name;  ///< "best", "last" or snapshot_name(E)
+  int epoch = 0;     ///< the phase-2 epoch it holds
+  std::size_t successes = 0;
+  std::vector<ImageOutcome> per_image;  ///< in test order
+  std::size_t out_of_domain_successes = 0;
+  std::vector<ImageOutcome> out_of_domain;  ///< in the set's order
+};
+
+/// "epoch<E>": the name of the snapshot after phase-2 epoch E.
+std::string snapshot_name(int epoch);
+
 /// One finished cell: a model at a ratio, a seed and a fold.
 struct SweepCell {
   std::string model;
@@ -75,13 +99,28 @@ struct SweepCell {
   /// The options it was trained with (compact JSON of every TrainOptions field but the worker
   /// count and the VQ-VAE's path); empty for a cell written before they were recorded.
   std::string options;
+  /// The checkpoint the figures above come from ("best" in cells written before it was recorded).
+  std::string scored_from = "best";
+  /// Every checkpoint scored (none in cells written before they were recorded).
+  std::vector<CheckpointScores> checkpoints;
+  /// The out-of-domain set its checkpoints were scored on: the folder's name ("" for none).
+  std::string out_of_domain;
+  /// The commit of the binary that finished it (BuildInfo::commit; "" in older cells).
+  std::string binary;
 };
+
+/// `cell` with the figures of its checkpoint `name` (its calibrated scores kept only for "best",
+/// the checkpoint whose calibration they used). ValueError naming the cell when it did not score
+/// that checkpoint.
+SweepCell scored_from(const SweepCell& cell, const std::string& name);
 
 /// {"model", "ratio", "seed", "fold", "accuracy", "ci95": [low, high], "images", "successes",
 ///  "labelled_images", "best_val_accuracy", "grasp_epochs", "seconds",
 ///  "per_image": [{"id", "success"}], "calibrated": {"width_calibration", "accuracy", "ci95",
-///  "successes", "per_image"}, "options": {...}}, compact ("calibrated" and "options" only when
-///  known).
+///  "successes", "per_image"}, "options": {...}, "scored_from", "out_of_domain", "binary",
+///  "checkpoints": [{"name", "epoch", "successes", "per_image", "out_of_domain_successes",
+///  "out_of_domain_per_image"}]}, compact ("calibrated", "options", "checkpoints",
+///  "out_of_domain" and "binary" only when known).
 std::string sweep_cell_json(const SweepCell& cell);
 
 /// One phase 1 of the sweep (a seed's and a fold's).
@@ -95,6 +134,11 @@ struct SweepResult {
   std::vector<SweepCell> cells;       ///< in sweep order: seed, fold, model, ratio
   std::vector<PretrainRun> pretrain;  ///< the phase 1 runs that exist, in sweep order
 };
+
+/// The cells scored on the out-of-domain set instead of their test images (per_image and the
+/// figures of their scored_from checkpoint there; no calibrated scores), for the same report;
+/// cells without out-of-domain scores are left out.
+SweepResult out_of_domain_view(const SweepResult& result);
 
 /// Whether two labelled ratios name the same cell (equal to 1e-9).
 bool same_ratio(double a, double b);
@@ -125,10 +169,13 @@ using SweepCallback = std::function<void(const SweepResult&)>;
 /// before any cell, then each cell (in sweep order) on the rank with the least work so far, a
 /// cascade's cell counting twice a baseline's. The root gathers every cell and returns the whole
 /// result; another rank returns its own cells (and the phase-1 runs). FileError naming the
-/// result.json when a finished cell or phase 1 was trained with other options than asked.
+/// result.json when a finished cell or phase 1 was trained with other options than asked, or a
+/// finished cell lacks a snapshot or the out-of-domain scores asked for.
+/// With `out_of_domain`, every checkpoint of a cell is also scored on all of its images.
 SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data::Split>& folds,
                       const SweepOptions& options, const std::filesystem::path& out,
                       const SweepCallback& on_cell = {},
-                      const Communicator& ranks = Communicator::self());
+                      const Communicator& ranks = Communicator::self(),
+                      const data::GraspDataset* out_of_domain = nullptr);
 
 }  // namespace vqgrasp::train

@@ -3,7 +3,8 @@
 // resuming needs: the training options, the history, the codebook's restart state),
 // best.safetensors (the phase-2 epoch with the highest validation accuracy, ties to the later
 // epoch; every phase-2 epoch when there is no validation), vqvae.safetensors (phase 1's VQ-VAE, for
-// TrainOptions::pretrained), history.json and loss.png. Every checkpoint carries the
+// TrainOptions::pretrained), snapshot-epoch<E>.safetensors (the weights after phase-2 epoch E, when
+// RunOutput asks for it), history.json and loss.png. Every checkpoint carries the
 // preprocessing (data/preprocessing.hpp) and is written atomically.
 #pragma once
 
@@ -30,6 +31,9 @@ struct RunRecord {
   models::CheckpointInfo info;  ///< its metadata: phase, epoch, split, held-out ids, ...
 };
 
+/// The snapshot of the weights after phase-2 epoch `epoch`: dir/snapshot-epoch<E>.safetensors.
+std::filesystem::path snapshot_path(const std::filesystem::path& dir, int epoch);
+
 /// FileError naming the file when `dir` holds no last.safetensors written by a training run.
 RunRecord read_run(const std::filesystem::path& dir);
 
@@ -44,8 +48,8 @@ class RunFolder {
   RunFolder(const RunOutput& output, const TrainOptions& options, const std::string& train_stamp);
 
   /// After the epoch history.back(): best.safetensors when it is the best phase-2 epoch so far,
-  /// then last.safetensors (with `optimizer`'s state and `resume_state`, a JSON object), then
-  /// history.json and loss.png.
+  /// its snapshot when RunOutput::snapshot_epochs names it, then last.safetensors (with
+  /// `optimizer`'s state and `resume_state`, a JSON object), then history.json and loss.png.
   void save_epoch(const models::Model& model, const optim::Optimizer& optimizer,
                   const std::vector<EpochRecord>& history, const std::string& resume_state);
   /// After phase 1: vqvae.safetensors.
@@ -58,6 +62,7 @@ class RunFolder {
   std::filesystem::path dir_;
   models::CheckpointInfo info_;
   TrainOptions options_;
+  std::vector<int> snapshot_epochs_;
 };
 
 }  // namespace vqgrasp::train

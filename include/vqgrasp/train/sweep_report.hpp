@@ -6,6 +6,7 @@
 // against the labelled ratio, one line per model with error bars, the paper's points as markers).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -24,6 +25,8 @@ struct SweepContext {
   std::string split;  ///< "image", "object", "kfold:K:I", or "kfold:K" for a cross-validation
   std::size_t train_images = 0, test_images = 0;  ///< per fold, and over all folds
   int folds = 1;                                  ///< 1 for one split
+  /// A cross-validation's folds of images shuffled with this seed (image-wise); none: contiguous.
+  std::optional<std::uint64_t> fold_seed;
 };
 
 /// A model at a ratio and a seed, over the folds that have finished.
@@ -65,7 +68,9 @@ std::vector<PairedComparison> paired_comparisons(const SweepResult& result);
 
 /// Writes table1.md, table1.json and table1.png into `out` (atomically; FileError naming the
 /// file when one cannot be written); when every cell has calibrated scores, also
-/// table1_calibrated.md, .json and .png: the same report of those.
+/// table1_calibrated.md, .json and .png: the same report of those; when cells were scored out of
+/// domain, table1_out_of_domain.md, .json and .png of those scores; when they kept snapshots,
+/// budget.md and .png (budget_curve.hpp).
 void write_sweep_report(const std::filesystem::path& out, const SweepResult& result,
                         const SweepOptions& options, const SweepContext& context);
 

@@ -128,6 +128,9 @@ struct RunOutput {
   /// Stop, as if killed, once this many epochs (both phases, a resumed run's earlier ones
   /// included) are finished and written (0: never).
   int stop_after_epochs = 0;
+  /// Phase-2 epochs after which the model's weights are also written as a snapshot
+  /// (run_folder.hpp's snapshot_path); the run itself does not depend on them.
+  std::vector<int> snapshot_epochs;
 };
 
 /// Called after each epoch, once its files are written (for logs or plots); on the root rank only.
