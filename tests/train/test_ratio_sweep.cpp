@@ -251,7 +251,7 @@ TEST_F(CrossValidatedSweep, ImageWiseFoldsWithSnapshotsScoredOutOfDomain) {
     for (const CheckpointScores& k : c.checkpoints) {
       EXPECT_EQ(k.per_image.size(), c.images);
       ASSERT_EQ(k.out_of_domain.size(), out_of_domain.size());
-      EXPECT_EQ(k.out_of_domain[0].id, out_of_domain[0].name);
+      EXPECT_EQ(k.out_of_domain[0].id, out_of_domain[0].folder + "/" + out_of_domain[0].name);
     }
   }
 
