@@ -7,6 +7,9 @@ option(VQG_BUILD_BENCHMARKS "Build the benchmark executables" ${PROJECT_IS_TOP_L
 option(VQG_BUILD_TOOLS "Build the command-line tools" ON)
 option(VQG_NATIVE "Compile for the building machine's processor (-march=native)" ON)
 option(VQG_WITH_SPQR "Use SuiteSparseQR (GPL-2+) for sparse least squares" ON)
+option(VQG_WITH_ONEDNN
+       "Run conv2d and conv_transpose2d on oneDNN (Debian's libdnnl-dev; VQG_CONV_ENGINE chooses)"
+       ON)
 option(VQG_WITH_MPI "Data-parallel training and distributed sweeps over MPI (Open MPI)" OFF)
 option(VQG_WITH_ROS "The ROS 1 grasp node and its tests (ros/, docs/ros.md)" OFF)
 option(VQG_PRECOMPILED_HEADERS
@@ -40,6 +43,9 @@ if(VQG_WITH_SPQR)
 endif()
 if(VQG_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+if(VQG_WITH_ONEDNN)
+  find_package(dnnl 2.6 CONFIG REQUIRED)
 endif()
 
 include(VqgraspTargets)

@@ -4,7 +4,11 @@
 // VQ-VAE's transposed convolutions by im2col + col2im and by output phase (a GEMM or the direct
 // kernel per phase), and the strided layers' forward and gradients; in GFLOP/s and as a
 // fraction of the machine's Eigen float matrix-multiply rate, measured first in the same run (a
-// 2048^3 product at the same thread count).
+// 2048^3 product at the same thread count). Each pass also by the kernels conv2d dispatches to
+// (`_own`) and, in builds with VQG_WITH_ONEDNN, by oneDNN (`_onednn`, its reorders to and from
+// the blocked layouts included, as conv2d pays them), for an A/B of the engines:
+//
+//   build/bin/bench_conv_layers --benchmark_filter='_own/|_onednn/'
 //
 //   build/bin/bench_conv_layers [--benchmark_min_time=1]   (VQG_THREADS sets the thread count)
 #include <benchmark/benchmark.h>
@@ -15,6 +19,7 @@
 
 #include "core/conv_kernels.hpp"
 #include "vqgrasp/core/random.hpp"
+#include "vqgrasp/support/config.hpp"
 #include "vqgrasp/support/threads.hpp"
 
 namespace {
@@ -191,6 +196,31 @@ void BM_WeightGradient(benchmark::State& state, ConvGeometry g, WeightKernel ker
   });
 }
 
+#if VQG_WITH_ONEDNN
+void onednn_weight_grad(const ConvGeometry& g, const float* image, const float* column_grad,
+                        float* weight_grad) {
+  vqgrasp::kernels::onednn::backward_weight(g, image, column_grad, weight_grad, nullptr);
+}
+#endif
+
+// The passes of one engine, to register side by side.
+struct Engine {
+  const char* name;
+  ForwardKernel forward;
+  ImageKernel backward_image;
+  WeightKernel backward_weight;
+};
+
+std::vector<Engine> engines() {
+  std::vector<Engine> list{{"own", vqgrasp::kernels::forward, vqgrasp::kernels::backward_image,
+                            vqgrasp::kernels::backward_weight}};
+#if VQG_WITH_ONEDNN
+  list.push_back({"onednn", vqgrasp::kernels::onednn::forward,
+                  vqgrasp::kernels::onednn::backward_image, onednn_weight_grad});
+#endif
+  return list;
+}
+
 void BM_ConvBackward(benchmark::State& state, Layer layer) {
   const ConvGeometry g = geometry(layer, 8);
   vqgrasp::Generator gen(2);
@@ -222,6 +252,19 @@ int main(int argc, char** argv) {
                                    geometry(l, batch), vqgrasp::kernels::direct_forward)
           ->Unit(benchmark::kMillisecond);
     }
+    for (const Engine& e : engines()) {
+      const std::string suffix = std::string("_") + e.name + "/" + name;
+      for (std::int64_t batch : {8, 1})
+        benchmark::RegisterBenchmark(("forward_b" + std::to_string(batch) + suffix).c_str(),
+                                     BM_ConvForward, geometry(l, batch), e.forward)
+            ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("weight_grad_b8" + suffix).c_str(), BM_WeightGradient,
+                                   geometry(l, 8), e.backward_weight)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("input_grad_b8" + suffix).c_str(), BM_InputGradient, l,
+                                   e.backward_image)
+          ->Unit(benchmark::kMillisecond);
+    }
     benchmark::RegisterBenchmark(("backward/" + name).c_str(), BM_ConvBackward, l)
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("weight_grad_b8_im2col/" + name).c_str(), BM_WeightGradient,
@@ -242,6 +285,10 @@ int main(int argc, char** argv) {
   for (const TransposedLayer& l : kTransposedLayers)
     for (std::int64_t batch : {8, 1}) {
       const std::string prefix = "transposed_b" + std::to_string(batch);
+      for (const Engine& e : engines())
+        benchmark::RegisterBenchmark((prefix + "_" + e.name + "/" + l.name).c_str(),
+                                     BM_TransposedForward, l, batch, e.backward_image)
+            ->Unit(benchmark::kMillisecond);
       benchmark::RegisterBenchmark((prefix + "_im2col/" + l.name).c_str(), BM_TransposedForward, l,
                                    batch, vqgrasp::kernels::im2col_backward_image)
           ->Unit(benchmark::kMillisecond);
@@ -254,6 +301,18 @@ int main(int argc, char** argv) {
           ->Unit(benchmark::kMillisecond);
     }
   for (const TransposedLayer& l : kStridedForwardLayers) {
+    for (const Engine& e : engines()) {
+      const std::string suffix = std::string("_") + e.name + "/" + l.name;
+      benchmark::RegisterBenchmark(("strided_forward_b8" + suffix).c_str(), BM_ConvForward,
+                                   geometry(l, 8), e.forward)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("strided_input_grad_b8" + suffix).c_str(), BM_TransposedForward,
+                                   l, 8, e.backward_image)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("strided_weight_grad_b8" + suffix).c_str(), BM_WeightGradient,
+                                   geometry(l, 8), e.backward_weight)
+          ->Unit(benchmark::kMillisecond);
+    }
     benchmark::RegisterBenchmark(("strided_forward_b8_im2col/" + std::string(l.name)).c_str(),
                                  BM_ConvForward, geometry(l, 8), vqgrasp::kernels::im2col_forward)
         ->Unit(benchmark::kMillisecond);

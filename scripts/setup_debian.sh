@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages vqgrasp needs to build, test and benchmark (as root, or via sudo).
+# oneDNN (libdnnl-dev, VQG_WITH_ONEDNN) needs OpenCL's development files for its CMake package.
 # Only what is missing is installed; a second run does nothing.
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libopencv-core-dev libopencv-imgproc-dev
           libopencv-imgcodecs-dev libopencv-photo-dev libopencv-dnn-dev libsuitesparse-dev
           libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
-          libopenmpi-dev openmpi-bin)
+          libopenmpi-dev openmpi-bin libdnnl-dev ocl-icd-opencl-dev)
 if [ "${VQG_WITH_PYTORCH:-0}" = 1 ]; then packages+=(python3-torch python3-numpy); fi
 # The test command (run_tests.sh): ONNX's own checker, run on every exported model.
 if [ "${VQG_FOR_TESTS:-0}" = 1 ]; then packages+=(python3-onnx); fi

@@ -51,6 +51,9 @@ target_link_libraries(vqgrasp PUBLIC vqgrasp_support vqgrasp_kinematics Eigen3::
                                      ${VQG_OPENCV_PUBLIC}
                               PRIVATE ${VQG_OPENCV_PRIVATE} OpenMP::OpenMP_CXX
                                       nlohmann_json::nlohmann_json)
+if(VQG_WITH_ONEDNN)
+  target_link_libraries(vqgrasp PRIVATE DNNL::dnnl)  # behind core's convolution dispatch only
+endif()
 vqg_precompile_headers(vqgrasp <Eigen/Core> <opencv2/core.hpp> <opencv2/imgproc.hpp>
                        <nlohmann/json.hpp>)
 

@@ -1,9 +1,7 @@
 // conv2d and conv_transpose2d: shape checks, the kernel calls, and their backward functions.
 #include "vqgrasp/core/conv.hpp"
 
-#include <Eigen/Core>
-
-#include "conv_kernels.hpp"
+#include "conv_dispatch.hpp"
 #include "vqgrasp/core/autograd.hpp"
 #include "vqgrasp/core/op_trace.hpp"
 #include "vqgrasp/core/profiler.hpp"
@@ -24,19 +22,6 @@ void check_bias(const Tensor& bias, std::int64_t channels, const char* op, const
     throw ShapeError(std::string(op) + ": bias shape " + shape_string(bias.shape()) +
                      " does not fit weight " + shape_string(weight.shape()) + " (needs [" +
                      std::to_string(channels) + "])");
-}
-
-// Sum of g [N, C, H, W] over N, H, W: each plane by Eigen's vectorised sum, the planes in double.
-Tensor channel_sums(const Tensor& g) {
-  const std::int64_t n = g.size(0), c = g.size(1), plane = g.size(2) * g.size(3);
-  Tensor out = Tensor::empty({c});
-  for (std::int64_t k = 0; k < c; ++k) {
-    double total = 0.0;
-    for (std::int64_t b = 0; b < n; ++b)
-      total += Eigen::Map<const Eigen::ArrayXf>(g.data() + (b * c + k) * plane, plane).sum();
-    out.data()[k] = static_cast<float>(total);
-  }
-  return out;
 }
 
 // The batch and the sliding window (kernel, stride, padding, dilation) of either op.
@@ -74,8 +59,8 @@ void trace_conv(const char* onnx_type, const Tensor& x, const Tensor& weight, co
 }
 
 // Records the backward function both ops share: the input's gradient by `input_grad` and the
-// weight's by `weight_grad` (the kernels with the op's roles of image and columns), the bias's by
-// channel sums of the output gradient.
+// weight's and the bias's by `weight_grad` (the engine's kernels with the op's roles of image and
+// columns; a gradient not needed is passed as null).
 template <typename InputGrad, typename WeightGrad>
 Tensor record_conv(const Tensor& out, const char* name, const Tensor& x, const Tensor& weight,
                    const Tensor& bias, const ConvGeometry& g, InputGrad input_grad,
@@ -89,11 +74,11 @@ Tensor record_conv(const Tensor& out, const char* name, const Tensor& x, const T
           grads[0] = Tensor::empty(xd.shape());
           input_grad(g, grad.data(), wd.data(), grads[0].data());
         }
-        if (need[1]) {
-          grads[1] = Tensor::empty(wd.shape());
-          weight_grad(g, xd.data(), grad.data(), grads[1].data());
-        }
-        if (need[2]) grads[2] = channel_sums(grad);
+        if (need[1]) grads[1] = Tensor::empty(wd.shape());
+        if (need[2]) grads[2] = Tensor::empty({grad.size(1)});
+        if (need[1] || need[2])
+          weight_grad(g, xd.data(), grad.data(), need[1] ? grads[1].data() : nullptr,
+                      need[2] ? grads[2].data() : nullptr);
         profiler::count_flops(2 * g.macs() * ((need[0] ? 1 : 0) + (need[1] ? 1 : 0)));
         return grads;
       });
@@ -122,12 +107,13 @@ Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
   if (g.image_height + 2 * g.padding < span_h || g.image_width + 2 * g.padding < span_w)
     throw ShapeError("conv2d: kernel larger than the padded input: " + geometry_text(x, weight));
   Tensor out = Tensor::empty({g.batch, g.column_channels, g.column_height, g.column_width});
-  kernels::forward(g, x.data(), weight.data(), bias.defined() ? bias.data() : nullptr, out.data());
+  kernels::dispatch::forward(g, x.data(), weight.data(), bias.defined() ? bias.data() : nullptr,
+                             out.data());
   profiler::count_flops(2 * g.macs());
   trace_conv("Conv", x, weight, bias, out, g, 0);
   // conv2d's adjoint: the input gradient is the image side, the weight gradient as usual.
-  return record_conv(out, "conv2d", x, weight, bias, g, kernels::backward_image,
-                     kernels::backward_weight);
+  return record_conv(out, "conv2d", x, weight, bias, g, kernels::dispatch::backward_image,
+                     kernels::dispatch::backward_weight);
 }
 
 Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
@@ -157,7 +143,7 @@ Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bia
   if (g.image_height < 1 || g.image_width < 1)
     throw ShapeError("conv_transpose2d: empty output for " + geometry_text(x, weight));
   Tensor out = Tensor::empty({g.batch, g.image_channels, g.image_height, g.image_width});
-  kernels::backward_image(g, x.data(), weight.data(), out.data());
+  kernels::dispatch::backward_image(g, x.data(), weight.data(), out.data());
   profiler::count_flops(2 * g.macs());
   if (bias.defined()) {
     const std::int64_t plane = g.image_height * g.image_width;
@@ -170,14 +156,20 @@ Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bia
   }
   trace_conv("ConvTranspose", x, weight, bias, out, g, options.output_padding);
   // The roles swapped: x is the columns side, so its gradient is conv2d's forward of the output
-  // gradient, and the weight gradient takes the output gradient as the image.
+  // gradient, the weight gradient takes the output gradient as the image, and the bias sums the
+  // output gradient, the image side.
   return record_conv(
       out, "conv_transpose2d", x, weight, bias, g,
       [](const ConvGeometry& geometry, const float* grad, const float* w, float* x_grad) {
-        kernels::forward(geometry, grad, w, nullptr, x_grad);
+        kernels::dispatch::forward(geometry, grad, w, nullptr, x_grad);
       },
-      [](const ConvGeometry& geometry, const float* columns, const float* grad, float* w_grad) {
-        kernels::backward_weight(geometry, grad, columns, w_grad);
+      [](const ConvGeometry& geometry, const float* columns, const float* grad, float* w_grad,
+         float* b_grad) {
+        if (w_grad != nullptr)
+          kernels::dispatch::backward_weight(geometry, grad, columns, w_grad, nullptr);
+        if (b_grad != nullptr)
+          kernels::channel_sums(geometry.batch, geometry.image_channels,
+                                geometry.image_height * geometry.image_width, grad, b_grad);
       });
 }
 

@@ -128,6 +128,16 @@ void keep_gemm_on_this_thread() {
   omp_set_num_threads(1);  // this implicit task's own setting: it ends with the region
 }
 
+void channel_sums(std::int64_t batch, std::int64_t channels, std::int64_t plane, const float* x,
+                  float* sums) {
+  for (std::int64_t k = 0; k < channels; ++k) {
+    double total = 0.0;
+    for (std::int64_t b = 0; b < batch; ++b)
+      total += Eigen::Map<const Eigen::ArrayXf>(x + (b * channels + k) * plane, plane).sum();
+    sums[k] = static_cast<float>(total);
+  }
+}
+
 void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
              float* columns) {
   if (direct_forward_applies(g)) {

@@ -135,6 +135,26 @@ bool phase_backward_weight_applies(const ConvGeometry& g);
 void phase_backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
                            float* weight_grad);
 
+/// sums[c] = the sum of x [batch, channels, plane] over the batch and the plane (a bias's
+/// gradient), each plane by Eigen's vectorised sum, the planes in double.
+void channel_sums(std::int64_t batch, std::int64_t channels, std::int64_t plane, const float* x,
+                  float* sums);
+
+/// The same three on oneDNN (conv_onednn.cpp; in builds with VQG_WITH_ONEDNN only), the weight
+/// gradient with the bias's (the column gradient's channel sums) when bias_grad is not null.
+/// applies() is false where the image reaches a stride or more beyond the window's last tap,
+/// which oneDNN cannot describe (a transposed convolution's output_padding of stride + padding
+/// or more, possible where the dilation exceeds the stride).
+namespace onednn {
+bool applies(const ConvGeometry& g);
+void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
+             float* columns);
+void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
+                    float* image_grad);
+void backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
+                     float* weight_grad, float* bias_grad);
+}  // namespace onednn
+
 /// The same three by direct loops with double accumulation: slow, obviously right.
 namespace reference {
 void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,

@@ -1,6 +1,10 @@
+set(VQG_CORE_TEST_SOURCES test_allocator.cpp test_tensor.cpp test_random.cpp test_autograd.cpp
+    test_gradcheck_ops.cpp test_conv_kernels.cpp test_profiler.cpp test_pytorch_parity.cpp)
+if(VQG_WITH_ONEDNN)
+  list(APPEND VQG_CORE_TEST_SOURCES test_conv_onednn.cpp)
+endif()
 vqg_add_test(test_core
-  SOURCES test_allocator.cpp test_tensor.cpp test_random.cpp test_autograd.cpp test_gradcheck_ops.cpp
-          test_conv_kernels.cpp test_profiler.cpp test_pytorch_parity.cpp
+  SOURCES ${VQG_CORE_TEST_SOURCES}
   LIBS vqgrasp::vqgrasp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 # conv_kernels.hpp is private to the library (src/core); the kernel tests reach it from src/.
 target_include_directories(test_core PRIVATE "${PROJECT_SOURCE_DIR}/src")
@@ -8,3 +12,10 @@ target_include_directories(test_core PRIVATE "${PROJECT_SOURCE_DIR}/src")
 add_test(NAME core.conv_kernels_small_teams COMMAND test_core --gtest_filter=ConvKernels.*)
 set_tests_properties(core.conv_kernels_small_teams PROPERTIES
                      ENVIRONMENT "OMP_THREAD_LIMIT=1;OMP_DYNAMIC=true")
+# The convolution gradchecks and PyTorch fixtures on the own kernels too, where oneDNN is the
+# default engine.
+if(VQG_WITH_ONEDNN)
+  add_test(NAME core.own_conv_engine
+           COMMAND test_core --gtest_filter=Gradcheck.Conv*:PytorchParity.*)
+  set_tests_properties(core.own_conv_engine PROPERTIES ENVIRONMENT "VQG_CONV_ENGINE=own")
+endif()

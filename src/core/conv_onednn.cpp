@@ -1,0 +1,254 @@
+// conv2d's three passes on oneDNN in the geometry of conv_kernels.hpp: the forward, the input
+// gradient (oneDNN's backward data) and the weight gradient with the bias's beside it (backward
+// weights). Each pass's primitive is made once per geometry and thread count and kept, with the
+// reorders between the tensors' plain layouts (NCHW, OIHW) and the blocked ones oneDNN chooses
+// (format_tag::any); the blocked copies live in the library's storage cache for one call.
+#include <omp.h>
+
+#include <array>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <oneapi/dnnl/dnnl.hpp>
+#include <unordered_map>
+#include <vector>
+
+#include "conv_kernels.hpp"
+#include "vqgrasp/core/allocator.hpp"
+#include "vqgrasp/support/threads.hpp"
+
+namespace vqgrasp::kernels::onednn {
+namespace {
+using dnnl::memory;
+using Buffer = std::vector<float, StorageAllocator<float>>;
+
+dnnl::engine& cpu() {
+  static dnnl::engine engine(dnnl::engine::kind::cpu, 0);
+  return engine;
+}
+
+std::int64_t right_padding(const ConvGeometry& g, std::int64_t image, std::int64_t columns,
+                           std::int64_t kernel) {
+  return (columns - 1) * g.stride + g.dilation * (kernel - 1) + 1 - image - g.padding;
+}
+
+// oneDNN's view of a geometry. Its right padding is what makes the output exactly as large as
+// the geometry says: smaller than the left one where the window's last stride leaves image rows
+// unread, or by a transposed convolution's output_padding (and then possibly negative, which
+// oneDNN allows down to 1 - stride: applies()).
+struct Dims {
+  memory::dims image, weight, columns, bias, strides, dilates, pad_left, pad_right;
+};
+
+Dims dims_of(const ConvGeometry& g) {
+  const auto right = [&](std::int64_t image, std::int64_t columns, std::int64_t kernel) {
+    return right_padding(g, image, columns, kernel);
+  };
+  return {{g.batch, g.image_channels, g.image_height, g.image_width},
+          {g.column_channels, g.image_channels, g.kernel_height, g.kernel_width},
+          {g.batch, g.column_channels, g.column_height, g.column_width},
+          {g.column_channels},
+          {g.stride, g.stride},
+          {g.dilation - 1, g.dilation - 1},  // oneDNN counts the gaps between taps
+          {g.padding, g.padding},
+          {right(g.image_height, g.column_height, g.kernel_height),
+           right(g.image_width, g.column_width, g.kernel_width)}};
+}
+
+memory::desc any(const memory::dims& d) {
+  return {d, memory::data_type::f32, memory::format_tag::any};
+}
+
+memory::desc plain(const memory::dims& d) {
+  return {d, memory::data_type::f32,
+          d.size() == 4 ? memory::format_tag::nchw : memory::format_tag::a};
+}
+
+dnnl::convolution_forward::primitive_desc forward_desc(const Dims& d, bool bias) {
+  const auto kind = dnnl::prop_kind::forward_training;
+  const auto direct = dnnl::algorithm::convolution_direct;
+  if (bias)
+    return {{kind, direct, any(d.image), any(d.weight), plain(d.bias), any(d.columns), d.strides,
+             d.dilates, d.pad_left, d.pad_right},
+            cpu()};
+  return {{kind, direct, any(d.image), any(d.weight), any(d.columns), d.strides, d.dilates,
+           d.pad_left, d.pad_right},
+          cpu()};
+}
+
+// One argument of a primitive: the caller's plain buffer, and the layout the primitive wants with
+// the reorder between the two (user to primitive for inputs, back for outputs) where they differ.
+struct Operand {
+  int argument = 0;
+  bool output = false;
+  memory::desc user, inner;
+  dnnl::reorder convert;
+
+  Operand(int arg, bool is_output, const memory::desc& user_desc, const memory::desc& inner_desc)
+      : argument(arg), output(is_output), user(user_desc), inner(inner_desc) {
+    if (user != inner)
+      convert = is_output ? dnnl::reorder(dnnl::reorder::primitive_desc(cpu(), inner, cpu(), user))
+                          : dnnl::reorder(dnnl::reorder::primitive_desc(cpu(), user, cpu(), inner));
+  }
+};
+
+struct Plan {
+  dnnl::primitive primitive;
+  std::vector<Operand> operands;
+  std::mutex running;  // the plan's calls one at a time (one primitive object, shared)
+};
+
+enum class Pass : std::int64_t {
+  forward,
+  forward_bias,
+  backward_image,
+  backward_weight,
+  backward_weight_bias
+};
+
+std::unique_ptr<Plan> make_plan(Pass pass, const ConvGeometry& g) {
+  const bool bias = pass == Pass::forward_bias || pass == Pass::backward_weight_bias;
+  const Dims d = dims_of(g);
+  auto plan = std::make_unique<Plan>();
+  auto& ops = plan->operands;
+  const auto fwd = forward_desc(d, bias);
+  switch (pass) {
+    case Pass::forward:
+    case Pass::forward_bias:
+      plan->primitive = dnnl::convolution_forward(fwd);
+      ops.emplace_back(DNNL_ARG_SRC, false, plain(d.image), fwd.src_desc());
+      ops.emplace_back(DNNL_ARG_WEIGHTS, false, plain(d.weight), fwd.weights_desc());
+      if (bias) ops.emplace_back(DNNL_ARG_BIAS, false, plain(d.bias), fwd.bias_desc());
+      ops.emplace_back(DNNL_ARG_DST, true, plain(d.columns), fwd.dst_desc());
+      break;
+    case Pass::backward_image: {
+      const dnnl::convolution_backward_data::primitive_desc bwd(
+          {dnnl::algorithm::convolution_direct, any(d.image), any(d.weight), any(d.columns),
+           d.strides, d.dilates, d.pad_left, d.pad_right},
+          cpu(), fwd);
+      plan->primitive = dnnl::convolution_backward_data(bwd);
+      ops.emplace_back(DNNL_ARG_DIFF_DST, false, plain(d.columns), bwd.diff_dst_desc());
+      ops.emplace_back(DNNL_ARG_WEIGHTS, false, plain(d.weight), bwd.weights_desc());
+      ops.emplace_back(DNNL_ARG_DIFF_SRC, true, plain(d.image), bwd.diff_src_desc());
+      break;
+    }
+    case Pass::backward_weight:
+    case Pass::backward_weight_bias: {
+      const auto direct = dnnl::algorithm::convolution_direct;
+      const dnnl::convolution_backward_weights::primitive_desc bwd =
+          bias ? dnnl::convolution_backward_weights::primitive_desc(
+                     {direct, any(d.image), any(d.weight), plain(d.bias), any(d.columns), d.strides,
+                      d.dilates, d.pad_left, d.pad_right},
+                     cpu(), fwd)
+               : dnnl::convolution_backward_weights::primitive_desc(
+                     {direct, any(d.image), any(d.weight), any(d.columns), d.strides, d.dilates,
+                      d.pad_left, d.pad_right},
+                     cpu(), fwd);
+      plan->primitive = dnnl::convolution_backward_weights(bwd);
+      ops.emplace_back(DNNL_ARG_SRC, false, plain(d.image), bwd.src_desc());
+      ops.emplace_back(DNNL_ARG_DIFF_DST, false, plain(d.columns), bwd.diff_dst_desc());
+      ops.emplace_back(DNNL_ARG_DIFF_WEIGHTS, true, plain(d.weight), bwd.diff_weights_desc());
+      if (bias) ops.emplace_back(DNNL_ARG_DIFF_BIAS, true, plain(d.bias), bwd.diff_bias_desc());
+      break;
+    }
+  }
+  return plan;
+}
+
+// The threads a call runs on: the library's count, or one inside another parallel region (where
+// oneDNN runs sequentially). oneDNN reads the count from OpenMP, so it is set on this thread.
+int call_threads() {
+  if (omp_in_parallel()) return 1;
+  if (omp_get_max_threads() != num_threads()) omp_set_num_threads(num_threads());
+  return num_threads();
+}
+
+// The plan of (pass, geometry, thread count), made on first use and kept for the process.
+Plan& plan_for(Pass pass, const ConvGeometry& g) {
+  using Key = std::array<std::int64_t, 14>;
+  static std::mutex mutex;
+  static std::map<Key, std::unique_ptr<Plan>> plans;
+  const Key key{static_cast<std::int64_t>(pass),
+                g.batch,
+                g.image_channels,
+                g.image_height,
+                g.image_width,
+                g.column_channels,
+                g.column_height,
+                g.column_width,
+                g.kernel_height,
+                g.kernel_width,
+                g.stride,
+                g.padding,
+                g.dilation,
+                call_threads()};
+  const std::lock_guard<std::mutex> lock(mutex);
+  std::unique_ptr<Plan>& plan = plans[key];
+  if (!plan) plan = make_plan(pass, g);
+  return *plan;
+}
+
+// Runs a plan on the caller's buffers (one per operand, in the plan's order).
+void run(Plan& plan, const std::vector<const float*>& buffers) {
+  const std::lock_guard<std::mutex> lock(plan.running);
+  dnnl::stream stream(cpu());
+  std::vector<Buffer> blocked;
+  blocked.reserve(plan.operands.size());
+  std::vector<std::pair<memory, memory>> converted_outputs;  // (primitive's, user's)
+  std::unordered_map<int, memory> arguments;
+  for (std::size_t k = 0; k < plan.operands.size(); ++k) {
+    const Operand& op = plan.operands[k];
+    memory user(op.user, cpu(), const_cast<float*>(buffers[k]));
+    if (op.user == op.inner) {
+      arguments.emplace(op.argument, user);
+      continue;
+    }
+    blocked.emplace_back(op.inner.get_size() / sizeof(float));
+    memory inner(op.inner, cpu(), blocked.back().data());
+    if (op.output) {
+      converted_outputs.emplace_back(inner, user);
+    } else {
+      op.convert.execute(stream, user, inner);
+    }
+    arguments.emplace(op.argument, inner);
+  }
+  plan.primitive.execute(stream, arguments);
+  std::size_t next = 0;
+  for (const Operand& op : plan.operands)
+    if (op.output && op.user != op.inner) {
+      op.convert.execute(stream, converted_outputs[next].first, converted_outputs[next].second);
+      ++next;
+    }
+  stream.wait();
+}
+}  // namespace
+
+bool applies(const ConvGeometry& g) {
+  return right_padding(g, g.image_height, g.column_height, g.kernel_height) + g.stride > 0 &&
+         right_padding(g, g.image_width, g.column_width, g.kernel_width) + g.stride > 0;
+}
+
+void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
+             float* columns) {
+  if (bias == nullptr) {
+    run(plan_for(Pass::forward, g), {image, weight, columns});
+  } else {
+    run(plan_for(Pass::forward_bias, g), {image, weight, bias, columns});
+  }
+}
+
+void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
+                    float* image_grad) {
+  run(plan_for(Pass::backward_image, g), {column_grad, weight, image_grad});
+}
+
+void backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
+                     float* weight_grad, float* bias_grad) {
+  if (bias_grad == nullptr) {
+    run(plan_for(Pass::backward_weight, g), {image, column_grad, weight_grad});
+  } else {
+    run(plan_for(Pass::backward_weight_bias, g), {image, column_grad, weight_grad, bias_grad});
+  }
+}
+
+}  // namespace vqgrasp::kernels::onednn

@@ -1,0 +1,278 @@
+// The oneDNN convolution engine against the naive reference kernels on random geometries (values,
+// input, weight and bias gradients; conv2d's strides, paddings and dilations and
+// conv_transpose2d's output_padding), at one thread and at two; and conv2d / conv_transpose2d on
+// oneDNN against the own engine through the public ops and autograd.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "core/conv_kernels.hpp"
+#include "vqgrasp/core/conv.hpp"
+#include "vqgrasp/core/conv_engine.hpp"
+#include "vqgrasp/core/random.hpp"
+#include "vqgrasp/support/threads.hpp"
+
+namespace vqgrasp::kernels {
+namespace {
+std::int64_t draw(Generator& gen, std::int64_t low, std::int64_t high) {  // in [low, high]
+  return low +
+         static_cast<std::int64_t>(gen.uniform_int(static_cast<std::uint64_t>(high - low + 1)));
+}
+
+std::vector<float> random_vector(std::int64_t n, Generator& gen) {
+  std::vector<float> v(static_cast<std::size_t>(n));
+  for (float& x : v) x = gen.uniform(-1.0f, 1.0f);
+  return v;
+}
+
+// A window (kernel 1-5 by 1-5, stride 1-3, dilation 1-4, padding 0-4), channels 1-33 and a batch
+// of 1-3, small enough for the naive loops; the image and column sizes are left to the caller.
+ConvGeometry random_window(Generator& gen) {
+  ConvGeometry g;
+  g.batch = draw(gen, 1, 3);
+  g.image_channels = draw(gen, 1, 33);
+  g.column_channels = draw(gen, 1, 33);
+  g.kernel_height = draw(gen, 1, 5);
+  g.kernel_width = draw(gen, 1, 5);
+  g.stride = draw(gen, 1, 3);
+  g.dilation = draw(gen, 1, 4);
+  g.padding = draw(gen, 0, 4);
+  return g;
+}
+
+// conv2d's geometry: an odd or even image of 1-25 pixels a side, the columns as conv2d sizes
+// them (the window's last stride may leave image rows unread).
+bool conv2d_geometry(Generator& gen, ConvGeometry& g) {
+  g = random_window(gen);
+  g.image_height = draw(gen, 1, 25);
+  g.image_width = draw(gen, 1, 25);
+  const auto columns = [&](std::int64_t size, std::int64_t k) {
+    return (size + 2 * g.padding - g.dilation * (k - 1) - 1) / g.stride + 1;
+  };
+  if (g.image_height + 2 * g.padding < g.dilation * (g.kernel_height - 1) + 1) return false;
+  if (g.image_width + 2 * g.padding < g.dilation * (g.kernel_width - 1) + 1) return false;
+  g.column_height = columns(g.image_height, g.kernel_height);
+  g.column_width = columns(g.image_width, g.kernel_width);
+  return true;
+}
+
+// conv_transpose2d's geometry: columns (its input) of 1-12 a side, the image (its output) as
+// conv_transpose2d sizes it with an output_padding below the stride or the dilation.
+bool transposed_geometry(Generator& gen, ConvGeometry& g) {
+  g = random_window(gen);
+  g.column_height = draw(gen, 1, 12);
+  g.column_width = draw(gen, 1, 12);
+  const std::int64_t output_padding = draw(gen, 0, std::max(g.stride, g.dilation) - 1);
+  const auto image = [&](std::int64_t columns, std::int64_t k) {
+    return (columns - 1) * g.stride - 2 * g.padding + g.dilation * (k - 1) + output_padding + 1;
+  };
+  g.image_height = image(g.column_height, g.kernel_height);
+  g.image_width = image(g.column_width, g.kernel_width);
+  return g.image_height >= 1 && g.image_width >= 1;
+}
+
+// Within float rounding of a sum of a few thousand terms of size 1.
+void expect_close(const std::vector<float>& got, const std::vector<double>& want,
+                  const std::string& what) {
+  ASSERT_EQ(got.size(), want.size()) << what;
+  for (std::size_t i = 0; i < got.size(); ++i)
+    ASSERT_NEAR(got[i], want[i], 2e-4 * (1.0 + std::fabs(want[i]))) << what << " element " << i;
+}
+
+std::vector<double> as_double(const std::vector<float>& v) {
+  return {v.begin(), v.end()};
+}
+
+// oneDNN's three passes (the weight gradient with the bias's) against the reference kernels and
+// a plain sum, at one thread and at two.
+void check_against_reference(const ConvGeometry& g, std::uint64_t seed, const std::string& what) {
+  Generator gen(seed);
+  const auto image = random_vector(g.batch * g.image_size(), gen);
+  const auto weight = random_vector(g.column_channels * g.patch_size(), gen);
+  const auto bias = random_vector(g.column_channels, gen);
+  const auto column_grad = random_vector(g.batch * g.column_channels * g.column_plane(), gen);
+  std::vector<float> columns(column_grad.size()), image_grad(image.size()),
+      weight_grad(weight.size());
+  reference::forward(g, image.data(), weight.data(), bias.data(), columns.data());
+  const auto want_columns = as_double(columns);
+  reference::backward_image(g, column_grad.data(), weight.data(), image_grad.data());
+  const auto want_image_grad = as_double(image_grad);
+  reference::backward_weight(g, image.data(), column_grad.data(), weight_grad.data());
+  const auto want_weight_grad = as_double(weight_grad);
+  std::vector<double> want_bias_grad(bias.size(), 0.0);
+  for (std::size_t e = 0; e < column_grad.size(); ++e)
+    want_bias_grad[e / static_cast<std::size_t>(g.column_plane()) %
+                   static_cast<std::size_t>(g.column_channels)] += column_grad[e];
+
+  for (int threads : {1, 2}) {
+    set_num_threads(threads);
+    const std::string where = what + " at " + std::to_string(threads) + " thread(s)";
+    std::vector<float> bias_grad(bias.size());
+    onednn::forward(g, image.data(), weight.data(), bias.data(), columns.data());
+    expect_close(columns, want_columns, where + ": forward");
+    onednn::forward(g, image.data(), weight.data(), nullptr, columns.data());
+    for (std::size_t e = 0; e < columns.size(); ++e)
+      columns[e] += bias[e / static_cast<std::size_t>(g.column_plane()) %
+                         static_cast<std::size_t>(g.column_channels)];
+    expect_close(columns, want_columns, where + ": forward without bias");
+    onednn::backward_image(g, column_grad.data(), weight.data(), image_grad.data());
+    expect_close(image_grad, want_image_grad, where + ": input gradient");
+    onednn::backward_weight(g, image.data(), column_grad.data(), weight_grad.data(),
+                            bias_grad.data());
+    expect_close(weight_grad, want_weight_grad, where + ": weight gradient");
+    expect_close(bias_grad, want_bias_grad, where + ": bias gradient");
+    onednn::backward_weight(g, image.data(), column_grad.data(), weight_grad.data(), nullptr);
+    expect_close(weight_grad, want_weight_grad, where + ": weight gradient without bias");
+  }
+  set_num_threads(0);
+}
+
+std::string describe(const ConvGeometry& g) {
+  const auto s = [](std::int64_t v) { return std::to_string(v); };
+  return "batch " + s(g.batch) + ", image " + s(g.image_channels) + "x" + s(g.image_height) + "x" +
+         s(g.image_width) + ", columns " + s(g.column_channels) + "x" + s(g.column_height) + "x" +
+         s(g.column_width) + ", kernel " + s(g.kernel_height) + "x" + s(g.kernel_width) +
+         ", stride " + s(g.stride) + ", padding " + s(g.padding) + ", dilation " + s(g.dilation);
+}
+
+// Draws geometries with `make` until `count` fit the naive loops' budget and checks each.
+template <typename Make>
+void check_random_geometries(Make make, int count, std::uint64_t seed) {
+  Generator gen(seed);
+  int checked = 0;
+  while (checked < count) {
+    ConvGeometry g;
+    if (!make(gen, g) || g.macs() > 4e5 || !onednn::applies(g)) continue;
+    check_against_reference(g, seed + static_cast<std::uint64_t>(checked), describe(g));
+    if (testing::Test::HasFatalFailure()) return;
+    ++checked;
+  }
+}
+}  // namespace
+
+// oneDNN takes every conv2d geometry, and a transposed one only where the output_padding is
+// below stride + padding.
+TEST(ConvOneDnn, AppliesWhereTheImageEndsWithinAStrideOfTheWindow) {
+  Generator gen(10);
+  for (int k = 0; k < 200; ++k) {
+    ConvGeometry g;
+    if (conv2d_geometry(gen, g)) {
+      EXPECT_TRUE(onednn::applies(g)) << describe(g);
+    }
+  }
+  ConvGeometry t;  // conv_transpose2d stride 1, padding 0, dilation 3, output_padding 2 or 0
+  t.image_channels = t.column_channels = 2;
+  t.column_height = t.column_width = 5;
+  t.kernel_height = t.kernel_width = 3;
+  t.dilation = 3;
+  t.image_height = t.image_width = 4 + 6 + 2 + 1;
+  EXPECT_FALSE(onednn::applies(t));
+  t.image_height = t.image_width = 4 + 6 + 1;
+  EXPECT_TRUE(onednn::applies(t));
+}
+
+TEST(ConvOneDnn, Conv2dGeometriesMatchTheReference) {
+  check_random_geometries(conv2d_geometry, 60, 11);
+}
+
+TEST(ConvOneDnn, TransposedGeometriesMatchTheReference) {
+  check_random_geometries(transposed_geometry, 60, 12);
+}
+
+// GGCNN2's first layer shape and a 16-channel blocked one, larger than the random ones, where
+// oneDNN takes its JIT kernels and blocked layouts rather than its reference ones.
+TEST(ConvOneDnn, ModelSizedLayersMatchTheReference) {
+  ConvGeometry first;
+  first.batch = 2;
+  first.image_channels = 3;
+  first.column_channels = 16;
+  first.image_height = first.image_width = first.column_height = first.column_width = 40;
+  first.kernel_height = first.kernel_width = 11;
+  first.padding = 5;
+  check_against_reference(first, 21, "11x11 3 to 16");
+  ConvGeometry dilated = first;
+  dilated.image_channels = dilated.column_channels = 32;
+  dilated.image_height = dilated.image_width = dilated.column_height = dilated.column_width = 19;
+  dilated.kernel_height = dilated.kernel_width = 5;
+  dilated.dilation = 4;
+  dilated.padding = 8;
+  check_against_reference(dilated, 22, "5x5 dilation 4, 32 to 32");
+}
+}  // namespace vqgrasp::kernels
+
+namespace vqgrasp {
+namespace {
+struct Gradients {
+  std::vector<float> out, x, weight, bias;
+};
+
+// out and the gradients of sum(out * probe) on the engine given, with the weight frozen when
+// `train_weight` is off (the bias's gradient then comes without the weight's).
+template <typename Op>
+Gradients run(ConvEngine engine, Op op, const Tensor& x, const Tensor& w, const Tensor& b,
+              bool train_weight) {
+  set_conv_engine(engine);
+  Tensor xl = x.clone().set_requires_grad(true), wl = w.clone().set_requires_grad(train_weight),
+         bl = b.clone().set_requires_grad(true);
+  Tensor out = op(xl, wl, bl);
+  Generator gen(7);
+  Tensor probe = Tensor::uniform(out.shape(), -1.0f, 1.0f, gen);
+  out.backward(probe);
+  Gradients g{out.to_vector(), xl.grad().to_vector(), {}, bl.grad().to_vector()};
+  if (train_weight) g.weight = wl.grad().to_vector();
+  return g;
+}
+
+void expect_same(const std::vector<float>& a, const std::vector<float>& b,
+                 const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    ASSERT_NEAR(a[i], b[i], 2e-4f * (1.0f + std::fabs(b[i]))) << what << " element " << i;
+}
+
+template <typename Op>
+void expect_engines_agree(Op op, const Tensor& x, const Tensor& w, const Tensor& b,
+                          const std::string& what) {
+  for (bool train_weight : {true, false}) {
+    const Gradients onednn = run(ConvEngine::onednn, op, x, w, b, train_weight);
+    const Gradients own = run(ConvEngine::own, op, x, w, b, train_weight);
+    const std::string where = what + (train_weight ? "" : ", weight frozen");
+    expect_same(onednn.out, own.out, where + ": output");
+    expect_same(onednn.x, own.x, where + ": input gradient");
+    expect_same(onednn.weight, own.weight, where + ": weight gradient");
+    expect_same(onednn.bias, own.bias, where + ": bias gradient");
+  }
+}
+}  // namespace
+
+TEST(ConvOneDnn, OpsAgreeWithTheOwnEngine) {
+  const ConvEngine before = conv_engine();
+  Generator gen(31);
+  const Tensor x = Tensor::uniform({2, 5, 17, 13}, -1.0f, 1.0f, gen);
+  const Tensor w = Tensor::uniform({7, 5, 3, 4}, -1.0f, 1.0f, gen);
+  const Tensor b = Tensor::uniform({7}, -1.0f, 1.0f, gen);
+  for (const Conv2dParams p : {Conv2dParams{1, 1, 1}, Conv2dParams{2, 3, 2}, Conv2dParams{3, 0, 1}})
+    expect_engines_agree(
+        [p](const Tensor& a, const Tensor& wt, const Tensor& bs) { return conv2d(a, wt, bs, p); },
+        x, w, b, "conv2d stride " + std::to_string(p.stride));
+  const Tensor wt = Tensor::uniform({5, 6, 4, 3}, -1.0f, 1.0f, gen);
+  const Tensor bt = Tensor::uniform({6}, -1.0f, 1.0f, gen);
+  // The last: an output_padding oneDNN cannot describe, left to the own kernels.
+  for (const ConvTranspose2dParams p :
+       {ConvTranspose2dParams{2, 1, 1, 1}, ConvTranspose2dParams{3, 2, 2, 2},
+        ConvTranspose2dParams{2, 0, 1, 3}, ConvTranspose2dParams{1, 0, 2, 3}})
+    expect_engines_agree([p](const Tensor& a, const Tensor& wk,
+                             const Tensor& bs) { return conv_transpose2d(a, wk, bs, p); },
+                         x, wt, bt, "conv_transpose2d stride " + std::to_string(p.stride));
+  set_conv_engine(before);
+}
+
+TEST(ConvOneDnn, IsTheDefaultUnlessTheEnvironmentSaysOtherwise) {
+  const char* env = std::getenv("VQG_CONV_ENGINE");
+  const std::string name = env != nullptr ? env : "";
+  EXPECT_EQ(conv_engine(), name == "own" ? ConvEngine::own : ConvEngine::onednn);
+}
+}  // namespace vqgrasp
