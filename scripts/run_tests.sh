@@ -9,7 +9,8 @@
 # the tests labelled sanitize_skip (listed first; see docs/reliability.md).
 # With --avx2: the core library and its tests built for AVX2 + FMA only in build-avx2/ (no
 # -march=native), so that the kernels' 16-register variants are tested on a machine with
-# AVX-512 too (docs/performance.md, "The roofline on both instruction sets").
+# AVX-512 too (docs/performance.md, "The roofline on both instruction sets"); oneDNN, which picks
+# its kernels at run time, is capped at AVX2 there too (ONEDNN_MAX_CPU_ISA).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export VQG_FOR_TESTS=1  # the set-up adds what only the tests use (python3-onnx)
@@ -20,7 +21,7 @@ if [ "${1:-}" = --avx2 ]; then
   fi
   VQG_BUILD_DIR=build-avx2 VQG_BUILD_TARGETS=test_core bash scripts/build.sh -DVQG_NATIVE=OFF \
     -DCMAKE_CXX_FLAGS="-mavx2 -mfma -mf16c" -DVQG_BUILD_BENCHMARKS=OFF
-  build-avx2/tests/test_core
+  ONEDNN_MAX_CPU_ISA=AVX2 build-avx2/tests/test_core
   exit
 fi
 if [ "${1:-}" != --sanitize ]; then
