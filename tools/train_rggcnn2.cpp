@@ -116,14 +116,9 @@ int main(int argc, char** argv) {
                            "the options it was started with");
       const train::RunRecord record = train::read_run(resume_dir);
       options = record.options;
-      const Json recorded = Json::parse(record.info.split, nullptr, false);
-      if (!recorded.is_object() || !recorded.contains("data") || !recorded.contains("spec"))
-        throw FileError((fs::path(resume_dir) / train::kLastCheckpoint).string(),
-                        "metadata 'split' names no data folder and split");
-      source = {recorded["data"].get<std::string>(),
-                recorded["spec"].get<std::string>(),
-                {recorded.value("dataset", std::string()),
-                 recorded.value("jacquard_depth", std::string("perfect"))}};
+      const train::RunData recorded = train::run_data_from_json(
+          record.info.split, (fs::path(resume_dir) / train::kLastCheckpoint).string());
+      source = {recorded.data, recorded.spec, {recorded.dataset, recorded.jacquard_depth}};
       out_dir = resume_dir;
     } else {
       tools::apply_training_flags(flags, options);
@@ -156,11 +151,8 @@ int main(int argc, char** argv) {
                 << "\n";
     const tools::NewOutputFolder guard(out_dir);
     output.dir = out_dir;
-    output.info.split = Json{{"spec", source.spec},
-                             {"data", fs::absolute(source.path).string()},
-                             {"dataset", data::to_string(dataset.kind())},
-                             {"jacquard_depth", source.dataset.depth}}
-                            .dump();
+    output.info.split = train::run_data_json(
+        {source.path, source.spec, data::to_string(dataset.kind()), source.dataset.depth});
     for (std::size_t i : parts.test) output.info.held_out.push_back(dataset[i].name);
     try {
       run = resume_dir.empty()

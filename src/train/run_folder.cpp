@@ -31,6 +31,28 @@ RunRecord read_run(const fs::path& dir) {
   return record;
 }
 
+std::string run_data_json(const RunData& data) {
+  return nlohmann::json{{"spec", data.spec},
+                        {"data", fs::absolute(data.data).string()},
+                        {"dataset", data.dataset},
+                        {"jacquard_depth", data.jacquard_depth}}
+      .dump();
+}
+
+RunData run_data_from_json(const std::string& text, const std::string& file) {
+  const nlohmann::json recorded = nlohmann::json::parse(text, nullptr, false);
+  if (!recorded.is_object() || !recorded.contains("data") || !recorded.contains("spec") ||
+      !recorded["data"].is_string() || !recorded["spec"].is_string())
+    throw FileError(file, "metadata 'split' names no data folder and split");
+  const auto text_of = [&](const char* key, const char* otherwise) {
+    const auto it = recorded.find(key);
+    return it != recorded.end() && it->is_string() ? it->get<std::string>()
+                                                   : std::string(otherwise);
+  };
+  return {recorded["data"].get<std::string>(), recorded["spec"].get<std::string>(),
+          text_of("dataset", ""), text_of("jacquard_depth", "perfect")};
+}
+
 std::string training_images_stamp(const data::GraspDataset& dataset,
                                   const std::vector<std::size_t>& train) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;  // FNV-1a over the ids, each ended by a 0 byte

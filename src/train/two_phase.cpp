@@ -157,7 +157,12 @@ bool run_phase(const std::string& phase, int first_epoch, int epochs, double lea
                            std::move(sums), train_seconds, allreduce_seconds});
     if (context.folder)
       context.folder->save_epoch(model, optimizer, run.history, context.resume_state());
-    if (context.on_epoch && context.ranks.is_root()) context.on_epoch(run.history.back(), model);
+    if (context.on_epoch) {  // the root's answer, on every rank
+      std::vector<double> go_on{1.0};
+      if (context.ranks.is_root()) go_on[0] = context.on_epoch(run.history.back(), model);
+      context.ranks.broadcast(go_on);
+      if (go_on[0] == 0.0) return false;
+    }
     if (context.stop_after_epochs > 0 &&
         run.history.size() >= static_cast<std::size_t>(context.stop_after_epochs))
       return false;

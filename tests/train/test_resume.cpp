@@ -96,6 +96,33 @@ TEST_F(Resume, AStoppedRunResumesToTheWeightsOfAnUninterruptedOne) {
   }
 }
 
+// The epoch callback can stop a run as stop_after_epochs does: it is told each epoch, the run
+// stops after the one it answers false to, and resumes to the uninterrupted run's weights.
+TEST_F(Resume, AnEpochCallbackThatAnswersFalseStopsTheRunResumably) {
+  const data::GraspDataset& dataset = small_dataset();
+  const TrainOptions options = resumable_options();
+  const TrainingRun whole = train_two_phase(dataset, eight(), options, into(fresh_dir("told")));
+  const fs::path dir = fresh_dir("stopped_by_callback");
+  std::vector<std::string> told;
+  const TrainingRun stopped =
+      train_two_phase(dataset, eight(), options, into(dir), [&](const EpochRecord& r, auto&) {
+        told.push_back(r.phase + std::to_string(r.epoch));
+        return told.size() < 3;
+      });
+  EXPECT_FALSE(stopped.finished);
+  EXPECT_EQ(told, (std::vector<std::string>{"pretrain1", "pretrain2", "grasp1"}));
+  ASSERT_EQ(stopped.history.size(), 3u);
+  EXPECT_EQ(read_run(dir).info.phase, "grasp");
+  const TrainingRun resumed = resume_two_phase(dataset, eight(), into(dir), [&](auto&, auto&) {
+    told.push_back("resumed");
+    return true;
+  });
+  EXPECT_TRUE(resumed.finished);
+  EXPECT_EQ(told.size(), 5u);
+  EXPECT_EQ(losses(resumed), losses(whole));
+  EXPECT_EQ(values_of(*resumed.model), values_of(*whole.model));
+}
+
 // The decoder's scale is matched once, on phase 2's first batch: a run resumed in phase 2 must
 // not match it again (its decoder is already trained), and the option must change the weights.
 TEST_F(Resume, TheDecoderScaleIsMatchedOnceAndAResumedRunKeepsIt) {
@@ -132,6 +159,27 @@ TEST_F(Resume, RefusesAFolderWithoutARunAndOtherTrainingImages) {
     EXPECT_NE(std::string(e.what()).find("8 images"), std::string::npos) << e.what();
   }
   EXPECT_TRUE(resume_two_phase(dataset, eight(), into(dir)).finished);
+}
+
+// The data a run records for resuming comes back as written, its folder made absolute; a
+// checkpoint whose metadata names no folder and split is refused naming the file.
+TEST(RunData, RoundTripsThroughItsMetadataText) {
+  const RunData written{"some/data", "kfold:5:2", "jacquard", "stereo"};
+  const RunData read = run_data_from_json(run_data_json(written), "run/last.safetensors");
+  EXPECT_EQ(read.data, fs::absolute("some/data"));
+  EXPECT_EQ(read.spec, "kfold:5:2");
+  EXPECT_EQ(read.dataset, "jacquard");
+  EXPECT_EQ(read.jacquard_depth, "stereo");
+  const RunData older = run_data_from_json(R"({"data": "/d", "spec": "image"})", "f");
+  EXPECT_EQ(older.dataset, "");
+  EXPECT_EQ(older.jacquard_depth, "perfect");
+  for (const char* bad : {"{}", R"({"data": "/d"})", R"({"data": 3, "spec": "all"})", "not json"})
+    try {
+      run_data_from_json(bad, "run/last.safetensors");
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const FileError& e) {
+      EXPECT_NE(std::string(e.what()).find("run/last.safetensors"), std::string::npos);
+    }
 }
 
 // The paper pretrains once, whatever the labelled ratio: phase 1 alone, then phase 2 from its

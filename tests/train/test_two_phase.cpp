@@ -36,6 +36,7 @@ TEST(TwoPhase, FreezesTheRepresentationAndTrainsOnTheLabelledShare) {
           encoder_after_phase1 = values_of(cascade.vqvae().submodule("encoder"));
           decoder_after_phase1 = values_of(cascade.vqvae().submodule("decoder"));
         }
+        return true;
       });
   ASSERT_EQ(run.history.size(), 7u);
   EXPECT_EQ(run.history.front().phase, "pretrain");

@@ -33,6 +33,23 @@ struct RunRecord {
 /// FileError naming the file when `dir` holds no last.safetensors written by a training run.
 RunRecord read_run(const std::filesystem::path& dir);
 
+/// The data a run trains on, as its checkpoints record it (metadata "split"), so that a resumed
+/// run opens the same folder alike and evaluate_iou knows where its held-out images come from.
+struct RunData {
+  std::filesystem::path data;              ///< the dataset folder
+  std::string spec;                        ///< the split (data/split_spec.hpp)
+  std::string dataset;                     ///< "cornell" or "jacquard" ("": detected)
+  std::string jacquard_depth = "perfect";  ///< Jacquard's depth image: "perfect" or "stereo"
+};
+
+/// {"spec", "data" (made absolute), "dataset", "jacquard_depth"}, compact: a run's
+/// RunOutput::info.split.
+std::string run_data_json(const RunData& data);
+
+/// The RunData of a run_data_json text (a run's metadata "split"). FileError naming `file` when
+/// it names no data folder and split.
+RunData run_data_from_json(const std::string& text, const std::string& file);
+
 /// A stamp of the training images (their count and ids), stored to check that a resumed run
 /// trains on the same images.
 std::string training_images_stamp(const data::GraspDataset& dataset,

@@ -131,7 +131,9 @@ struct RunOutput {
 };
 
 /// Called after each epoch, once its files are written (for logs or plots); on the root rank only.
-using EpochCallback = std::function<void(const EpochRecord&, models::Model&)>;
+/// Returning false stops the run there, as RunOutput::stop_after_epochs does (on every rank; the
+/// run is not finished and can be resumed).
+using EpochCallback = std::function<bool(const EpochRecord&, models::Model&)>;
 
 /// Trains on the samples `train` of `dataset` (less the validation share). A progress line per
 /// epoch goes to stderr, with the validation accuracy in phase 2.
