@@ -5,10 +5,7 @@
 #include <iostream>
 
 #include "tool_app.hpp"
-#include "vqgrasp/data/preprocessing.hpp"
-#include "vqgrasp/models/checkpoint.hpp"
-#include "vqgrasp/models/onnx_export.hpp"
-#include "vqgrasp/support/error.hpp"
+#include "vqgrasp/detect/checkpoint_conversion.hpp"
 
 using namespace vqgrasp;
 
@@ -24,19 +21,10 @@ int main(int argc, char** argv) {
                  "input height and width (default: the checkpoint's input size, else 300)")
       ->check(CLI::Range(16, 2048));
   return tools::run_tool(app, argc, argv, [&] {
-    models::CheckpointInfo info;
-    const auto model = models::load_model(input, &info);
-    const data::StoredPreprocessing stored = data::read_preprocessing(info.extra, input);
-    if (size == 0) size = stored.input_size.value_or(300);
-    std::vector<std::pair<std::string, std::string>> metadata = {
-        {"model", model->name()}, {"options", model->options_json()}};
-    for (const char* key : {"input", "crop_size", "input_size", "width_scale", "normalisation",
-                            data::kWidthCalibrationKey})
-      if (const auto it = info.extra.find(key); it != info.extra.end())
-        metadata.emplace_back(key, it->second);
-    models::export_onnx(*model, {1, model->input_channels(), size, size}, output, metadata);
-    std::cout << "export_onnx: " << model->name() << " on [1, " << model->input_channels() << ", "
-              << size << ", " << size << "] -> " << output << "\n";
+    const detect::OnnxExport exported = detect::export_onnx_file(input, output, size);
+    const std::vector<std::int64_t>& shape = exported.input_shape;
+    std::cout << "export_onnx: " << exported.model << " on [" << shape[0] << ", " << shape[1]
+              << ", " << shape[2] << ", " << shape[3] << "] -> " << output << "\n";
     return 0;
   });
 }

@@ -7,9 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tool_app.hpp"
-#include "vqgrasp/data/preprocessing.hpp"
-#include "vqgrasp/models/checkpoint.hpp"
-#include "vqgrasp/models/torch_import.hpp"
+#include "vqgrasp/detect/checkpoint_conversion.hpp"
 #include "vqgrasp/support/error.hpp"
 
 using namespace vqgrasp;
@@ -37,14 +35,7 @@ int main(int argc, char** argv) {
         d[1] != static_cast<std::int64_t>(d[1]))
       throw UsageError("--dilations: two whole numbers of at least 1, like 2,4");
     options.dilations = {static_cast<std::int64_t>(d[0]), static_cast<std::int64_t>(d[1])};
-    const auto model = models::import_torch_checkpoint(input, options);
-    models::CheckpointInfo info;
-    info.phase = "imported";
-    info.extra = data::preprocessing_metadata(options.model == "grconvnet3"
-                                                  ? data::skumra_grconvnet_preprocessing()
-                                                  : data::dougsm_ggcnn_preprocessing());
-    info.extra["source"] = std::filesystem::path(input).filename().string();
-    models::save_checkpoint(output, *model, info);
+    const auto model = detect::import_checkpoint(input, output, options);
     std::size_t values = 0;
     for (const auto& [name, p] : model->named_parameters()) values += p.numel();
     if (json)
