@@ -9,6 +9,7 @@ option(VQG_NATIVE "Compile for the building machine's processor (-march=native)"
 option(VQG_WITH_SPQR "Use SuiteSparseQR (GPL-2+) for sparse least squares" ON)
 option(VQG_WITH_MPI "Data-parallel training and distributed sweeps over MPI (Open MPI)" OFF)
 option(VQG_WITH_ROS "The ROS 1 grasp node and its tests (ros/, docs/ros.md)" OFF)
+option(VQG_WITH_PYTHON "The Python module vqgrasp and its tests (python/, docs/python.md)" OFF)
 option(VQG_PRECOMPILED_HEADERS
        "Precompile the third-party headers most files include (Eigen, OpenCV, JSON, GoogleTest)" ON)
 set(VQG_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data"
@@ -57,6 +58,9 @@ if(VQG_BUILD_BENCHMARKS)
 endif()
 if(VQG_WITH_ROS)
   add_subdirectory(ros)
+endif()
+if(VQG_WITH_PYTHON)
+  add_subdirectory(python)
 endif()
 if(VQG_FUZZ)
   add_subdirectory(fuzz)

@@ -2,7 +2,8 @@
 # The test command of the README: set-up, build, and the whole test suite under ctest. The build
 # has MPI on, so the data-parallel and distributed-sweep tests (mpi.*) run too; the single-process
 # communicator of a build without MPI is tested there as well (test_communicator_serial). ROS is
-# on too: the grasp node's tests run against a roscore of their own (docs/ros.md).
+# on too: the grasp node's tests run against a roscore of their own (docs/ros.md); and so is the
+# Python module, whose pytest suite ctest runs (docs/python.md).
 # With --sanitize: the libraries, tools and tests built by clang with ASan + UBSan in
 # build-sanitize/ (no benchmarks; the libFuzzer targets of scripts/fuzz.sh too), every finding
 # fatal (-O2 without NDEBUG, so Eigen's bounds assertions are on), and the suite run there but for
@@ -24,7 +25,8 @@ if [ "${1:-}" = --avx2 ]; then
   exit
 fi
 if [ "${1:-}" != --sanitize ]; then
-  VQG_WITH_ROS=1 bash scripts/build.sh -DVQG_WITH_MPI=ON -DVQG_WITH_ROS=ON
+  VQG_WITH_ROS=1 VQG_WITH_PYTHON=1 bash scripts/build.sh -DVQG_WITH_MPI=ON -DVQG_WITH_ROS=ON \
+    -DVQG_WITH_PYTHON=ON
   cd build
   ctest --output-on-failure -j "${VQG_TEST_JOBS:-$(nproc)}" --timeout 1200
   exit

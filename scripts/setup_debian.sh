@@ -9,6 +9,11 @@ packages=(build-essential cmake pkg-config libeigen3-dev libopencv-core-dev libo
 if [ "${VQG_WITH_PYTORCH:-0}" = 1 ]; then packages+=(python3-torch python3-numpy); fi
 # The test command (run_tests.sh): ONNX's own checker, run on every exported model.
 if [ "${VQG_FOR_TESTS:-0}" = 1 ]; then packages+=(python3-onnx); fi
+# The Python module (VQG_WITH_PYTHON; the test command builds and tests it) for /usr/bin/python3:
+# pybind11 and its CMake files, the interpreter's headers, numpy, and pytest for its tests.
+if [ "${VQG_WITH_PYTHON:-0}" = 1 ]; then
+  packages+=(python3-dev python3-pybind11 pybind11-dev python3-numpy python3-pytest)
+fi
 # The ROS 1 grasp node (VQG_WITH_ROS; the test command builds and tests it): Debian's roscpp,
 # the message headers it uses, rosbag, tf2, gencpp and genpy for its service with the message
 # definitions they read (ros-*-msgs: only recommended by the headers' packages), and for its
