@@ -1,7 +1,6 @@
 // The C++ side of docs/python.md's binding benchmark: GraspDetector::detect on one image, as
-// model.detect calls it, timed over N calls after one warm-up; prints the median and mean
-// milliseconds per call as JSON. Usage: bench_detect_cpp CHECKPOINT IMAGE [DEPTH] [N].
-#include <algorithm>
+// model.detect calls it, timed over N calls after one warm-up; prints the mean and every
+// call's milliseconds as JSON. Usage: bench_detect_cpp CHECKPOINT IMAGE [DEPTH] [N].
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -37,8 +36,9 @@ int main(int argc, char** argv) {
               .count());
     }
     const double mean = std::accumulate(ms.begin(), ms.end(), 0.0) / n;
-    std::nth_element(ms.begin(), ms.begin() + n / 2, ms.end());
-    std::printf("{\"calls\": %d, \"median_ms\": %.6f, \"mean_ms\": %.6f}\n", n, ms[n / 2], mean);
+    std::printf("{\"calls\": %d, \"mean_ms\": %.6f, \"times_ms\": [", n, mean);
+    for (int i = 0; i < n; ++i) std::printf("%s%.6f", i ? ", " : "", ms[i]);
+    std::printf("]}\n");
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_detect_cpp: error: %s\n", e.what());

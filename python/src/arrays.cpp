@@ -43,10 +43,17 @@ cv::Mat colour_image(const py::array& image, const char* name, bool bgr) {
     throw std::invalid_argument(std::string(name) + ": the image is empty (" + described(image) +
                                 ")");
   const int rows = static_cast<int>(image.shape(0)), cols = static_cast<int>(image.shape(1));
-  if (bgr && rows_packed(image, 3))
-    return cv::Mat(rows, cols, CV_8UC3, const_cast<void*>(image.data()),
-                   static_cast<std::size_t>(image.strides(0)));
+  if (rows_packed(image, 3)) {
+    const cv::Mat view(rows, cols, CV_8UC3, const_cast<void*>(image.data()),
+                       static_cast<std::size_t>(image.strides(0)));
+    if (bgr) return view;
+    cv::Mat out;
+    py::gil_scoped_release release;
+    cv::cvtColor(view, out, cv::COLOR_RGB2BGR);
+    return out;
+  }
   cv::Mat out(rows, cols, CV_8UC3);
+  py::gil_scoped_release release;
   for (int r = 0; r < rows; ++r) {
     auto* row = out.ptr<cv::Vec3b>(r);
     for (int c = 0; c < cols; ++c)
@@ -77,6 +84,7 @@ cv::Mat depth_image(const py::object& depth, const char* name) {
     return cv::Mat(rows, cols, CV_32FC1, const_cast<void*>(image.data()),
                    static_cast<std::size_t>(image.strides(0)));
   cv::Mat out(rows, cols, CV_32FC1);
+  py::gil_scoped_release release;
   for (int r = 0; r < rows; ++r) {
     auto* row = out.ptr<float>(r);
     for (int c = 0; c < cols; ++c) row[c] = at<float>(image, r, c);

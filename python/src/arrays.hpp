@@ -16,8 +16,8 @@ namespace py = pybind11;
 
 /// A colour image as the library takes it (CV_8UC3, B, G, R): `image` is uint8 H x W x 3 in R, G,
 /// B order (B, G, R with `bgr`), any strides. A BGR array whose pixels are packed is viewed, not
-/// copied; an RGB one is copied once, channels swapped. ValueError naming `name`, the shape and
-/// the dtype when it is not such an array.
+/// copied; an RGB one (or one with other strides) is copied once, channels swapped, without the
+/// GIL. ValueError naming `name`, the shape and the dtype when it is not such an array.
 cv::Mat colour_image(const py::array& image, const char* name, bool bgr);
 
 /// A depth image as the library takes it (CV_32FC1, metres): float32 H x W (or H x W x 1), any
