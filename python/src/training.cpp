@@ -226,9 +226,9 @@ void bind_training(py::module_& m) {
         TrainResult result;
         result.dir = out;
         const auto on_epoch = [&](const train::EpochRecord& record, models::Model&) {
-          if (!progress) return true;
           py::gil_scoped_acquire acquire;
-          if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+          if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C, between epochs
+          if (!progress) return true;
           const py::object answer = (*progress)(Epoch{
               record, record.phase == "pretrain" ? options.pretrain_epochs : options.grasp_epochs});
           return answer.is_none() || answer.cast<bool>();

@@ -1,5 +1,5 @@
 # Checks docs/architecture.md's dependency table against the code: every #include in
-# include/vqgrasp/<area>/ and src/<area>/ must name the area itself, an area the table lets it
+# include/vqgrasp/<area>/ and src/<area>/ (python/src/ for the module) must name the area itself, an area the table lets it
 # use, a third-party library the table lists for it, or a standard/system header. Run as
 #   cmake -DVQG_SOURCE_DIR=<repo> -P tests/architecture/check_dependencies.cmake
 # (ctest runs it as architecture.dependencies). Prints every violation, then fails.
@@ -20,7 +20,8 @@ set(prefix_OpenCV "opencv2/")
 set(prefix_nlohmann_json "nlohmann/")
 set(prefix_OpenMP "omp.h")
 set(prefix_MPI "mpi.h")
-set(third_party Eigen OpenCV nlohmann_json OpenMP MPI)
+set(prefix_pybind11 "pybind11/")
+set(third_party Eigen OpenCV nlohmann_json OpenMP MPI pybind11)
 
 set(areas "")
 foreach(row IN LISTS rows)
@@ -33,7 +34,7 @@ foreach(row IN LISTS rows)
     string(REGEX MATCHALL "`[a-z_]+`" uses "${uses_cell}")
     string(REPLACE "`" "" uses "${uses}")
     set(uses_${area} ${area} ${uses})
-    string(REGEX MATCHALL "[A-Za-z_]+" libraries "${libraries_cell}")
+    string(REGEX MATCHALL "[A-Za-z_0-9]+" libraries "${libraries_cell}")
     set(libraries_${area} ${libraries})
   endif()
 endforeach()
@@ -46,7 +47,8 @@ set(checked 0)
 foreach(area IN LISTS areas)
   file(GLOB_RECURSE files
        "${VQG_SOURCE_DIR}/include/vqgrasp/${area}/*.hpp" "${VQG_SOURCE_DIR}/include/vqgrasp/${area}/*.in"
-       "${VQG_SOURCE_DIR}/src/${area}/*.hpp" "${VQG_SOURCE_DIR}/src/${area}/*.cpp")
+       "${VQG_SOURCE_DIR}/src/${area}/*.hpp" "${VQG_SOURCE_DIR}/src/${area}/*.cpp"
+       "${VQG_SOURCE_DIR}/${area}/src/*.hpp" "${VQG_SOURCE_DIR}/${area}/src/*.cpp")  # python/src
   foreach(file IN LISTS files)
     math(EXPR checked "${checked} + 1")
     file(RELATIVE_PATH name "${VQG_SOURCE_DIR}" "${file}")
