@@ -206,7 +206,12 @@ void bind_training(py::module_& m) {
             throw ValueError(name +
                              " cannot be given with resume=True: a resumed run keeps the "
                              "options it was started with");
-          setter->second(value, options, source);
+          try {
+            setter->second(value, options, source);
+          } catch (const py::cast_error&) {
+            throw py::type_error("train(): " + name + "=" + py::repr(value).cast<std::string>() +
+                                 " has the wrong type");
+          }
         }
         if (stop_after < 0) throw ValueError("stop_after: expected 0 (never) or more");
         if (source.phase != "both" && source.phase != "pretrain")

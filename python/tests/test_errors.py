@@ -78,6 +78,8 @@ def test_refused_writes_leave_nothing(work, made):
         vqgrasp.train(work / "run", data=work / "missing_data")
     with pytest.raises(TypeError, match="unexpected keyword argument 'epoch'"):
         vqgrasp.train(work / "run", epoch=3)
+    with pytest.raises(TypeError, match="epochs='three' has the wrong type"):
+        vqgrasp.train(work / "run", epochs="three")
     with pytest.raises(OSError, match="no such file"):
         vqgrasp.train(work / "run", resume=True)
     with pytest.raises(ValueError, match="kinect"):
