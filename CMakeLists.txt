@@ -9,6 +9,7 @@ option(VQG_NATIVE "Compile for the building machine's processor (-march=native)"
 option(VQG_WITH_SPQR "Use SuiteSparseQR (GPL-2+) for sparse least squares" ON)
 option(VQG_WITH_MPI "Data-parallel training and distributed sweeps over MPI (Open MPI)" OFF)
 option(VQG_WITH_ROS "The ROS 1 grasp node and its tests (ros/, docs/ros.md)" OFF)
+option(VQG_WITH_LABEL "The labelling tool vqgrasp_label over cpp-httplib (docs/labelling.md)" ON)
 option(VQG_PRECOMPILED_HEADERS
        "Precompile the third-party headers most files include (Eigen, OpenCV, JSON, GoogleTest)" ON)
 set(VQG_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data"
@@ -42,6 +43,9 @@ if(VQG_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
 
+if(VQG_WITH_LABEL)
+  include(VqgraspHttplib)
+endif()
 include(VqgraspTargets)
 add_subdirectory(src)
 if(VQG_BUILD_TOOLS)

@@ -5,7 +5,7 @@ include(CMakePackageConfigHelpers)
 set(VQG_CMAKE_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/vqgrasp")
 
 install(DIRECTORY include/vqgrasp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-        FILES_MATCHING PATTERN "*.hpp")
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "label" EXCLUDE)  # label: the tool's, not installed
 install(DIRECTORY "${PROJECT_BINARY_DIR}/include/vqgrasp" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.hpp")
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vqgrasp)

@@ -5,10 +5,13 @@ set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libopencv-core-dev libopencv-imgproc-dev
           libopencv-imgcodecs-dev libopencv-photo-dev libopencv-dnn-dev libsuitesparse-dev
           libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
-          libopenmpi-dev openmpi-bin)
+          libopenmpi-dev openmpi-bin libcpp-httplib-dev)
 if [ "${VQG_WITH_PYTORCH:-0}" = 1 ]; then packages+=(python3-torch python3-numpy); fi
-# The test command (run_tests.sh): ONNX's own checker, run on every exported model.
-if [ "${VQG_FOR_TESTS:-0}" = 1 ]; then packages+=(python3-onnx); fi
+# The test command (run_tests.sh): ONNX's own checker, run on every exported model,
+# and the labelling page's test in a real headless browser (chromium, chromedriver, selenium).
+if [ "${VQG_FOR_TESTS:-0}" = 1 ]; then
+  packages+=(python3-onnx chromium chromium-driver python3-selenium)
+fi
 # The ROS 1 grasp node (VQG_WITH_ROS; the test command builds and tests it): Debian's roscpp,
 # the message headers it uses, rosbag, tf2, gencpp and genpy for its service with the message
 # definitions they read (ros-*-msgs: only recommended by the headers' packages), and for its

@@ -51,4 +51,16 @@ foreach(area IN ITEMS kinematics core io nn optim grasp models data detect train
   endif()
 endforeach()
 
+# The labelling tool's library (docs/labelling.md): above data and detect, with the HTTP server;
+# linked into vqgrasp_label and its tests, not installed (so the package needs no cpp-httplib).
+if(VQG_WITH_LABEL)
+  add_library(vqgrasp_labelling STATIC)
+  add_library(vqgrasp::labelling ALIAS vqgrasp_labelling)
+  vqg_configure_library(vqgrasp_labelling)
+  target_link_libraries(vqgrasp_labelling PUBLIC vqgrasp
+                                      PRIVATE opencv_imgcodecs nlohmann_json::nlohmann_json
+                                              vqgrasp_httplib)
+  add_subdirectory(label)
+endif()
+
 set(VQG_LIBRARY_TARGETS vqgrasp_support vqgrasp_kinematics vqgrasp PARENT_SCOPE)

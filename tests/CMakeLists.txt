@@ -36,7 +36,8 @@ function(vqg_add_test name)
                                   COST ${ARG_COST})
 endfunction()
 
-foreach(area IN ITEMS support kinematics core io nn optim grasp models data detect train robot tools)
+foreach(area IN ITEMS support kinematics core io nn optim grasp models data detect train robot label
+                    tools)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt")
     add_subdirectory(${area})
   endif()

@@ -43,3 +43,19 @@ vqg_add_tool(predict_grasp LIBS vqgrasp_tool_detection nlohmann_json::nlohmann_j
 vqg_add_tool(evaluate_iou LIBS vqgrasp_tool_dataset vqgrasp_tool_detection)
 vqg_add_tool(plan_grasp LIBS vqgrasp_tool_detection)
 vqg_add_tool(simulate_grasp_chain LIBS vqgrasp::vqgrasp)
+
+# The labelling tool (docs/labelling.md), its page embedded from tools/label_page.
+if(TARGET vqgrasp_labelling)
+  set(vqg_page_files "${CMAKE_CURRENT_SOURCE_DIR}/label_page/index.html"
+                     "${CMAKE_CURRENT_SOURCE_DIR}/label_page/label.js"
+                     "${CMAKE_CURRENT_SOURCE_DIR}/label_page/label.css")
+  add_custom_command(
+    OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/label_page.cpp"
+    COMMAND ${CMAKE_COMMAND} "-DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/label_page.cpp"
+            "-DFILES=${vqg_page_files}" -P "${CMAKE_CURRENT_SOURCE_DIR}/label_page/embed_page.cmake"
+    DEPENDS ${vqg_page_files} "${CMAKE_CURRENT_SOURCE_DIR}/label_page/embed_page.cmake"
+    COMMENT "Embedding the labelling page" VERBATIM)
+  vqg_add_tool(vqgrasp_label LIBS vqgrasp_labelling)
+  target_sources(vqgrasp_label PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/label_page.cpp")
+  target_include_directories(vqgrasp_label PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/label_page")
+endif()

@@ -75,14 +75,20 @@ RectangleFile read_rectangle_file(const std::filesystem::path& path) {
   return out;
 }
 
+std::string format_rectangle_file(const std::vector<grasp::GraspRectangle>& rectangles) {
+  std::string text;
+  for (const grasp::GraspRectangle& r : rectangles)
+    for (int i = 0; i < 4; ++i)
+      text += format_coordinate(r.corner(i).x) + ' ' + format_coordinate(r.corner(i).y) +
+              (i < 3 ? " \r\n" : "\r\n");
+  return text;
+}
+
 void write_rectangle_file(const std::filesystem::path& path,
                           const std::vector<grasp::GraspRectangle>& rectangles) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw FileError(path.string(), "cannot write file");
-  for (const grasp::GraspRectangle& r : rectangles)
-    for (int i = 0; i < 4; ++i)
-      out << format_coordinate(r.corner(i).x) << ' ' << format_coordinate(r.corner(i).y)
-          << (i < 3 ? " \r\n" : "\r\n");
+  out << format_rectangle_file(rectangles);
   if (!out) throw FileError(path.string(), "cannot write file");
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "vqgrasp/grasp/rectangle.hpp"
@@ -19,6 +20,9 @@ struct RectangleFile {
 /// a line that is not two numbers (or holds an infinity) and for a count of coordinate lines that
 /// is not a multiple of 4 (naming the first line of the unfinished rectangle).
 RectangleFile read_rectangle_file(const std::filesystem::path& path);
+
+/// The text of a rectangle file in the format Cornell ships (what write_rectangle_file writes).
+std::string format_rectangle_file(const std::vector<grasp::GraspRectangle>& rectangles);
 
 /// Writes rectangles in the format Cornell ships: "x y " lines (the fourth of each rectangle
 /// without the trailing space), CRLF line endings, at most three decimals.
