@@ -19,6 +19,11 @@ foreach(name IN ITEMS camera mapping observations)
   vqg_add_fuzz_target(${name} vqgrasp::kinematics)
 endforeach()
 
+if(TARGET vqgrasp_labelling)
+  vqg_add_fuzz_target(label_request vqgrasp::labelling)
+  target_link_libraries(fuzz_label_request PRIVATE opencv_imgcodecs)
+endif()
+
 foreach(program IN ITEMS make_seed_corpora make_kinematics_seed_corpora)
   add_executable(${program} ${program}.cpp)
   set_target_properties(${program} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/fuzz")

@@ -78,6 +78,19 @@ void options_seeds(const fs::path& dir) {
   write_text(dir / "train.json", std::string(1, static_cast<char>(names.size() + 2)) +
                                      train::options_json(train::TrainOptions()));
 }
+// fuzz_label_request: "METHOD PATH?QUERY", a newline, the body ("@V": the current version).
+void label_request_seeds(const fs::path& dir) {
+  write_text(dir / "list.txt", "GET /api/images?order=random&seed=3\n");
+  write_text(dir / "load.txt", "GET /api/images/pcd0100\n");
+  write_text(dir / "save.txt",
+             "PUT /api/images/pcd0100/labels\n"
+             R"({"version": "@V", "positives": [[[10, 10], [30, 10], [30, 20], [10, 20]]],)"
+             R"( "negatives": [[[1.5, 2], [9, 2], [9, 7.25], [1.5, 7.25]]]})");
+  write_text(dir / "conflict.txt",
+             "PUT /api/images/pcd0100/labels\n"
+             R"({"version": "0", "positives": [], "negatives": []})");
+  write_text(dir / "traversal.txt", "GET /api/images/../../etc/passwd\n");
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -94,6 +107,7 @@ int main(int argc, char** argv) {
         folder(root, "prediction_file") / detect::prediction_file_name("0100"), rectangles());
     point_cloud_seeds(folder(root, "point_cloud"));
     options_seeds(folder(root, "options"));
+    label_request_seeds(folder(root, "label_request"));
   } catch (const std::exception& e) {
     std::cerr << "make_seed_corpora: " << e.what() << "\n";
     return 1;

@@ -1,7 +1,8 @@
 // vqgrasp_label: the browser tool for labelling grasp rectangles (docs/labelling.md). It serves
 // the page over a Cornell-layout folder on 127.0.0.1 (another address only with --host), with a
 // network's proposals and uncertainty order when given --checkpoint; `vqgrasp_label import`
-// turns a folder of plain images into such a folder. Ctrl-C (SIGINT) or SIGTERM stops it.
+// turns a folder of plain images into such a folder, `vqgrasp_label proposals` writes the
+// network's proposals as prediction files. Ctrl-C (SIGINT) or SIGTERM stops the server.
 #include <pthread.h>
 #include <signal.h>
 
@@ -77,7 +78,23 @@ int main(int argc, char** argv) {
   import->add_option("DEST", destination, "the new Cornell-layout folder")->required();
   import->add_option("--depth-scale", import_options.depth_scale,
                      "metres per unit of a 16-bit depth image (default 0.001: millimetres)");
+  CLI::App* export_proposals = app.add_subcommand(
+      "proposals",
+      "write --checkpoint's proposals for every image of --data as pcdNNNNgrasps.txt "
+      "files (for evaluate_iou --predictions)");
+  std::string proposals_out;
+  export_proposals->add_option("OUT", proposals_out, "the folder to write (outside --data)")
+      ->required();
   return vqgrasp::tools::run_tool(app, argc, argv, [&] {
+    if (export_proposals->parsed()) {
+      if (data.empty() || checkpoint.empty())
+        throw vqgrasp::UsageError("proposals needs --data and --checkpoint");
+      const label::LabelStore store(data);
+      const label::Proposer proposer(checkpoint, proposals);
+      const int written = label::write_proposals(store, proposer, proposals_out);
+      std::cout << "wrote the proposals of " << written << " images to " << proposals_out << "\n";
+      return 0;
+    }
     if (!import->parsed()) return serve(data, checkpoint, proposals, host, port);
     if (!(import_options.depth_scale > 0))
       throw vqgrasp::UsageError("--depth-scale must be a positive number of metres per unit");

@@ -117,7 +117,7 @@ std::vector<ImportedImage> import_plain_images(const fs::path& source, const fs:
   std::string sources;
   for (std::size_t i = 0; i < colours.size(); ++i) {
     const int id = kFirstId + static_cast<int>(i);
-    char name[16], folder[8];
+    char name[16], folder[16];
     std::snprintf(name, sizeof name, "pcd%04d", id);
     std::snprintf(folder, sizeof folder, "%02d", id / 100);
     const fs::path dir = destination / folder;

@@ -2,6 +2,7 @@
 #include "vqgrasp/label/label_api.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -28,8 +29,9 @@ Json rectangles_json(const std::vector<grasp::GraspRectangle>& rectangles) {
   return out;
 }
 
+// Invalid UTF-8 (a name or message quoting a request's bytes) is replaced, never thrown.
 Response json_response(const Json& j, int status = 200) {
-  return {status, "application/json", j.dump()};
+  return {status, "application/json", j.dump(-1, ' ', false, Json::error_handler_t::replace)};
 }
 
 std::uint64_t parse_seed(const std::map<std::string, std::string>& query) {
@@ -141,7 +143,8 @@ Response LabelApi::list(const Request& request) const {
                   {"positives", labels[i].positives.size()},
                   {"negatives", labels[i].negatives.size()},
                   {"has_depth", store_.has_depth(images[i].name)}};
-    if (order == LabelOrder::kUncertainty && !labelled[i]) entry["peak"] = peaks[i];
+    if (order == LabelOrder::kUncertainty && !labelled[i] && !std::isnan(peaks[i]))
+      entry["peak"] = peaks[i];
     list.push_back(entry);
   }
   return json_response({{"order", to_string(order)}, {"measure", kMeasure}, {"images", list}});
@@ -179,7 +182,12 @@ Response LabelApi::proposals(const std::string& name) const {
   Json grasps = Json::array();
   for (const Proposal& g : p.grasps)
     grasps.push_back({{"corners", rectangles_json({g.rectangle})[0]}, {"quality", g.quality}});
-  return json_response({{"name", name}, {"peak", p.peak}, {"grasps", grasps}});
+  Json out = {{"name", name}, {"grasps", grasps}};
+  if (p.unavailable.empty())
+    out["peak"] = p.peak;
+  else
+    out["unavailable"] = p.unavailable;
+  return json_response(out);
 }
 
 Response LabelApi::depth(const std::string& name) const {

@@ -1,8 +1,13 @@
 // Proposals from a grasp network, detected once per image.
 #include "vqgrasp/label/proposals.hpp"
 
+#include <algorithm>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 
+#include "vqgrasp/data/rectangle_file.hpp"
+#include "vqgrasp/detect/prediction_files.hpp"
+#include "vqgrasp/support/atomic_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::label {
@@ -32,8 +37,12 @@ ImageProposals Proposer::propose(const LabelStore& store, const std::string& nam
   if (bgr.empty()) throw FileError(store.image(name).files.rgb.string(), "cannot decode the image");
   cv::Mat depth;
   if (data::needs_depth(detector_->input())) {
-    if (!store.has_depth(name))
-      throw ValueError("the checkpoint's model needs depth and " + name + " has none");
+    if (!store.has_depth(name)) {
+      ImageProposals none;
+      none.peak = std::numeric_limits<double>::quiet_NaN();
+      none.unavailable = "the checkpoint's model needs depth and " + name + " has none";
+      return cache_.emplace(name, none).first->second;
+    }
     depth = store.depth(name);
   }
   const detect::Detection detection = detector_->detect(bgr, depth);
@@ -45,6 +54,29 @@ ImageProposals Proposer::propose(const LabelStore& store, const std::string& nam
   out.peak = peak;
   cache_.emplace(name, out);
   return out;
+}
+
+int write_proposals(const LabelStore& store, const Proposer& proposer,
+                    const std::filesystem::path& out) {
+  namespace fs = std::filesystem;
+  const fs::path resolved = fs::weakly_canonical(fs::absolute(out));
+  const fs::path& folder = store.folder();
+  if (std::mismatch(folder.begin(), folder.end(), resolved.begin(), resolved.end()).first ==
+      folder.end())
+    throw FileError(out.string(), "lies inside the labelled folder " + folder.string() +
+                                      ", where nothing but label files is written");
+  fs::create_directories(out);
+  int written = 0;
+  for (const data::Sample& image : store.images()) {
+    const ImageProposals proposals = proposer.propose(store, image.name);
+    if (!proposals.unavailable.empty()) continue;
+    std::vector<grasp::GraspRectangle> rectangles;
+    for (const Proposal& p : proposals.grasps) rectangles.push_back(p.rectangle);
+    write_text_atomically(out / detect::prediction_file_name(image.id),
+                          data::format_rectangle_file(rectangles));
+    ++written;
+  }
+  return written;
 }
 
 }  // namespace vqgrasp::label

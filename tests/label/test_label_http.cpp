@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 
+#include <cmath>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -17,6 +18,8 @@
 #include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/label/label_server.hpp"
 #include "vqgrasp/label/save_request.hpp"
+#include "vqgrasp/models/checkpoint.hpp"
+#include "vqgrasp/models/factory.hpp"
 
 namespace vqgrasp {
 namespace {
@@ -310,6 +313,31 @@ TEST_F(LabelHttp, ProposalsAndTheUncertaintyOrderAreTheDetectorsOwn) {
   EXPECT_EQ(j["images"][1]["name"], first_less_sure ? "pcd0102" : "pcd0101");
   EXPECT_EQ(j["images"][2]["name"], "pcd0100");  // labelled: last
   EXPECT_FALSE(j["images"][2].contains("peak"));
+}
+
+// A depth network proposes on the image with depth only; the others say why they have none. The
+// proposals written as prediction files are the API's, and never inside the folder.
+TEST_F(LabelHttp, ADepthNetworkProposesWhereThereIsDepth) {
+  const fs::path checkpoint = root_ / "depth_ggcnn2.safetensors";
+  models::save_checkpoint(
+      checkpoint,
+      *models::make_model("ggcnn2", R"({"input_channels": 1, "filters": [8, 8, 16, 8]})"), {});
+  const label::Proposer proposer(checkpoint, 2);
+  const label::ImageProposals with_depth = proposer.propose(*store_, "pcd0100");
+  EXPECT_TRUE(with_depth.unavailable.empty());
+  EXPECT_TRUE(std::isfinite(with_depth.peak));
+  const label::ImageProposals without = proposer.propose(*store_, "pcd0101");
+  EXPECT_TRUE(std::isnan(without.peak));
+  EXPECT_NE(without.unavailable.find("needs depth and pcd0101 has none"), std::string::npos);
+  EXPECT_EQ(label::write_proposals(*store_, proposer, root_ / "proposals"), 1);
+  const std::vector<grasp::GraspRectangle> written =
+      data::read_rectangle_file(root_ / "proposals" / "pcd0100grasps.txt").rectangles;
+  ASSERT_EQ(written.size(), with_depth.grasps.size());
+  for (std::size_t g = 0; g < written.size(); ++g)
+    EXPECT_NEAR(written[g].corner(2).x, with_depth.grasps[g].rectangle.corner(2).x, 1e-3);
+  EXPECT_FALSE(fs::exists(root_ / "proposals" / "pcd0101grasps.txt"));
+  EXPECT_THROW(label::write_proposals(*store_, proposer, folder_ / "proposals"), FileError);
+  EXPECT_FALSE(fs::exists(folder_ / "proposals"));
 }
 
 }  // namespace

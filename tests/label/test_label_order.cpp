@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "vqgrasp/label/label_order.hpp"
 #include "vqgrasp/label/refusal.hpp"
@@ -22,6 +23,11 @@ TEST(LabelOrder, UncertaintyPutsTheLowestPeakFirstAndLabelledLast) {
   EXPECT_EQ(label_order(kLabelled, kPeaks, LabelOrder::kUncertainty, 0),
             (std::vector<std::size_t>{2, 5, 3, 0, 1, 4}));
   EXPECT_THROW(label_order(kLabelled, {0.1}, LabelOrder::kUncertainty, 0), ValueError);
+  // An image the network cannot look at (no peak) comes after those it can.
+  std::vector<double> peaks = kPeaks;
+  peaks[2] = std::nan("");
+  EXPECT_EQ(label_order(kLabelled, peaks, LabelOrder::kUncertainty, 0),
+            (std::vector<std::size_t>{5, 3, 0, 2, 1, 4}));
 }
 
 TEST(LabelOrder, RandomIsASeededPermutationOfTheUnlabelled) {

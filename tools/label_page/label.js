@@ -209,6 +209,7 @@ function open(index) {
       api("/api/images/" + name + "/proposals").then((p) => {
         if (state.current.name !== name) return;
         state.proposals = p.grasps.map((g) => ({ corners: g.corners, quality: g.quality }));
+        if (p.unavailable) setStatus("no proposals: " + p.unavailable, true);
         document.body.dataset.proposals = String(state.proposals.length);
         redraw();
       }).catch((e) => setStatus("no proposals: " + e.message, true));

@@ -19,8 +19,9 @@ std::string to_string(LabelOrder order);
 
 /// Indices of the images in the order. `labelled[i]` says whether image i is labelled;
 /// `peaks[i]` is its Q peak (read for kUncertainty only, for the unlabelled images; ties keep
-/// the folder's order); `seed` drives kRandom (core's portable Generator, so the order is the
-/// same on every machine). Requires peaks.size() == labelled.size() for kUncertainty.
+/// the folder's order, NaN, no peak, comes last); `seed` drives kRandom (core's portable Generator,
+/// so the order is the same on every machine). Requires peaks.size() == labelled.size() for
+/// kUncertainty.
 std::vector<std::size_t> label_order(const std::vector<bool>& labelled,
                                      const std::vector<double>& peaks, LabelOrder order,
                                      std::uint64_t seed);
