@@ -107,10 +107,13 @@ std::vector<ImportedImage> import_plain_images(const fs::path& source, const fs:
     throw FileError(source.string(), "holds " + std::to_string(colours.size()) +
                                          " colour images; Cornell's ids allow " +
                                          std::to_string(kMaxImages));
-  for (const auto& [stem, depth] : depth_of)
+  for (const auto& entry : depth_of) {  // (no structured binding: clang 14 cannot capture one)
+    const std::string& stem = entry.first;
     if (std::none_of(colours.begin(), colours.end(),
                      [&](const fs::path& c) { return c.stem().string() == stem; }))
-      throw FileError(depth.string(), "a depth image without its colour image " + stem + ".*");
+      throw FileError(entry.second.string(),
+                      "a depth image without its colour image " + stem + ".*");
+  }
 
   fs::create_directories(destination);
   std::vector<ImportedImage> imported;

@@ -4,7 +4,6 @@
 // itself, and every refusal of docs/labelling.md's safety list, each answered with its status and
 // a message and logged, with the files untouched.
 #include <gtest/gtest.h>
-#include <httplib.h>
 
 #include <cmath>
 #include <fstream>
@@ -20,6 +19,10 @@
 #include "vqgrasp/label/save_request.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/models/factory.hpp"
+
+// After Eigen (through the library's headers): clang 14 cannot parse Eigen's products after
+// what httplib.h brings in.
+#include <httplib.h>
 
 namespace vqgrasp {
 namespace {
