@@ -71,7 +71,7 @@ def start_browser(profile):
     options.binary_location = CHROMIUM
     for flag in ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                 "--user-data-dir=" + profile, "--window-size=1500,760"]:
+                 "--user-data-dir=" + profile, "--window-size=1600,900"]:
         options.add_argument(flag)
     return webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
 
@@ -91,18 +91,24 @@ class Page:
     def loaded(self, name):
         self.wait_for("window.labelState.current && window.labelState.current.name === '%s' && "
                       "window.labelState.picture.complete && document.body.dataset.proposals "
-                      "!== undefined" % name, "image %s and its proposals" % name)
+                      "=== '%s'" % (name, name), "image %s and its proposals" % name)
+
+    def rectangles(self, count):
+        self.wait_for("window.labelState.current.rects.length === %d" % count,
+                      "%d rectangles on the page" % count)
 
     def saved(self):
         self.wait_for("document.body.dataset.status === 'saved' && !window.labelState.saving && "
                       "!window.labelState.pending", "the save")
 
     def at(self, x, y):
-        """An action chain with the pointer at image pixel (x, y) (offsets are from the centre)."""
-        width, height = self.js("[arguments[0].width, arguments[0].height]".replace(
-            "arguments[0]", "document.getElementById('image')"))
+        """An action chain with the pointer at image pixel (x, y): selenium's offsets are CSS
+        pixels from the element's centre, and the page may show the image scaled."""
+        width, height, shown_width, shown_height = self.js(
+            "(c => [c.width, c.height, c.getBoundingClientRect().width, "
+            "c.getBoundingClientRect().height])(document.getElementById('image'))")
         return ActionChains(self.driver, duration=10).move_to_element_with_offset(
-            self.canvas, x - width / 2, y - height / 2)
+            self.canvas, (x / width - 0.5) * shown_width, (y / height - 0.5) * shown_height)
 
     def drag(self, a, b, steps=5):
         chain = self.at(*a).click_and_hold()
@@ -134,7 +140,7 @@ def functional_test(page, data, cornell_info):
     assert near(drawn[0], expected, 1.5), (drawn[0], expected)
     # Accept the first proposal with its key: saved exactly as proposed (to the file's 3 decimals).
     page.key("1")
-    page.wait_for("window.labelState.current.rects.length === 2", "the accepted proposal")
+    page.rectangles(2)
     page.saved()
     rectangles = read_rectangles(cpos)
     assert len(rectangles) == 2, rectangles
@@ -160,22 +166,27 @@ def functional_test(page, data, cornell_info):
 def scripted_user(page, names):
     """Accept the first proposal and correct it by a drag (or draw one when there is none)."""
     start = time.monotonic()
+    corrected = 0
     for i, name in enumerate(names):
         page.loaded(name)
         grasps = page.proposals(name)
         if grasps:
             page.key(Keys.ENTER)
+            page.rectangles(1)
             page.saved()
             c = grasps[0]["corners"]
             centre = (sum(p[0] for p in c) / 4, sum(p[1] for p in c) / 4)
             page.drag(centre, (centre[0] + 6, centre[1] + 4), steps=2)
+            page.wait_for("window.labelState.current.rects[0].modified", "the correction")
+            corrected += 1
         else:
             page.drag((280, 220), (360, 220))
             page.at(320, 240).click().perform()
+            page.rectangles(1)
         page.saved()
         if i + 1 < len(names):
             page.key(Keys.ARROW_RIGHT)
-    return (time.monotonic() - start) / len(names)
+    return (time.monotonic() - start) / len(names), corrected
 
 
 def main():
@@ -198,23 +209,37 @@ def main():
     try:
         data = os.path.join(work, "data", "01")
         os.makedirs(data)
-        # Unlabelled copies (pictures only): the page labels them from scratch.
+        # Unlabelled copies (pictures and depth, no labels): the page labels them from scratch.
         names = sorted(f[:-5] for f in os.listdir(args.cornell) if f.endswith("r.png"))
-        names = names[:max(3, args.timing)]
+        names = names[:max(3, args.timing + 1)]
         for name in names:
-            shutil.copy(os.path.join(args.cornell, name + "r.png"), data)
+            for kind in ("r.png", "d.tiff"):
+                if os.path.exists(os.path.join(args.cornell, name + kind)):
+                    shutil.copy(os.path.join(args.cornell, name + kind), data)
         server, url = start_tool(args.tool, os.path.dirname(data), args.checkpoint)
         driver = start_browser(os.path.join(work, "profile"))
         driver.get(url)
         page = Page(driver, url)
         if args.timing:
-            per_image = scripted_user(page, names[:args.timing])
-            print("label.browser: scripted user: %.2f s per image over %d images"
-                  % (per_image, args.timing))
+            per_image, corrected = scripted_user(page, names[:args.timing])
+            print("label.browser: scripted user: %.2f s per image over %d images (%d proposals "
+                  "accepted and corrected, %d drawn where there was none)"
+                  % (per_image, args.timing, corrected, args.timing - corrected))
         else:
             functional_test(page, os.path.dirname(data), args.cornell_info)
             print("label.browser: passed")
         if args.screenshot:
+            if args.timing:  # the next image as it comes, with a negative drawn beside the object
+                page.key(Keys.ARROW_RIGHT)
+                page.loaded(names[args.timing])
+                page.drag((120, 380), (200, 380))
+                page.at(160, 395).click().perform()
+                page.saved()
+                page.key("n")
+                page.saved()
+                page.drag((238, 303), (298, 297))  # a positive across the object of pcd0104
+                page.at(268, 310).click().perform()
+                page.saved()
             driver.save_screenshot(args.screenshot)
     finally:
         if driver:

@@ -195,6 +195,7 @@ function open(index) {
       rects: r.positives.map((c) => ({ c, neg: false })).concat(r.negatives.map((c) => ({ c, neg: true }))),
     };
     state.selected = -1; state.undo = []; state.edge = null; state.press = null; state.proposals = [];
+    delete document.body.dataset.proposals;
     state.conflict = false; $("banner").hidden = true;
     for (const c of [canvas, depthCanvas]) { c.width = r.width; c.height = r.height; }
     depthCanvas.hidden = !r.has_depth;
@@ -210,7 +211,7 @@ function open(index) {
         if (state.current.name !== name) return;
         state.proposals = p.grasps.map((g) => ({ corners: g.corners, quality: g.quality }));
         if (p.unavailable) setStatus("no proposals: " + p.unavailable, true);
-        document.body.dataset.proposals = String(state.proposals.length);
+        document.body.dataset.proposals = name;  // the image whose proposals are shown
         redraw();
       }).catch((e) => setStatus("no proposals: " + e.message, true));
     redraw();
