@@ -13,6 +13,7 @@ option(VQG_WITH_ONEDNN
 option(VQG_WITH_MPI "Data-parallel training and distributed sweeps over MPI (Open MPI)" OFF)
 option(VQG_WITH_ROS "The ROS 1 grasp node and its tests (ros/, docs/ros.md)" OFF)
 option(VQG_WITH_PYTHON "The Python module vqgrasp and its tests (python/, docs/python.md)" OFF)
+option(VQG_WITH_LABEL "The labelling tool vqgrasp_label over cpp-httplib (docs/labelling.md)" ON)
 option(VQG_PRECOMPILED_HEADERS
        "Precompile the third-party headers most files include (Eigen, OpenCV, JSON, GoogleTest)" ON)
 set(VQG_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data"
@@ -49,6 +50,9 @@ if(VQG_WITH_ONEDNN)
   find_package(dnnl 2.6 CONFIG REQUIRED)
 endif()
 
+if(VQG_WITH_LABEL)
+  include(VqgraspHttplib)
+endif()
 include(VqgraspTargets)
 add_subdirectory(src)
 if(VQG_BUILD_TOOLS)
