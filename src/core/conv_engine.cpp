@@ -20,7 +20,7 @@ void check_available(ConvEngine engine, const std::string& where) {
 
 ConvEngine default_engine() {
   const char* env = std::getenv("VQG_CONV_ENGINE");
-  if (env == nullptr || *env == '\0') return VQG_WITH_ONEDNN ? ConvEngine::onednn : ConvEngine::own;
+  if (env == nullptr || *env == '\0') return ConvEngine::own;
   const std::string name = env;
   if (name != "own" && name != "onednn")
     throw ValueError("VQG_CONV_ENGINE='" + name + "' is not a convolution engine (own or onednn)");

@@ -12,10 +12,10 @@ target_include_directories(test_core PRIVATE "${PROJECT_SOURCE_DIR}/src")
 add_test(NAME core.conv_kernels_small_teams COMMAND test_core --gtest_filter=ConvKernels.*)
 set_tests_properties(core.conv_kernels_small_teams PROPERTIES
                      ENVIRONMENT "OMP_THREAD_LIMIT=1;OMP_DYNAMIC=true")
-# The convolution gradchecks and PyTorch fixtures on the own kernels too, where oneDNN is the
-# default engine.
+# The convolution gradchecks and PyTorch fixtures on oneDNN too (the own kernels are the default
+# engine).
 if(VQG_WITH_ONEDNN)
-  add_test(NAME core.own_conv_engine
-           COMMAND test_core --gtest_filter=Gradcheck.Conv*:PytorchParity.*)
-  set_tests_properties(core.own_conv_engine PROPERTIES ENVIRONMENT "VQG_CONV_ENGINE=own")
+  add_test(NAME core.onednn_conv_engine
+           COMMAND test_core --gtest_filter=Gradcheck.Conv*:PytorchParity.*:ConvOneDnn.*)
+  set_tests_properties(core.onednn_conv_engine PROPERTIES ENVIRONMENT "VQG_CONV_ENGINE=onednn")
 endif()

@@ -270,9 +270,9 @@ TEST(ConvOneDnn, OpsAgreeWithTheOwnEngine) {
   set_conv_engine(before);
 }
 
-TEST(ConvOneDnn, IsTheDefaultUnlessTheEnvironmentSaysOtherwise) {
+TEST(ConvOneDnn, IsChosenOnlyByTheEnvironmentOrTheCall) {
   const char* env = std::getenv("VQG_CONV_ENGINE");
   const std::string name = env != nullptr ? env : "";
-  EXPECT_EQ(conv_engine(), name == "own" ? ConvEngine::own : ConvEngine::onednn);
+  EXPECT_EQ(conv_engine(), name == "onednn" ? ConvEngine::onednn : ConvEngine::own);
 }
 }  // namespace vqgrasp
