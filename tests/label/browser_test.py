@@ -71,7 +71,7 @@ def start_browser(profile):
     options.binary_location = CHROMIUM
     for flag in ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                 "--user-data-dir=" + profile, "--window-size=1600,900"]:
+                 "--user-data-dir=" + profile, "--window-size=1920,1000"]:
         options.add_argument(flag)
     return webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
 
@@ -130,14 +130,29 @@ def functional_test(page, data, cornell_info):
     proposals = page.proposals("pcd0100")
     assert proposals, "the fixture network proposes nothing on pcd0100: nothing to accept"
     # Draw: a drag along the opening from (250, 200) to (330, 200), then a move 20 px off the
-    # line and a click set the jaw to 40 px.
+    # line and a click set the jaw to 40 px. The pointer lands on whole CSS pixels, so the page
+    # sees each point up to a pixel off: the rectangle is checked exactly against the points the
+    # page received (recorded in image pixels by a listener of the test's own), and those against
+    # the points asked for.
+    page.driver.execute_script("window.testPoints = []; const c = document.getElementById('image'); "
+            "for (const t of ['mousedown', 'mouseup']) c.addEventListener(t, (e) => { "
+            "const b = c.getBoundingClientRect(); window.testPoints.push(["
+            "(e.clientX - b.left) * c.width / b.width, (e.clientY - b.top) * c.height / b.height]);"
+            " }, true);")
     page.drag((250, 200), (330, 200))
     page.at(290, 220).click().perform()
     page.saved()
     drawn = read_rectangles(cpos)
     assert len(drawn) == 1, drawn
-    expected = [(250, 220), (330, 220), (330, 180), (250, 180)]
-    assert near(drawn[0], expected, 1.5), (drawn[0], expected)
+    a, b, c, _ = page.js("window.testPoints")
+    assert near([a, b, c], [(250, 200), (330, 200), (290, 220)], 1.5), (a, b, c)
+    d = (b[0] - a[0], b[1] - a[1])
+    length = math.hypot(*d)
+    half = abs(d[0] * (c[1] - a[1]) - d[1] * (c[0] - a[0])) / length  # c's distance from the line
+    n = (-d[1] / length * half, d[0] / length * half)
+    expected = [(a[0] + n[0], a[1] + n[1]), (b[0] + n[0], b[1] + n[1]),
+                (b[0] - n[0], b[1] - n[1]), (a[0] - n[0], a[1] - n[1])]
+    assert near(drawn[0], expected, 2e-3), (drawn[0], expected)
     # Accept the first proposal with its key: saved exactly as proposed (to the file's 3 decimals).
     page.key("1")
     page.rectangles(2)
@@ -240,6 +255,7 @@ def main():
                 page.drag((238, 303), (298, 297))  # a positive across the object of pcd0104
                 page.at(268, 310).click().perform()
                 page.saved()
+            driver.set_window_size(1600, 700)  # the page and no more (the images unscaled)
             driver.save_screenshot(args.screenshot)
     finally:
         if driver:
