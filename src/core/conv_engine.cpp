@@ -1,9 +1,12 @@
-// The choice of convolution engine (conv_engine, set_conv_engine, VQG_CONV_ENGINE) and the
-// dispatch of each pass to it.
+// The choice of convolution engine (conv_engine, set_conv_engine, VQG_CONV_ENGINE) and precision
+// (conv_precision, set_conv_precision, VQG_PRECISION), and the dispatch of each pass to them.
 #include "conv_dispatch.hpp"
 
 #include <atomic>
 #include <cstdlib>
+#include <iostream>
+#include <mutex>
+#include <optional>
 #include <string>
 
 #include "vqgrasp/core/conv_engine.hpp"
@@ -34,14 +37,46 @@ std::atomic<ConvEngine>& current() {
   return engine;
 }
 
-[[maybe_unused]] bool on_onednn(const kernels::ConvGeometry& g) {
+// bf16 where it runs, else fp32 with the one line that says why (once per process).
+ConvPrecision usable(ConvPrecision precision) {
+  if (precision == ConvPrecision::fp32 || bf16_available()) return precision;
+  static std::once_flag said;
+  std::call_once(said, [] {
+    std::cerr << "vqgrasp: bf16 asked for, but "
+              << (VQG_WITH_ONEDNN ? "this CPU has no AVX-512 BF16 instructions"
+                                  : "this build of vqgrasp has no oneDNN")
+              << ": the convolutions run in fp32\n";
+  });
+  return ConvPrecision::fp32;
+}
+
+ConvPrecision default_precision() {
+  const char* env = std::getenv("VQG_PRECISION");
+  if (env == nullptr || *env == '\0') return ConvPrecision::fp32;
+  try {
+    return usable(parse_conv_precision(env));
+  } catch (const ValueError& e) {
+    throw ValueError(std::string("VQG_PRECISION: ") + e.what());
+  }
+}
+
+std::atomic<ConvPrecision>& current_precision() {
+  static std::atomic<ConvPrecision> precision{default_precision()};
+  return precision;
+}
+
+// The precision oneDNN runs a pass on `g` in, or nothing where the own kernels run it.
+[[maybe_unused]] std::optional<ConvPrecision> on_onednn(const kernels::ConvGeometry& g) {
 #if VQG_WITH_ONEDNN
-  return current().load(std::memory_order_relaxed) == ConvEngine::onednn &&
-         kernels::onednn::applies(g);
+  if (!kernels::onednn::applies(g)) return std::nullopt;
+  const ConvPrecision precision = current_precision().load(std::memory_order_relaxed);
+  if (precision == ConvPrecision::bf16 ||
+      current().load(std::memory_order_relaxed) == ConvEngine::onednn)
+    return precision;
 #else
   (void)g;
-  return false;
 #endif
+  return std::nullopt;
 }
 }  // namespace
 
@@ -54,11 +89,48 @@ void set_conv_engine(ConvEngine engine) {
   current().store(engine);
 }
 
+std::string to_string(ConvPrecision precision) {
+  return precision == ConvPrecision::bf16 ? "bf16" : "fp32";
+}
+
+ConvPrecision parse_conv_precision(const std::string& text) {
+  if (text == "fp32") return ConvPrecision::fp32;
+  if (text == "bf16") return ConvPrecision::bf16;
+  throw ValueError("'" + text + "' is not a precision (fp32 or bf16)");
+}
+
+bool bf16_available() {
+#if VQG_WITH_ONEDNN
+  return kernels::onednn::bf16_available();
+#else
+  return false;
+#endif
+}
+
+ConvPrecision conv_precision() {
+  return current_precision().load();
+}
+
+ConvPrecision set_conv_precision(ConvPrecision precision) {
+  const ConvPrecision used = usable(precision);
+  current_precision().store(used);
+  return used;
+}
+
+ConvPrecisionScope::ConvPrecisionScope(ConvPrecision precision) : before_(conv_precision()) {
+  set_conv_precision(precision);
+}
+
+ConvPrecisionScope::~ConvPrecisionScope() {
+  current_precision().store(before_);
+}
+
 namespace kernels::dispatch {
 void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
              float* columns) {
 #if VQG_WITH_ONEDNN
-  if (on_onednn(g)) return onednn::forward(g, image, weight, bias, columns);
+  if (const auto precision = on_onednn(g))
+    return onednn::forward(g, image, weight, bias, columns, *precision);
 #endif
   kernels::forward(g, image, weight, bias, columns);
 }
@@ -66,7 +138,8 @@ void forward(const ConvGeometry& g, const float* image, const float* weight, con
 void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
                     float* image_grad) {
 #if VQG_WITH_ONEDNN
-  if (on_onednn(g)) return onednn::backward_image(g, column_grad, weight, image_grad);
+  if (const auto precision = on_onednn(g))
+    return onednn::backward_image(g, column_grad, weight, image_grad, *precision);
 #endif
   kernels::backward_image(g, column_grad, weight, image_grad);
 }
@@ -74,8 +147,9 @@ void backward_image(const ConvGeometry& g, const float* column_grad, const float
 void backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
                      float* weight_grad, float* bias_grad) {
 #if VQG_WITH_ONEDNN
-  if (on_onednn(g) && weight_grad != nullptr)
-    return onednn::backward_weight(g, image, column_grad, weight_grad, bias_grad);
+  const auto precision = on_onednn(g);
+  if (precision && weight_grad != nullptr)
+    return onednn::backward_weight(g, image, column_grad, weight_grad, bias_grad, *precision);
 #endif
   if (weight_grad != nullptr) kernels::backward_weight(g, image, column_grad, weight_grad);
   if (bias_grad != nullptr)

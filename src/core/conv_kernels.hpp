@@ -14,6 +14,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "vqgrasp/core/conv_engine.hpp"
+
 namespace vqgrasp::kernels {
 
 /// Called first in each kernel's parallel region: Eigen's GEMM inside a task then stays on its
@@ -141,18 +143,23 @@ void channel_sums(std::int64_t batch, std::int64_t channels, std::int64_t plane,
                   float* sums);
 
 /// The same three on oneDNN (conv_onednn.cpp; in builds with VQG_WITH_ONEDNN only), the weight
-/// gradient with the bias's (the column gradient's channel sums) when bias_grad is not null.
+/// gradient with the bias's (the column gradient's channel sums) when bias_grad is not null, in
+/// `precision` (bf16: the inputs rounded to bfloat16, the outputs and sums float32; only where
+/// bf16_available()).
 /// applies() is false where the image reaches a stride or more beyond the window's last tap,
 /// which oneDNN cannot describe (a transposed convolution's output_padding of stride + padding
 /// or more, possible where the dilation exceeds the stride).
 namespace onednn {
 bool applies(const ConvGeometry& g);
+/// The CPU, as oneDNN sees it, has AVX-512 BF16 (avx512_core_bf16 or later).
+bool bf16_available();
 void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
-             float* columns);
+             float* columns, ConvPrecision precision = ConvPrecision::fp32);
 void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
-                    float* image_grad);
+                    float* image_grad, ConvPrecision precision = ConvPrecision::fp32);
 void backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
-                     float* weight_grad, float* bias_grad);
+                     float* weight_grad, float* bias_grad,
+                     ConvPrecision precision = ConvPrecision::fp32);
 }  // namespace onednn
 
 /// The same three by direct loops with double accumulation: slow, obviously right.

@@ -1,8 +1,10 @@
 // conv2d's three passes on oneDNN in the geometry of conv_kernels.hpp: the forward, the input
 // gradient (oneDNN's backward data) and the weight gradient with the bias's beside it (backward
-// weights). Each pass's primitive is made once per geometry and thread count and kept, with the
-// reorders between the tensors' plain layouts (NCHW, OIHW) and the blocked ones oneDNN chooses
-// (format_tag::any); the blocked copies live in the library's storage cache for one call.
+// weights), in fp32 or bf16. Each pass's primitive is made once per geometry, precision and
+// thread count and kept, with the reorders between the tensors' plain float layouts (NCHW, OIHW)
+// and the blocked ones oneDNN chooses (format_tag::any; in bf16 the inputs' reorders round them
+// to bfloat16, the outputs and the bias stay float32); the blocked copies live in the library's
+// storage cache for one call.
 #include <omp.h>
 
 #include <array>
@@ -55,8 +57,8 @@ Dims dims_of(const ConvGeometry& g) {
            right(g.image_width, g.column_width, g.kernel_width)}};
 }
 
-memory::desc any(const memory::dims& d) {
-  return {d, memory::data_type::f32, memory::format_tag::any};
+memory::desc any(const memory::dims& d, memory::data_type type = memory::data_type::f32) {
+  return {d, type, memory::format_tag::any};
 }
 
 memory::desc plain(const memory::dims& d) {
@@ -64,14 +66,21 @@ memory::desc plain(const memory::dims& d) {
           d.size() == 4 ? memory::format_tag::nchw : memory::format_tag::a};
 }
 
-dnnl::convolution_forward::primitive_desc forward_desc(const Dims& d, bool bias) {
+// The type of the passes' inputs (image, weights, column gradient) in `precision`; their
+// outputs, and the bias, are float32 in both.
+memory::data_type input_type(ConvPrecision precision) {
+  return precision == ConvPrecision::bf16 ? memory::data_type::bf16 : memory::data_type::f32;
+}
+
+dnnl::convolution_forward::primitive_desc forward_desc(const Dims& d, bool bias,
+                                                       memory::data_type in) {
   const auto kind = dnnl::prop_kind::forward_training;
   const auto direct = dnnl::algorithm::convolution_direct;
   if (bias)
-    return {{kind, direct, any(d.image), any(d.weight), plain(d.bias), any(d.columns), d.strides,
-             d.dilates, d.pad_left, d.pad_right},
+    return {{kind, direct, any(d.image, in), any(d.weight, in), plain(d.bias), any(d.columns),
+             d.strides, d.dilates, d.pad_left, d.pad_right},
             cpu()};
-  return {{kind, direct, any(d.image), any(d.weight), any(d.columns), d.strides, d.dilates,
+  return {{kind, direct, any(d.image, in), any(d.weight, in), any(d.columns), d.strides, d.dilates,
            d.pad_left, d.pad_right},
           cpu()};
 }
@@ -106,12 +115,13 @@ enum class Pass : std::int64_t {
   backward_weight_bias
 };
 
-std::unique_ptr<Plan> make_plan(Pass pass, const ConvGeometry& g) {
+std::unique_ptr<Plan> make_plan(Pass pass, const ConvGeometry& g, ConvPrecision precision) {
   const bool bias = pass == Pass::forward_bias || pass == Pass::backward_weight_bias;
   const Dims d = dims_of(g);
+  const memory::data_type in = input_type(precision);
   auto plan = std::make_unique<Plan>();
   auto& ops = plan->operands;
-  const auto fwd = forward_desc(d, bias);
+  const auto fwd = forward_desc(d, bias, in);
   switch (pass) {
     case Pass::forward:
     case Pass::forward_bias:
@@ -123,7 +133,7 @@ std::unique_ptr<Plan> make_plan(Pass pass, const ConvGeometry& g) {
       break;
     case Pass::backward_image: {
       const dnnl::convolution_backward_data::primitive_desc bwd(
-          {dnnl::algorithm::convolution_direct, any(d.image), any(d.weight), any(d.columns),
+          {dnnl::algorithm::convolution_direct, any(d.image), any(d.weight, in), any(d.columns, in),
            d.strides, d.dilates, d.pad_left, d.pad_right},
           cpu(), fwd);
       plan->primitive = dnnl::convolution_backward_data(bwd);
@@ -137,12 +147,12 @@ std::unique_ptr<Plan> make_plan(Pass pass, const ConvGeometry& g) {
       const auto direct = dnnl::algorithm::convolution_direct;
       const dnnl::convolution_backward_weights::primitive_desc bwd =
           bias ? dnnl::convolution_backward_weights::primitive_desc(
-                     {direct, any(d.image), any(d.weight), plain(d.bias), any(d.columns), d.strides,
-                      d.dilates, d.pad_left, d.pad_right},
+                     {direct, any(d.image, in), any(d.weight), plain(d.bias), any(d.columns, in),
+                      d.strides, d.dilates, d.pad_left, d.pad_right},
                      cpu(), fwd)
                : dnnl::convolution_backward_weights::primitive_desc(
-                     {direct, any(d.image), any(d.weight), any(d.columns), d.strides, d.dilates,
-                      d.pad_left, d.pad_right},
+                     {direct, any(d.image, in), any(d.weight), any(d.columns, in), d.strides,
+                      d.dilates, d.pad_left, d.pad_right},
                      cpu(), fwd);
       plan->primitive = dnnl::convolution_backward_weights(bwd);
       ops.emplace_back(DNNL_ARG_SRC, false, plain(d.image), bwd.src_desc());
@@ -163,12 +173,14 @@ int call_threads() {
   return num_threads();
 }
 
-// The plan of (pass, geometry, thread count), made on first use and kept for the process.
-Plan& plan_for(Pass pass, const ConvGeometry& g) {
-  using Key = std::array<std::int64_t, 14>;
+// The plan of (pass, geometry, precision, thread count), made on first use and kept for the
+// process.
+Plan& plan_for(Pass pass, const ConvGeometry& g, ConvPrecision precision) {
+  using Key = std::array<std::int64_t, 15>;
   static std::mutex mutex;
   static std::map<Key, std::unique_ptr<Plan>> plans;
   const Key key{static_cast<std::int64_t>(pass),
+                static_cast<std::int64_t>(precision),
                 g.batch,
                 g.image_channels,
                 g.image_height,
@@ -184,7 +196,7 @@ Plan& plan_for(Pass pass, const ConvGeometry& g) {
                 call_threads()};
   const std::lock_guard<std::mutex> lock(mutex);
   std::unique_ptr<Plan>& plan = plans[key];
-  if (!plan) plan = make_plan(pass, g);
+  if (!plan) plan = make_plan(pass, g, precision);
   return *plan;
 }
 
@@ -203,7 +215,7 @@ void run(Plan& plan, const std::vector<const float*>& buffers) {
       arguments.emplace(op.argument, user);
       continue;
     }
-    blocked.emplace_back(op.inner.get_size() / sizeof(float));
+    blocked.emplace_back((op.inner.get_size() + sizeof(float) - 1) / sizeof(float));
     memory inner(op.inner, cpu(), blocked.back().data());
     if (op.output) {
       converted_outputs.emplace_back(inner, user);
@@ -228,26 +240,33 @@ bool applies(const ConvGeometry& g) {
          right_padding(g, g.image_width, g.column_width, g.kernel_width) + g.stride > 0;
 }
 
+bool bf16_available() {
+  const auto isa = static_cast<unsigned>(dnnl::get_effective_cpu_isa());
+  const auto bf16 = static_cast<unsigned>(dnnl::cpu_isa::avx512_core_bf16);
+  return (isa & bf16) == bf16;  // the ISAs are nested bit sets
+}
+
 void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
-             float* columns) {
+             float* columns, ConvPrecision precision) {
   if (bias == nullptr) {
-    run(plan_for(Pass::forward, g), {image, weight, columns});
+    run(plan_for(Pass::forward, g, precision), {image, weight, columns});
   } else {
-    run(plan_for(Pass::forward_bias, g), {image, weight, bias, columns});
+    run(plan_for(Pass::forward_bias, g, precision), {image, weight, bias, columns});
   }
 }
 
 void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
-                    float* image_grad) {
-  run(plan_for(Pass::backward_image, g), {column_grad, weight, image_grad});
+                    float* image_grad, ConvPrecision precision) {
+  run(plan_for(Pass::backward_image, g, precision), {column_grad, weight, image_grad});
 }
 
 void backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
-                     float* weight_grad, float* bias_grad) {
+                     float* weight_grad, float* bias_grad, ConvPrecision precision) {
   if (bias_grad == nullptr) {
-    run(plan_for(Pass::backward_weight, g), {image, column_grad, weight_grad});
+    run(plan_for(Pass::backward_weight, g, precision), {image, column_grad, weight_grad});
   } else {
-    run(plan_for(Pass::backward_weight_bias, g), {image, column_grad, weight_grad, bias_grad});
+    run(plan_for(Pass::backward_weight_bias, g, precision),
+        {image, column_grad, weight_grad, bias_grad});
   }
 }
 

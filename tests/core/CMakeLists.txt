@@ -1,7 +1,7 @@
 set(VQG_CORE_TEST_SOURCES test_allocator.cpp test_tensor.cpp test_random.cpp test_autograd.cpp
     test_gradcheck_ops.cpp test_conv_kernels.cpp test_profiler.cpp test_pytorch_parity.cpp)
 if(VQG_WITH_ONEDNN)
-  list(APPEND VQG_CORE_TEST_SOURCES test_conv_onednn.cpp)
+  list(APPEND VQG_CORE_TEST_SOURCES test_conv_onednn.cpp test_conv_bf16.cpp)
 endif()
 vqg_add_test(test_core
   SOURCES ${VQG_CORE_TEST_SOURCES}
@@ -18,4 +18,12 @@ if(VQG_WITH_ONEDNN)
   add_test(NAME core.own_conv_engine
            COMMAND test_core --gtest_filter=Gradcheck.Conv*:PytorchParity.*)
   set_tests_properties(core.own_conv_engine PROPERTIES ENVIRONMENT "VQG_CONV_ENGINE=own")
+endif()
+# bf16 on a CPU without AVX-512 BF16 (oneDNN held below it): fp32 in one line, the bf16 checks
+# skipped; and the precision VQG_PRECISION starts with.
+if(VQG_WITH_ONEDNN)
+  add_test(NAME core.bf16_fallback COMMAND test_core --gtest_filter=ConvBf16.*)
+  set_tests_properties(core.bf16_fallback PROPERTIES ENVIRONMENT "DNNL_MAX_CPU_ISA=AVX512_CORE")
+  add_test(NAME core.bf16_environment COMMAND test_core --gtest_filter=ConvBf16.StartsAs*)
+  set_tests_properties(core.bf16_environment PROPERTIES ENVIRONMENT "VQG_PRECISION=bf16")
 endif()

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "conv_geometries.hpp"
 #include "core/conv_kernels.hpp"
 #include "vqgrasp/core/conv.hpp"
 #include "vqgrasp/core/conv_engine.hpp"
@@ -17,62 +18,7 @@
 
 namespace vqgrasp::kernels {
 namespace {
-std::int64_t draw(Generator& gen, std::int64_t low, std::int64_t high) {  // in [low, high]
-  return low +
-         static_cast<std::int64_t>(gen.uniform_int(static_cast<std::uint64_t>(high - low + 1)));
-}
-
-std::vector<float> random_vector(std::int64_t n, Generator& gen) {
-  std::vector<float> v(static_cast<std::size_t>(n));
-  for (float& x : v) x = gen.uniform(-1.0f, 1.0f);
-  return v;
-}
-
-// A window (kernel 1-5 by 1-5, stride 1-3, dilation 1-4, padding 0-4), channels 1-33 and a batch
-// of 1-3, small enough for the naive loops; the image and column sizes are left to the caller.
-ConvGeometry random_window(Generator& gen) {
-  ConvGeometry g;
-  g.batch = draw(gen, 1, 3);
-  g.image_channels = draw(gen, 1, 33);
-  g.column_channels = draw(gen, 1, 33);
-  g.kernel_height = draw(gen, 1, 5);
-  g.kernel_width = draw(gen, 1, 5);
-  g.stride = draw(gen, 1, 3);
-  g.dilation = draw(gen, 1, 4);
-  g.padding = draw(gen, 0, 4);
-  return g;
-}
-
-// conv2d's geometry: an odd or even image of 1-25 pixels a side, the columns as conv2d sizes
-// them (the window's last stride may leave image rows unread).
-bool conv2d_geometry(Generator& gen, ConvGeometry& g) {
-  g = random_window(gen);
-  g.image_height = draw(gen, 1, 25);
-  g.image_width = draw(gen, 1, 25);
-  const auto columns = [&](std::int64_t size, std::int64_t k) {
-    return (size + 2 * g.padding - g.dilation * (k - 1) - 1) / g.stride + 1;
-  };
-  if (g.image_height + 2 * g.padding < g.dilation * (g.kernel_height - 1) + 1) return false;
-  if (g.image_width + 2 * g.padding < g.dilation * (g.kernel_width - 1) + 1) return false;
-  g.column_height = columns(g.image_height, g.kernel_height);
-  g.column_width = columns(g.image_width, g.kernel_width);
-  return true;
-}
-
-// conv_transpose2d's geometry: columns (its input) of 1-12 a side, the image (its output) as
-// conv_transpose2d sizes it with an output_padding below the stride or the dilation.
-bool transposed_geometry(Generator& gen, ConvGeometry& g) {
-  g = random_window(gen);
-  g.column_height = draw(gen, 1, 12);
-  g.column_width = draw(gen, 1, 12);
-  const std::int64_t output_padding = draw(gen, 0, std::max(g.stride, g.dilation) - 1);
-  const auto image = [&](std::int64_t columns, std::int64_t k) {
-    return (columns - 1) * g.stride - 2 * g.padding + g.dilation * (k - 1) + output_padding + 1;
-  };
-  g.image_height = image(g.column_height, g.kernel_height);
-  g.image_width = image(g.column_width, g.kernel_width);
-  return g.image_height >= 1 && g.image_width >= 1;
-}
+using namespace conv_testing;
 
 // Within float rounding of a sum of a few thousand terms of size 1.
 void expect_close(const std::vector<float>& got, const std::vector<double>& want,
@@ -80,10 +26,6 @@ void expect_close(const std::vector<float>& got, const std::vector<double>& want
   ASSERT_EQ(got.size(), want.size()) << what;
   for (std::size_t i = 0; i < got.size(); ++i)
     ASSERT_NEAR(got[i], want[i], 2e-4 * (1.0 + std::fabs(want[i]))) << what << " element " << i;
-}
-
-std::vector<double> as_double(const std::vector<float>& v) {
-  return {v.begin(), v.end()};
 }
 
 // oneDNN's three passes (the weight gradient with the bias's) against the reference kernels and
@@ -130,27 +72,6 @@ void check_against_reference(const ConvGeometry& g, std::uint64_t seed, const st
   set_num_threads(0);
 }
 
-std::string describe(const ConvGeometry& g) {
-  const auto s = [](std::int64_t v) { return std::to_string(v); };
-  return "batch " + s(g.batch) + ", image " + s(g.image_channels) + "x" + s(g.image_height) + "x" +
-         s(g.image_width) + ", columns " + s(g.column_channels) + "x" + s(g.column_height) + "x" +
-         s(g.column_width) + ", kernel " + s(g.kernel_height) + "x" + s(g.kernel_width) +
-         ", stride " + s(g.stride) + ", padding " + s(g.padding) + ", dilation " + s(g.dilation);
-}
-
-// Draws geometries with `make` until `count` fit the naive loops' budget and checks each.
-template <typename Make>
-void check_random_geometries(Make make, int count, std::uint64_t seed) {
-  Generator gen(seed);
-  int checked = 0;
-  while (checked < count) {
-    ConvGeometry g;
-    if (!make(gen, g) || g.macs() > 4e5 || !onednn::applies(g)) continue;
-    check_against_reference(g, seed + static_cast<std::uint64_t>(checked), describe(g));
-    if (testing::Test::HasFatalFailure()) return;
-    ++checked;
-  }
-}
 }  // namespace
 
 // oneDNN takes every conv2d geometry, and a transposed one only where the output_padding is
@@ -175,31 +96,17 @@ TEST(ConvOneDnn, AppliesWhereTheImageEndsWithinAStrideOfTheWindow) {
 }
 
 TEST(ConvOneDnn, Conv2dGeometriesMatchTheReference) {
-  check_random_geometries(conv2d_geometry, 60, 11);
+  check_random_geometries(conv2d_geometry, 60, 11, check_against_reference);
 }
 
 TEST(ConvOneDnn, TransposedGeometriesMatchTheReference) {
-  check_random_geometries(transposed_geometry, 60, 12);
+  check_random_geometries(transposed_geometry, 60, 12, check_against_reference);
 }
 
-// GGCNN2's first layer shape and a 16-channel blocked one, larger than the random ones, where
-// oneDNN takes its JIT kernels and blocked layouts rather than its reference ones.
+// Layers larger than the random ones, where oneDNN takes its JIT kernels and blocked layouts.
 TEST(ConvOneDnn, ModelSizedLayersMatchTheReference) {
-  ConvGeometry first;
-  first.batch = 2;
-  first.image_channels = 3;
-  first.column_channels = 16;
-  first.image_height = first.image_width = first.column_height = first.column_width = 40;
-  first.kernel_height = first.kernel_width = 11;
-  first.padding = 5;
-  check_against_reference(first, 21, "11x11 3 to 16");
-  ConvGeometry dilated = first;
-  dilated.image_channels = dilated.column_channels = 32;
-  dilated.image_height = dilated.image_width = dilated.column_height = dilated.column_width = 19;
-  dilated.kernel_height = dilated.kernel_width = 5;
-  dilated.dilation = 4;
-  dilated.padding = 8;
-  check_against_reference(dilated, 22, "5x5 dilation 4, 32 to 32");
+  check_against_reference(first_layer(), 21, "11x11 3 to 16");
+  check_against_reference(dilated_layer(), 22, "5x5 dilation 4, 32 to 32");
 }
 }  // namespace vqgrasp::kernels
 
