@@ -11,6 +11,7 @@
 #include "dataset_cli.hpp"
 #include "detection_cli.hpp"
 #include "tool_app.hpp"
+#include "vqgrasp/core/conv_engine.hpp"
 #include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/rectangle_file.hpp"
 #include "vqgrasp/data/split_spec.hpp"
@@ -106,8 +107,11 @@ int main(int argc, char** argv) {
   app.add_option("--write-calibrated", calibrated_out,
                  "write a copy of --checkpoint whose width calibration makes the median opening "
                  "ratio on these images 1 (calibrate a released network on labelled images)");
+  std::string precision;
+  tools::add_precision_option(app, precision);
   app.add_flag("--json", json, "print one JSON object on stdout");
   return tools::run_tool(app, argc, argv, [&] {
+    if (!precision.empty()) set_conv_precision(parse_conv_precision(precision));
     const data::GraspDataset dataset = tools::open_dataset(
         data_dir.empty() ? data::default_dataset() : fs::path(data_dir), dataset_args);
     grasp::MetricOptions options;

@@ -8,6 +8,7 @@
 
 #include "detection_cli.hpp"
 #include "tool_app.hpp"
+#include "vqgrasp/core/conv_engine.hpp"
 #include "vqgrasp/data/jacquard.hpp"
 #include "vqgrasp/detect/detection_window.hpp"
 #include "vqgrasp/grasp/grasp_report.hpp"
@@ -32,8 +33,11 @@ int main(int argc, char** argv) {
                  "jacquard: look at the whole image; cornell: the crop about its centre "
                  "(default: jacquard for a file named <n>_<object>_RGB.png)")
       ->check(CLI::IsMember({"cornell", "jacquard"}));
+  std::string precision;
+  tools::add_precision_option(app, precision);
   app.add_flag("--json", json, "print one JSON object on stdout");
   return tools::run_tool(app, argc, argv, [&] {
+    if (!precision.empty()) set_conv_precision(parse_conv_precision(precision));
     detect::DetectorOptions options;
     options.peaks.max_peaks = count;
     const detect::GraspDetector detector(tools::checkpoint_file(args.checkpoint), options);

@@ -144,6 +144,7 @@ int main(int argc, char** argv) {
       std::cerr << "train_rggcnn2: " << options.model << " on " << parts.train.size()
                 << " training images (" << dataset.incomplete().size()
                 << " incomplete samples skipped), labelled ratio " << options.labelled_ratio
+                << (options.precision == ConvPrecision::bf16 ? ", convolutions in bf16" : "")
                 << (resume_dir.empty() ? "" : ", resumed from " + resume_dir)
                 << (ranks.size() > 1
                         ? ", data-parallel over " + std::to_string(ranks.size()) + " ranks"

@@ -47,8 +47,9 @@ std::string options_json(const TrainOptions& o) {
          {"seed", o.seed},
          {"pretrained", o.pretrained.string()},
          {"pretrain_only", o.pretrain_only}};
-  // Only when given, so that the options of runs from before it read back the same.
+  // Only when given (and bf16), so that the options of runs from before them read back the same.
   if (!o.init.empty()) j["init"] = o.init.string();
+  if (o.precision != ConvPrecision::fp32) j["precision"] = to_string(o.precision);
   return j.dump();
 }
 
@@ -89,6 +90,15 @@ TrainOptions options_from_json(const std::string& text, const std::string& sourc
     o.pretrained = get<std::string>(j, "pretrained");
     o.pretrain_only = get<bool>(j, "pretrain_only");
     if (j.contains("init")) o.init = get<std::string>(j, "init");
+    // Absent: fp32 (and every run from before the option).
+    if (j.contains("precision")) {
+      const std::string precision = get<std::string>(j, "precision");
+      try {
+        o.precision = parse_conv_precision(precision);
+      } catch (const ValueError& e) {
+        throw ValueError(std::string("'precision': ") + e.what());
+      }
+    }
     return o;
   } catch (const json::exception& e) {
     throw ValueError(source + ": the training options are not readable: " + e.what());

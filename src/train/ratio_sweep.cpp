@@ -608,6 +608,7 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
       json::parse(options.train.model_options.empty() ? "{}" : options.train.model_options);
   const json vqvae_options = base_options.value("vqvae", json::object());
   fs::create_directories(out);
+  const ConvPrecisionScope precision(options.train.precision);  // the cells' scoring too
   const auto rank = static_cast<std::size_t>(ranks.rank());
   const auto rank_count = static_cast<std::size_t>(ranks.size());
   const std::string who = ranks.size() > 1 ? "sweep rank " + std::to_string(rank) : "sweep";

@@ -141,6 +141,7 @@ std::string run_summary_json(const TrainingRun& run, const TrainOptions& options
   return nlohmann::json{{"checkpoint", checkpoint.string()},
                         {"model", options.model},
                         {"labelled_ratio", options.labelled_ratio},
+                        {"precision", to_string(options.precision)},
                         {"labelled_images", run.partition.labelled.size()},
                         {"unlabelled_images", run.partition.unlabelled.size()},
                         {"held_out_images", held_out_images},

@@ -222,7 +222,8 @@ void write_report(const fs::path& out, const std::string& stem, Scores scores,
         std::to_string(t.sample.crop.output_size > 0 ? t.sample.crop.output_size
                                                      : t.sample.crop.crop_size) +
         (t.sample.crop.random_rotate ? ", augmented" : "") + ", learning rate schedule " +
-        t.lr_schedule.to_string() + ", width loss " + to_string(t.width_loss) + ".\n\n";
+        t.lr_schedule.to_string() + ", width loss " + to_string(t.width_loss) +
+        (t.precision == ConvPrecision::bf16 ? ", convolutions in bf16" : "") + ".\n\n";
   const bool several = options.seeds > 1;
   md += several
             ? "Cells: mean ± sd over " + std::to_string(options.seeds) +

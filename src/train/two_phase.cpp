@@ -338,6 +338,7 @@ TrainingRun run_training(const data::GraspDataset& dataset, const std::vector<st
     throw ValueError("train: '" + options.model +
                      "' starts phase 2 from a pretrained VQ-VAE (--pretrained), not from the "
                      "weights of an initial checkpoint");
+  const ConvPrecisionScope precision(options.precision);
   TrainingRun run;
   const auto held = static_cast<std::size_t>(
       std::lround(options.validation_share * static_cast<double>(train.size())));

@@ -1,5 +1,6 @@
 // The training flags train_rggcnn2 and sweep_ratios share: what --augment and --zoom-min put
-// into the training options, and the range --zoom-min is held to.
+// into the training options, and the range --zoom-min is held to; what --precision puts there
+// and the values it refuses.
 #include <gtest/gtest.h>
 
 #include <CLI/CLI.hpp>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "training_flags.hpp"
+#include "vqgrasp/core/conv_engine.hpp"
 
 namespace vqgrasp::tools {
 namespace {
@@ -41,6 +43,35 @@ TEST(TrainingFlags, AugmentZoomsByDefaultAsGgcnnAndZoomMinNarrowsIt) {
 TEST(TrainingFlags, ZoomMinOutsideItsRangeIsAUsageError) {
   for (const char* bad : {"0", "1.5", "-0.5", "abc"})
     EXPECT_THROW(parse({"--augment", "--zoom-min", bad}), CLI::ParseError) << bad;
+}
+
+// The precision in effect by default (VQG_PRECISION's, else fp32); bf16 where the CPU has it
+// (else fp32, which the run then records); the options carry the precision put in effect.
+TEST(TrainingFlags, PrecisionIsTheOneInEffectUnlessAskedForAndBf16OnlyWhereItRuns) {
+  const ConvPrecision before = conv_precision();
+  EXPECT_EQ(parse({}).precision, before);
+  EXPECT_EQ(parse({"--precision", "fp32"}).precision, ConvPrecision::fp32);
+  EXPECT_EQ(conv_precision(), ConvPrecision::fp32);
+  EXPECT_EQ(parse({}).precision, ConvPrecision::fp32);
+  const train::TrainOptions bf16 = parse({"--precision", "bf16"});
+  EXPECT_EQ(bf16.precision, bf16_available() ? ConvPrecision::bf16 : ConvPrecision::fp32);
+  EXPECT_EQ(conv_precision(), bf16.precision);
+  EXPECT_EQ(parse({}).precision, bf16.precision);
+  set_conv_precision(before);
+}
+
+TEST(TrainingFlags, AnUnknownPrecisionIsRefusedNamingTheFlagAndTheChoices) {
+  for (const char* bad : {"fp16", "BF16", ""}) {
+    try {
+      parse({"--precision", bad});
+      ADD_FAILURE() << "--precision '" << bad << "' was taken";
+    } catch (const CLI::ParseError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find("--precision"), std::string::npos) << message;
+      EXPECT_NE(message.find("fp32"), std::string::npos) << message;
+      EXPECT_NE(message.find("bf16"), std::string::npos) << message;
+    }
+  }
 }
 
 }  // namespace

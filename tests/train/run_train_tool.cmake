@@ -3,7 +3,8 @@
 # exits 2. Then, as a user would: a run stopped after its first epoch and resumed with --resume
 # (other options refused with it); GGCNN2 trained with --crop 200 --size 224 and with --input
 # depth, each evaluated by evaluate_iou with no flags (the preprocessing comes from the checkpoint;
-# a contradicting --size is a usage error).
+# a contradicting --size is a usage error). Last, --precision bf16 through a run, its resumption
+# and evaluate_iou, and a bad --precision refused.
 include(${CMAKE_CURRENT_LIST_DIR}/synthetic_data.cmake)
 make_synthetic_data(${WORK_DIR}/data 6 2)
 execute_process(COMMAND ${TRAIN} --data ${WORK_DIR}/data --split all --labelled-ratio 0.5
@@ -90,3 +91,35 @@ run_step(2 ${EVALUATE} --data ${WORK_DIR}/data --checkpoint ${WORK_DIR}/crop --s
 if(NOT step_err MATCHES "trained with input_size 224, not 300")
   message(FATAL_ERROR "a contradicting --size: ${step_err}")
 endif()
+
+# --precision: bf16 where the CPU has it (the report and the checkpoint say so, evaluate_iou
+# scores in it), else fp32 in one line (recorded as fp32); kept on --resume; another value
+# refused naming the choices.
+run_step(0 ${TRAIN} --data ${WORK_DIR}/data --split image --model ggcnn2 --epochs 2 --batch 3
+         --crop 240 --size 64 --workers 1 --stop-after 1 --precision bf16 --json
+         --out ${WORK_DIR}/bf16)
+string(JSON precision GET "${step_out}" precision)
+string(REGEX MATCHALL "bf16 asked for, but [^\n]*run in fp32" fallback "${step_err}")
+list(LENGTH fallback fallback_lines)
+if(NOT (precision STREQUAL "bf16" AND fallback_lines EQUAL 0)
+   AND NOT (precision STREQUAL "fp32" AND fallback_lines EQUAL 1))
+  message(FATAL_ERROR "--precision bf16: precision ${precision}, ${fallback_lines} fallback "
+                      "lines: ${step_err}")
+endif()
+run_step(2 ${TRAIN} --resume ${WORK_DIR}/bf16 --precision fp32)
+if(NOT step_err MATCHES "--precision cannot be given with --resume")
+  message(FATAL_ERROR "--precision with --resume: ${step_err}")
+endif()
+run_step(0 ${TRAIN} --resume ${WORK_DIR}/bf16 --json)
+string(JSON resumed_precision GET "${step_out}" precision)
+if(NOT resumed_precision STREQUAL precision)
+  message(FATAL_ERROR "resumed in ${resumed_precision}, not ${precision}: ${step_out}")
+endif()
+run_step(0 ${EVALUATE} --data ${WORK_DIR}/data --checkpoint ${WORK_DIR}/bf16 --precision bf16
+         --json)
+foreach(tool ${TRAIN} ${EVALUATE})
+  run_step(2 ${tool} --precision fp16)
+  if(NOT step_err MATCHES "--precision: fp16 not in {fp32,bf16}")
+    message(FATAL_ERROR "--precision fp16: ${step_err}")
+  endif()
+endforeach()

@@ -60,6 +60,7 @@ TEST(TrainOptionsJson, EveryFieldReadsBack) {
   o.pretrained = "runs/p/vqvae.safetensors";
   o.pretrain_only = true;
   o.init = "runs/g/best.safetensors";
+  o.precision = ConvPrecision::bf16;
   const std::string text = options_json(o);
   const TrainOptions back = options_from_json(text, "x");
   EXPECT_EQ(options_json(back), text);
@@ -71,9 +72,14 @@ TEST(TrainOptionsJson, EveryFieldReadsBack) {
   EXPECT_EQ(back.pretrained, o.pretrained);
   EXPECT_TRUE(back.match_decoder_scale);
   EXPECT_EQ(back.init, o.init);
+  EXPECT_EQ(back.precision, ConvPrecision::bf16);
   // Without --init the options say nothing of it, as those written before it existed.
   o.init.clear();
   EXPECT_FALSE(nlohmann::json::parse(options_json(o)).contains("init"));
+  // fp32 likewise says nothing, as the runs before the option (all fp32) did.
+  o.precision = ConvPrecision::fp32;
+  EXPECT_FALSE(nlohmann::json::parse(options_json(o)).contains("precision"));
+  EXPECT_EQ(options_from_json(options_json(o), "x").precision, ConvPrecision::fp32);
   // A run folder written before the option existed had the plain re-initialisation.
   nlohmann::json older = nlohmann::json::parse(text);
   older.erase("match_decoder_scale");
@@ -102,6 +108,7 @@ TEST(TrainOptionsJson, EveryFieldReadsBack) {
   for (const char* bad : {"1e300", "2.5", "4294967296", "true"}) refused("batch_size", bad);
   refused("seed", "-1");
   refused("grasp_batches_per_epoch", "-3");
+  refused("precision", "\"fp16\"");
 }
 
 }  // namespace vqgrasp::train

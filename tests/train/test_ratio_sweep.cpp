@@ -155,6 +155,10 @@ TEST_F(CrossValidatedSweep, ScoresEveryImageOncePerCellAndPairsThem) {
   more_epochs.train.grasp_epochs = 2;
   expect_refused(more_epochs, cell_folder(out, "ggcnn2", 0.5, 1, 1) / "result.json",
                  "grasp_epochs");
+  // Nor are an fp32 sweep's cells read back as bf16 ones (a precision the options then record).
+  SweepOptions bf16 = options;
+  bf16.train.precision = ConvPrecision::bf16;
+  expect_refused(bf16, cell_folder(out, "ggcnn2", 0.5, 1, 1) / "result.json", "precision");
   SweepOptions more_workers = options;
   more_workers.train.workers = options.train.workers + 1;
   EXPECT_EQ(run_sweep(dataset, folds, more_workers, out).cells.size(), result.cells.size());

@@ -19,6 +19,7 @@
 #include "vqgrasp/models/factory.hpp"
 #include "vqgrasp/support/error.hpp"
 #include "vqgrasp/train/report.hpp"
+#include "vqgrasp/train/run_folder.hpp"
 #include "vqgrasp/train/two_phase.hpp"
 
 namespace vqgrasp::train {
@@ -305,4 +306,53 @@ TEST(TwoPhase, PhaseOneKeepsTheCodebookInUse) {
   EXPECT_LT(without, with / 2) << "with the remedies: " << with;
 }
 
+}  // namespace vqgrasp::train
+
+namespace vqgrasp::train {
+namespace {
+using Bf16Training = OneThreadTest;
+
+std::vector<double> epoch_losses(const TrainingRun& run) {
+  std::vector<double> losses;
+  for (const EpochRecord& r : run.history) losses.push_back(r.mean_loss);
+  return losses;
+}
+}  // namespace
+
+// A bf16 run's loss falls as the fp32 run's does (GGCNN2, 24 steps: the first epoch's mean within
+// 2 % of fp32's, the last within 25 %, each below a fifth of its first), its weights end elsewhere
+// (bf16 ran), its checkpoint records the precision and the training leaves the process's
+// precision as it found it; resumed after an epoch, it keeps bf16 and ends on the weights of an
+// uninterrupted bf16 run.
+TEST_F(Bf16Training, FallsLikeFp32AndIsRecordedAndKeptOnResume) {
+  if (!bf16_available()) GTEST_SKIP() << "this CPU has no AVX-512 BF16 instructions";
+  TrainOptions o = small_options();
+  o.model = "ggcnn2";
+  o.labelled_ratio = 1;
+  o.grasp_batches_per_epoch = 4;  // 24 steps
+  const TrainingRun fp32 = train_two_phase(small_dataset(), {0, 1, 2, 3, 4, 5, 6, 7}, o);
+  o.precision = ConvPrecision::bf16;
+  const TrainingRun bf16 = train_two_phase(small_dataset(), {0, 1, 2, 3, 4, 5, 6, 7}, o);
+  EXPECT_EQ(conv_precision(), ConvPrecision::fp32);
+  const std::vector<double> want = epoch_losses(fp32), got = epoch_losses(bf16);
+  ASSERT_EQ(got.size(), want.size());
+  // The first epoch's steps barely part (0.2 % measured); later the two trajectories wander
+  // apart, as runs of a steep descent do, and meet again at the end (9 % measured, both 8 times
+  // below their start).
+  EXPECT_NEAR(got.front(), want.front(), 0.02 * want.front());
+  EXPECT_NEAR(got.back(), want.back(), 0.25 * want.back());
+  EXPECT_LT(got.back(), 0.2 * got.front());
+  EXPECT_LT(want.back(), 0.2 * want.front());
+  EXPECT_NE(values_of(*bf16.model), values_of(*fp32.model));
+
+  const auto dir = testing::process_scratch_folder() / "bf16_run";
+  RunOutput output;
+  output.dir = dir;
+  output.stop_after_epochs = 2;
+  EXPECT_FALSE(train_two_phase(small_dataset(), {0, 1, 2, 3, 4, 5, 6, 7}, o, output).finished);
+  EXPECT_EQ(read_run(dir).options.precision, ConvPrecision::bf16);
+  output.stop_after_epochs = 0;
+  const TrainingRun resumed = resume_two_phase(small_dataset(), {0, 1, 2, 3, 4, 5, 6, 7}, output);
+  EXPECT_EQ(values_of(*resumed.model), values_of(*bf16.model));
+}
 }  // namespace vqgrasp::train

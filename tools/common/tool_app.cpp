@@ -115,6 +115,15 @@ NewOutputFolder::~NewOutputFolder() {
   if (!error) std::filesystem::remove_all(created_, error);
 }
 
+CLI::Option* add_precision_option(CLI::App& app, std::string& text) {
+  return app
+      .add_option("--precision", text,
+                  "the convolutions' precision: fp32, or bf16 (mixed: bf16 inputs, fp32 sums, "
+                  "weights and checkpoints; on a CPU without AVX-512 BF16 it says so and runs "
+                  "fp32); default: VQG_PRECISION, else fp32")
+      ->check(CLI::IsMember({"fp32", "bf16"}));
+}
+
 std::vector<double> parse_number_list(const std::string& text, const std::string& option,
                                       std::size_t count) {
   std::vector<double> values;

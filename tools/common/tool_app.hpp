@@ -36,6 +36,10 @@ inline CLI::Range at_least(int low) {
   return CLI::Range(low, 1 << 30);
 }
 
+/// Adds --precision (fp32 or bf16: the number format of the convolutions' inputs,
+/// vqgrasp::ConvPrecision; default VQG_PRECISION's, else fp32), its text into `text`.
+CLI::Option* add_precision_option(CLI::App& app, std::string& text);
+
 /// Parses "a,b,c" into finite numbers (negative values allowed), requiring `count` of them when
 /// count > 0. Throws UsageError naming `option` on a bad token, NaN or infinity.
 std::vector<double> parse_number_list(const std::string& text, const std::string& option,

@@ -3,6 +3,7 @@
 
 #include "tool_app.hpp"
 
+#include "vqgrasp/core/conv_engine.hpp"
 #include "vqgrasp/data/inputs.hpp"
 #include "vqgrasp/data/split_spec.hpp"
 #include "vqgrasp/support/error.hpp"
@@ -55,6 +56,7 @@ std::vector<CLI::Option*> add_training_flags(CLI::App& app, train::TrainOptions&
                      "stop phase 2 once this many epochs in a row have not raised the best "
                      "validation accuracy (default 0: run every epoch)")
           ->check(at_least(0)),
+      add_precision_option(app, flags.precision),
   };
 }
 
@@ -71,6 +73,9 @@ void apply_training_flags(const TrainingFlags& flags, train::TrainOptions& optio
   options.sample.input = data::parse_input_kind(flags.input);
   options.width_loss = train::parse_width_loss(flags.width_loss);
   options.sample.crop.random_rotate = options.sample.crop.random_zoom = flags.augment;
+  options.precision = flags.precision.empty()
+                          ? conv_precision()
+                          : set_conv_precision(parse_conv_precision(flags.precision));
   try {
     options.lr_schedule = train::LrSchedule::parse(flags.lr_schedule);
   } catch (const ValueError& e) {

@@ -1,6 +1,7 @@
 // The command-line options that define how a run trains, shared by train_rggcnn2 and
 // sweep_ratios: epochs, batches, learning rates and their schedule, crop and size, input kind,
-// augmentation, loader threads, validation share, width loss, early stopping and model options.
+// augmentation, loader threads, validation share, width loss, early stopping, model options and
+// the convolutions' precision.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -19,6 +20,7 @@ struct TrainingFlags {
   std::string input = "rgb";
   std::string lr_schedule = "constant";
   std::string width_loss = "every-pixel";
+  std::string precision;  ///< "": the precision in effect (VQG_PRECISION's, else fp32)
   bool augment = false;
 };
 
@@ -30,7 +32,9 @@ std::vector<CLI::Option*> add_training_flags(CLI::App& app, train::TrainOptions&
 /// The split a --split names over `dataset`; UsageError when it is malformed.
 data::Split split_for_flag(const data::GraspDataset& dataset, const std::string& spec);
 
-/// Moves the text-valued flags into `options`; UsageError for a bad --lr-schedule.
+/// Moves the text-valued flags into `options`; UsageError for a bad --lr-schedule. The precision
+/// is the one in effect after --precision (set_conv_precision: fp32 for bf16 on a CPU without
+/// it, said in one line), so that the run records the precision it trains in.
 void apply_training_flags(const TrainingFlags& flags, train::TrainOptions& options);
 
 }  // namespace vqgrasp::tools

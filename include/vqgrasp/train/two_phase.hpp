@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "vqgrasp/core/conv_engine.hpp"
 #include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/sample_prep.hpp"
 #include "vqgrasp/data/splits.hpp"
@@ -73,6 +74,10 @@ struct TrainOptions {
   /// for a cascade (whose phase 2 starts from --pretrained), FileError naming the file when its
   /// weights do not fit the model.
   std::filesystem::path init;
+  /// The convolutions' precision while the run trains and validates (set_conv_precision: bf16
+  /// falls back to fp32, in one line, on a CPU without AVX-512 BF16); the weights, optimiser
+  /// state, losses, codebook and checkpoints are float32 in both.
+  ConvPrecision precision = ConvPrecision::fp32;
 };
 
 /// Named figures of one batch (or their means over an epoch): the loss's parts, and in phase 1
