@@ -1,5 +1,6 @@
 // What the oneDNN convolution tests share: random conv2d and conv_transpose2d geometries small
-// enough for the naive reference loops, random buffers, and a geometry's description.
+// enough for the naive reference loops, random buffers, a geometry's description, and an op's
+// output with its gradients through autograd.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 
 #include "core/conv_kernels.hpp"
 #include "vqgrasp/core/random.hpp"
+#include "vqgrasp/core/tensor.hpp"
 
 namespace vqgrasp::kernels::conv_testing {
 
@@ -118,6 +120,27 @@ inline ConvGeometry dilated_layer() {
   g.kernel_height = g.kernel_width = 5;
   g.dilation = 4;
   g.padding = 8;
+  return g;
+}
+
+struct Gradients {
+  std::vector<float> out, x, weight, bias;
+};
+
+// The output of op(x, w, b) and the gradients of sum(out * probe), a fixed random probe, with the
+// weight frozen when `train_weight` is off (the bias's gradient then comes without the weight's,
+// and `weight` stays empty).
+template <typename Op>
+Gradients op_gradients(Op op, const Tensor& x, const Tensor& w, const Tensor& b,
+                       bool train_weight = true) {
+  Tensor xl = x.clone().set_requires_grad(true), wl = w.clone().set_requires_grad(train_weight),
+         bl = b.clone().set_requires_grad(true);
+  Tensor out = op(xl, wl, bl);
+  Generator gen(7);
+  Tensor probe = Tensor::uniform(out.shape(), -1.0f, 1.0f, gen);
+  out.backward(probe);
+  Gradients g{out.to_vector(), xl.grad().to_vector(), {}, bl.grad().to_vector()};
+  if (train_weight) g.weight = wl.grad().to_vector();
   return g;
 }
 

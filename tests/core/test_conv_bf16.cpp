@@ -189,20 +189,13 @@ TEST(ConvBf16, ModelSizedLayersMatchTheReferenceWithinBf16Rounding) {
 
 namespace vqgrasp {
 namespace {
-struct Pass {
-  std::vector<float> out, x, weight, bias;
-};
+using kernels::conv_testing::Gradients;
 
-// The output of `op` and the gradients of sum(out * probe) in `precision`.
+// op's output and gradients in `precision` (conv_testing::op_gradients).
 template <typename Op>
-Pass run(ConvPrecision precision, Op op, const Tensor& x, const Tensor& w, const Tensor& b) {
+Gradients run(ConvPrecision precision, Op op, const Tensor& x, const Tensor& w, const Tensor& b) {
   const ConvPrecisionScope scope(precision);
-  Tensor xl = x.clone().set_requires_grad(true), wl = w.clone().set_requires_grad(true),
-         bl = b.clone().set_requires_grad(true);
-  Tensor out = op(xl, wl, bl);
-  Generator gen(7);
-  out.backward(Tensor::uniform(out.shape(), -1.0f, 1.0f, gen));
-  return {out.to_vector(), xl.grad().to_vector(), wl.grad().to_vector(), bl.grad().to_vector()};
+  return kernels::conv_testing::op_gradients(op, x, w, b);
 }
 
 // Within bf16's rounding of an output's terms (2u + u^2 of S, their magnitudes' sum, which is at
@@ -225,8 +218,8 @@ double expect_bf16_near(const std::vector<float>& bf16, const std::vector<float>
 template <typename Op>
 void expect_bf16_ops(Op op, const Tensor& x, const Tensor& w, const Tensor& b, double terms,
                      double sums, const std::string& what) {
-  const Pass fp32 = run(ConvPrecision::fp32, op, x, w, b);
-  const Pass bf16 = run(ConvPrecision::bf16, op, x, w, b);
+  const Gradients fp32 = run(ConvPrecision::fp32, op, x, w, b);
+  const Gradients bf16 = run(ConvPrecision::bf16, op, x, w, b);
   // bf16 ran: the output is off the float one by far more than float rounding (~1e-7 terms).
   EXPECT_GT(expect_bf16_near(bf16.out, fp32.out, terms, what + ": output"), 1e-5 * terms)
       << what << ": the output is fp32's to float rounding";

@@ -112,25 +112,14 @@ TEST(ConvOneDnn, ModelSizedLayersMatchTheReference) {
 
 namespace vqgrasp {
 namespace {
-struct Gradients {
-  std::vector<float> out, x, weight, bias;
-};
+using kernels::conv_testing::Gradients;
 
-// out and the gradients of sum(out * probe) on the engine given, with the weight frozen when
-// `train_weight` is off (the bias's gradient then comes without the weight's).
+// op's output and gradients on the engine given (conv_testing::op_gradients).
 template <typename Op>
 Gradients run(ConvEngine engine, Op op, const Tensor& x, const Tensor& w, const Tensor& b,
               bool train_weight) {
   set_conv_engine(engine);
-  Tensor xl = x.clone().set_requires_grad(true), wl = w.clone().set_requires_grad(train_weight),
-         bl = b.clone().set_requires_grad(true);
-  Tensor out = op(xl, wl, bl);
-  Generator gen(7);
-  Tensor probe = Tensor::uniform(out.shape(), -1.0f, 1.0f, gen);
-  out.backward(probe);
-  Gradients g{out.to_vector(), xl.grad().to_vector(), {}, bl.grad().to_vector()};
-  if (train_weight) g.weight = wl.grad().to_vector();
-  return g;
+  return kernels::conv_testing::op_gradients(op, x, w, b, train_weight);
 }
 
 void expect_same(const std::vector<float>& a, const std::vector<float>& b,
