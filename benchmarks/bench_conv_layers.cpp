@@ -6,9 +6,16 @@
 // fraction of the machine's Eigen float matrix-multiply rate, measured first in the same run (a
 // 2048^3 product at the same thread count). Each pass also by the kernels conv2d dispatches to
 // (`_own`) and, in builds with VQG_WITH_ONEDNN, by oneDNN (`_onednn`, its reorders to and from
-// the blocked layouts included, as conv2d pays them), for an A/B of the engines:
+// the blocked layouts included, as conv2d pays them) and, on a CPU with AVX-512 BF16, by oneDNN
+// in bf16 (`_bf16`: the reorders that round the inputs to bfloat16 included), for an A/B of the
+// engines and precisions:
 //
-//   build/bin/bench_conv_layers --benchmark_filter='_own/|_onednn/'
+//   build/bin/bench_conv_layers --benchmark_filter='_own/|_onednn/|_bf16/'
+//
+// and the same engines alternating within each iteration on issue 41's layers (`engines_`: each
+// engine's GFLOP/s and speed-up over the own kernels, fair on a busy machine):
+//
+//   VQG_THREADS=1 build/bin/bench_conv_layers --benchmark_filter=^engines_
 //
 //   build/bin/bench_conv_layers [--benchmark_min_time=1]   (VQG_THREADS sets the thread count)
 #include <benchmark/benchmark.h>
@@ -197,9 +204,23 @@ void BM_WeightGradient(benchmark::State& state, ConvGeometry g, WeightKernel ker
 }
 
 #if VQG_WITH_ONEDNN
+// oneDNN's passes in precision P, as the kernel types above.
+template <vqgrasp::ConvPrecision P>
+void onednn_forward(const ConvGeometry& g, const float* image, const float* weight,
+                    const float* bias, float* columns) {
+  vqgrasp::kernels::onednn::forward(g, image, weight, bias, columns, P);
+}
+
+template <vqgrasp::ConvPrecision P>
+void onednn_input_grad(const ConvGeometry& g, const float* column_grad, const float* weight,
+                       float* image_grad) {
+  vqgrasp::kernels::onednn::backward_image(g, column_grad, weight, image_grad, P);
+}
+
+template <vqgrasp::ConvPrecision P>
 void onednn_weight_grad(const ConvGeometry& g, const float* image, const float* column_grad,
                         float* weight_grad) {
-  vqgrasp::kernels::onednn::backward_weight(g, image, column_grad, weight_grad, nullptr);
+  vqgrasp::kernels::onednn::backward_weight(g, image, column_grad, weight_grad, nullptr, P);
 }
 #endif
 
@@ -215,10 +236,51 @@ std::vector<Engine> engines() {
   std::vector<Engine> list{{"own", vqgrasp::kernels::forward, vqgrasp::kernels::backward_image,
                             vqgrasp::kernels::backward_weight}};
 #if VQG_WITH_ONEDNN
-  list.push_back({"onednn", vqgrasp::kernels::onednn::forward,
-                  vqgrasp::kernels::onednn::backward_image, onednn_weight_grad});
+  using vqgrasp::ConvPrecision;
+  list.push_back({"onednn", onednn_forward<ConvPrecision::fp32>,
+                  onednn_input_grad<ConvPrecision::fp32>, onednn_weight_grad<ConvPrecision::fp32>});
+  if (vqgrasp::bf16_available())  // bf16 inputs, float32 sums and outputs
+    list.push_back({"bf16", onednn_forward<ConvPrecision::bf16>,
+                    onednn_input_grad<ConvPrecision::bf16>,
+                    onednn_weight_grad<ConvPrecision::bf16>});
 #endif
   return list;
+}
+
+enum class Pass { forward, input_grad, weight_grad };
+
+// One pass of a layer by every engine in turn within each iteration (own, oneDNN fp32, oneDNN
+// bf16, ...), so that a busy machine slows each alike: each engine's GFLOP/s and its time's ratio
+// to the own kernels' ("<engine>_speedup").
+void BM_Engines(benchmark::State& state, ConvGeometry g, Pass pass) {
+  vqgrasp::Generator gen(6);
+  const auto image = random_buffer(g.batch * g.image_size(), gen);
+  const auto weight = random_buffer(g.column_channels * g.patch_size(), gen);
+  const auto bias = random_buffer(g.column_channels, gen);
+  const auto grad = random_buffer(g.batch * g.column_channels * g.column_plane(), gen);
+  std::vector<float> out(grad.size()), image_grad(image.size()), weight_grad(weight.size());
+  const std::vector<Engine> list = engines();
+  const auto run = [&](const Engine& e) {
+    if (pass == Pass::forward) e.forward(g, image.data(), weight.data(), bias.data(), out.data());
+    if (pass == Pass::input_grad)
+      e.backward_image(g, grad.data(), weight.data(), image_grad.data());
+    if (pass == Pass::weight_grad)
+      e.backward_weight(g, image.data(), grad.data(), weight_grad.data());
+    benchmark::ClobberMemory();
+  };
+  for (const Engine& e : list) run(e);  // untimed: oneDNN makes its primitives on first use
+  std::vector<double> seconds(list.size(), 0.0);
+  for (auto _ : state)
+    for (std::size_t e = 0; e < list.size(); ++e) {
+      const auto start = std::chrono::steady_clock::now();
+      run(list[e]);
+      seconds[e] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+  const double gflop = 2.0 * g.macs() * 1e-9 * static_cast<double>(state.iterations());
+  for (std::size_t e = 0; e < list.size(); ++e) {
+    state.counters[std::string(list[e].name) + "_GFLOP/s"] = gflop / std::max(seconds[e], 1e-12);
+    if (e > 0) state.counters[std::string(list[e].name) + "_speedup"] = seconds[0] / seconds[e];
+  }
 }
 
 void BM_ConvBackward(benchmark::State& state, Layer layer) {
@@ -336,6 +398,30 @@ int main(int argc, char** argv) {
                                  vqgrasp::kernels::phase_backward_weight)
         ->Unit(benchmark::kMillisecond);
   }
+  // The engines alternating, on the layers of issue 41's table: GGCNN2's 11x11 first layer, its
+  // 5x5 and 3x3 16-channel layers at 300 px and its dilated one, the VQ-VAE's 128-channel 3x3, and
+  // GGCNN's 9x9 stride-3 transposed convolution (its forward is backward_image, its input
+  // gradient the forward).
+  const std::pair<const char*, Pass> passes[] = {{"forward", Pass::forward},
+                                                 {"input_grad", Pass::input_grad},
+                                                 {"weight_grad", Pass::weight_grad}};
+  for (const Layer& l : kLayers)
+    for (const char* name : {"conv11x11_3to16_300", "conv5x5_16to16_300", "conv3x3_16to16_300",
+                             "conv3x3_128to128_75", "dil4_5x5_32to32_75"})
+      if (std::string(l.name) == name)
+        for (const auto& [pass_name, pass] : passes)
+          benchmark::RegisterBenchmark(
+              ("engines_" + std::string(pass_name) + "_b8/" + l.name).c_str(), BM_Engines,
+              geometry(l, 8), pass)
+              ->Unit(benchmark::kMillisecond);
+  const TransposedLayer& convt9x9 = kTransposedLayers[2];
+  for (const auto& [pass_name, pass] :
+       {std::pair{"forward", Pass::input_grad}, std::pair{"input_grad", Pass::forward},
+        std::pair{"weight_grad", Pass::weight_grad}})
+    benchmark::RegisterBenchmark(
+        ("engines_transposed_" + std::string(pass_name) + "_b8/" + convt9x9.name).c_str(),
+        BM_Engines, geometry(convt9x9, 8), pass)
+        ->Unit(benchmark::kMillisecond);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
