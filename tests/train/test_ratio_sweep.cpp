@@ -206,6 +206,12 @@ TEST_F(CrossValidatedSweep, ScoresEveryImageOncePerCellAndPairsThem) {
       << calibrated_md;
   EXPECT_TRUE(fs::exists(out / "table1_calibrated.json"));
   EXPECT_TRUE(fs::exists(out / "table1_calibrated.png"));
+  // A bf16 sweep's report says so (an fp32 one says nothing of the precision).
+  EXPECT_EQ(md.find("bf16"), std::string::npos) << md;
+  write_sweep_report(out, result, bf16, {"synthetic", "kfold:2", 8, 10, 2, std::nullopt});
+  std::ifstream bf16_in(out / "table1.md");
+  const std::string bf16_md(std::istreambuf_iterator<char>(bf16_in), {});
+  EXPECT_NE(bf16_md.find(", convolutions in bf16."), std::string::npos) << bf16_md;
 }
 
 TEST_F(CrossValidatedSweep, ImageWiseFoldsWithSnapshotsScoredOutOfDomain) {
