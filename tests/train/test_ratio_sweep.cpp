@@ -155,6 +155,10 @@ TEST_F(CrossValidatedSweep, ScoresEveryImageOncePerCellAndPairsThem) {
   more_epochs.train.grasp_epochs = 2;
   expect_refused(more_epochs, cell_folder(out, "ggcnn2", 0.5, 1, 1) / "result.json",
                  "grasp_epochs");
+  // Nor are an fp32 sweep's cells read back as bf16 ones (a precision the options then record).
+  SweepOptions bf16 = options;
+  bf16.train.precision = ConvPrecision::bf16;
+  expect_refused(bf16, cell_folder(out, "ggcnn2", 0.5, 1, 1) / "result.json", "precision");
   SweepOptions more_workers = options;
   more_workers.train.workers = options.train.workers + 1;
   EXPECT_EQ(run_sweep(dataset, folds, more_workers, out).cells.size(), result.cells.size());
@@ -202,6 +206,12 @@ TEST_F(CrossValidatedSweep, ScoresEveryImageOncePerCellAndPairsThem) {
       << calibrated_md;
   EXPECT_TRUE(fs::exists(out / "table1_calibrated.json"));
   EXPECT_TRUE(fs::exists(out / "table1_calibrated.png"));
+  // A bf16 sweep's report says so (an fp32 one says nothing of the precision).
+  EXPECT_EQ(md.find("bf16"), std::string::npos) << md;
+  write_sweep_report(out, result, bf16, {"synthetic", "kfold:2", 8, 10, 2, std::nullopt});
+  std::ifstream bf16_in(out / "table1.md");
+  const std::string bf16_md(std::istreambuf_iterator<char>(bf16_in), {});
+  EXPECT_NE(bf16_md.find(", convolutions in bf16."), std::string::npos) << bf16_md;
 }
 
 TEST_F(CrossValidatedSweep, ImageWiseFoldsWithSnapshotsScoredOutOfDomain) {
