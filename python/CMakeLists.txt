@@ -32,9 +32,9 @@ execute_process(
   OUTPUT_VARIABLE VQG_PYTHON_SITE OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
 set(VQG_PYTHON_INSTALL_DIR "${VQG_PYTHON_SITE}" CACHE STRING
     "Where the package is installed, relative to CMAKE_INSTALL_PREFIX")
-install(TARGETS vqgrasp_python LIBRARY DESTINATION "${VQG_PYTHON_INSTALL_DIR}/vqgrasp")
+install(TARGETS vqgrasp_python LIBRARY DESTINATION "${VQG_PYTHON_INSTALL_DIR}/vqgrasp" COMPONENT python)
 list(TRANSFORM VQG_PYTHON_FILES PREPEND vqgrasp/)
-install(FILES ${VQG_PYTHON_FILES} DESTINATION "${VQG_PYTHON_INSTALL_DIR}/vqgrasp")
+install(FILES ${VQG_PYTHON_FILES} DESTINATION "${VQG_PYTHON_INSTALL_DIR}/vqgrasp" COMPONENT python)
 
 # The C++ side of docs/python.md's benchmark: GraspDetector::detect on one image, timed.
 add_executable(bench_detect_cpp benchmarks/bench_detect_cpp.cpp)

@@ -30,6 +30,12 @@ if [ "${1:-}" != --sanitize ]; then
     -DVQG_WITH_PYTHON=ON
   cd build
   ctest --output-on-failure -j "${VQG_TEST_JOBS:-$(nproc)}" --timeout 1200
+  # The tested Python module into Debian's interpreter's site-packages under /usr/local, so that
+  # `/usr/bin/python3 -c "import vqgrasp"` works from anywhere (docs/python.md).
+  sudo_cmd=()
+  [ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" cmake --install . --component python >&2
+  (cd / && /usr/bin/python3 -c "import vqgrasp; print('python: vqgrasp', vqgrasp.__version__, 'installed in', vqgrasp.__file__)")
   exit
 fi
 VQG_WITH_CLANG=1 VQG_BUILD_DIR=build-sanitize bash scripts/build.sh \

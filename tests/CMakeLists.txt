@@ -56,6 +56,7 @@ add_test(NAME package.find_package_consumer
                  -DVQG_CONSUMER_MARCH=${VQG_CONSUMER_MARCH}
                  -DVQG_BINARY_DIR=${PROJECT_BINARY_DIR}
                  -DVQG_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test
+                 -DVQG_WITH_PYTHON=${VQG_WITH_PYTHON}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
 # sanitize_skip: the consumer is built without the sanitizers' runtime, so it cannot link a
 # sanitized library.

@@ -2,7 +2,9 @@
 # project in tests/package/consumer against it with find_package(vqgrasp CONFIG REQUIRED). The
 # consumer is compiled with another -march than the library (VQG_CONSUMER_MARCH: x86-64 when the
 # library is built for the native processor, native otherwise), and the package must add no
-# -march of its own.
+# -march of its own. In a build with the Python module (VQG_WITH_PYTHON), the installed module is
+# imported from the prefix by the interpreter it was built for, from outside the source and build
+# trees.
 file(REMOVE_RECURSE "${VQG_WORK_DIR}")
 set(prefix "${VQG_WORK_DIR}/prefix")
 
@@ -38,4 +40,18 @@ if(NOT step_output MATCHES "consumer ok")
 endif()
 if(NOT EXISTS "${prefix}/lib/pkgconfig/vqgrasp.pc")
   message(FATAL_ERROR "no pkg-config file installed")
+endif()
+if(VQG_WITH_PYTHON)
+  load_cache("${VQG_BINARY_DIR}" READ_WITH_PREFIX build_ Python3_EXECUTABLE VQG_PYTHON_INSTALL_DIR)
+  set(site "${prefix}/${build_VQG_PYTHON_INSTALL_DIR}")
+  if(NOT EXISTS "${site}/vqgrasp/__init__.py")
+    message(FATAL_ERROR "the Python package was not installed into ${site}")
+  endif()
+  run_step(${CMAKE_COMMAND} -E chdir "${VQG_WORK_DIR}" ${CMAKE_COMMAND} -E env
+           "PYTHONPATH=${site}" --unset=VQG_DATA_DIR "${build_Python3_EXECUTABLE}" -c
+           "import os, vqgrasp\nassert vqgrasp.__file__.startswith(os.environ['PYTHONPATH']), vqgrasp.__file__\nprint('python ok', vqgrasp.__version__)")
+  message(STATUS "installed Python module: ${step_output}")
+  if(NOT step_output MATCHES "python ok")
+    message(FATAL_ERROR "the installed Python module did not import: ${step_output}")
+  endif()
 endif()
