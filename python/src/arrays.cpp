@@ -31,17 +31,23 @@ bool rows_packed(const py::array& a, py::ssize_t pixel_bytes) {
          a.strides(0) >= a.shape(1) * pixel_bytes && a.strides(0) % a.itemsize() == 0;
 }
 
-}  // namespace
-
-cv::Mat colour_image(const py::array& image, const char* name, bool bgr) {
-  if (image.ndim() != 3 || image.shape(2) != 3 || !image.dtype().is(py::dtype::of<std::uint8_t>()))
-    throw std::invalid_argument(std::string(name) +
-                                ": expected a uint8 array of shape (H, W, 3), "
-                                "got " +
+// Throws ValueError naming `name` unless the array is `shaped` (as `expected` says) and has pixels.
+void require_image(const py::array& image, const char* name, bool shaped, const char* expected) {
+  if (!shaped)
+    throw std::invalid_argument(std::string(name) + ": expected " + expected + ", got " +
                                 described(image));
   if (image.shape(0) == 0 || image.shape(1) == 0)
     throw std::invalid_argument(std::string(name) + ": the image is empty (" + described(image) +
                                 ")");
+}
+
+}  // namespace
+
+cv::Mat colour_image(const py::array& image, const char* name, bool bgr) {
+  require_image(
+      image, name,
+      image.ndim() == 3 && image.shape(2) == 3 && image.dtype().is(py::dtype::of<std::uint8_t>()),
+      "a uint8 array of shape (H, W, 3)");
   const int rows = static_cast<int>(image.shape(0)), cols = static_cast<int>(image.shape(1));
   if (rows_packed(image, 3)) {
     const cv::Mat view(rows, cols, CV_8UC3, const_cast<void*>(image.data()),
@@ -71,14 +77,8 @@ cv::Mat depth_image(const py::object& depth, const char* name) {
                                 py::str(py::type::of(depth)).cast<std::string>());
   const auto image = py::reinterpret_borrow<py::array>(depth);
   const bool shaped = image.ndim() == 2 || (image.ndim() == 3 && image.shape(2) == 1);
-  if (!shaped || !image.dtype().is(py::dtype::of<float>()))
-    throw std::invalid_argument(std::string(name) +
-                                ": expected a float32 array of shape (H, W), "
-                                "got " +
-                                described(image));
-  if (image.shape(0) == 0 || image.shape(1) == 0)
-    throw std::invalid_argument(std::string(name) + ": the image is empty (" + described(image) +
-                                ")");
+  require_image(image, name, shaped && image.dtype().is(py::dtype::of<float>()),
+                "a float32 array of shape (H, W)");
   const int rows = static_cast<int>(image.shape(0)), cols = static_cast<int>(image.shape(1));
   if (rows_packed(image, sizeof(float)))
     return cv::Mat(rows, cols, CV_32FC1, const_cast<void*>(image.data()),
