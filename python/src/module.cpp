@@ -3,6 +3,7 @@
 #include <pybind11/pybind11.h>
 
 #include "bindings.hpp"
+#include "vqgrasp/core/conv_engine.hpp"
 #include "vqgrasp/support/threads.hpp"
 #include "vqgrasp/support/version.hpp"
 
@@ -18,4 +19,7 @@ PYBIND11_MODULE(_vqgrasp, m) {
   m.def("set_threads", &vqgrasp::set_num_threads, py::arg("n"),
         "Sets the worker threads of the library's kernels (0: VQG_THREADS, else every core).");
   m.def("threads", &vqgrasp::num_threads, "The worker threads the library's kernels use.");
+  m.def("bf16_available", &vqgrasp::bf16_available,
+        "Whether bf16 convolutions run here (oneDNN on a CPU with AVX-512 BF16); elsewhere "
+        "train(precision='bf16') says so in one line and trains in fp32.");
 }

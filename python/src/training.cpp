@@ -9,6 +9,7 @@
 #include <map>
 
 #include "bindings.hpp"
+#include "vqgrasp/core/conv_engine.hpp"
 #include "vqgrasp/data/dataset.hpp"
 #include "vqgrasp/data/inputs.hpp"
 #include "vqgrasp/data/split_spec.hpp"
@@ -85,6 +86,13 @@ const std::map<std::string, Setter>& run_options() {
        }},
       {"patience", [](auto& v, O& o, RunSource&) { o.patience = as<int>(v); }},
       {"seed", [](auto& v, O& o, RunSource&) { o.seed = as<std::uint64_t>(v); }},
+      {"precision",
+       [](auto& v, O& o, RunSource&) {
+         // The precision in effect, as train_rggcnn2 records it: fp32, with its one line, where
+         // the CPU has no bf16; the process's own setting is left as it was.
+         const ConvPrecisionScope asked(parse_conv_precision(as<std::string>(v)));
+         o.precision = conv_precision();
+       }},
       {"pretrained", [](auto& v, O& o, RunSource&) { o.pretrained = as<fs::path>(v); }},
       {"init", [](auto& v, O& o, RunSource&) { o.init = as<fs::path>(v); }},
       {"phase", [](auto& v, O&, RunSource& s) { s.phase = as<std::string>(v); }},

@@ -45,6 +45,17 @@ def test_a_run_writes_train_rggcnn2s_folder_and_tells_every_epoch(whole, made, t
     assert [r["id"] for r in scored["per_image"]] == vqgrasp.load(result.best_checkpoint).held_out
 
 
+def test_precision_is_train_rggcnn2s(made, tmp_path):
+    run = vqgrasp.train(tmp_path / "bf16", data=made / "data", precision="bf16",
+                        **dict(TINY, epochs=1))
+    recorded = json.loads(vqgrasp.load(run.checkpoint).metadata["train_options"])
+    expected = "bf16" if vqgrasp.bf16_available() else None  # fp32 is not recorded
+    assert recorded.get("precision") == expected, recorded
+    with pytest.raises(ValueError, match="fp16"):
+        vqgrasp.train(tmp_path / "fp16", data=made / "data", precision="fp16", **TINY)
+    assert not (tmp_path / "fp16").exists()
+
+
 def test_a_callback_that_returns_false_stops_a_run_that_resumes_to_the_same(whole, made, tmp_path):
     result, _ = whole
     out = tmp_path / "stopped"

@@ -15,7 +15,8 @@ messages; every computation releases the GIL, so threads detect side by side.
 Contents: load / Model (predict, detect) / Detection / Grasp; Dataset, CornellDataset,
 JacquardDataset / Sample; evaluate / Evaluation; train / Epoch / TrainingResult;
 import_checkpoint, export_onnx; plan_grasp / GraspPlan; Baxter (fk, ik); read_image,
-read_depth, write_png; default_dataset, make_synthetic_dataset; set_threads, threads.
+read_depth, write_png; default_dataset, make_synthetic_dataset; set_threads, threads,
+bf16_available.
 The command-line tools (predict_grasp, evaluate_iou, train_rggcnn2, plan_grasp, ...) compute
 the same results: docs/python.md.
 """
@@ -32,6 +33,7 @@ from ._vqgrasp import (  # noqa: F401  (the public API)
     Sample,
     TrainingResult,
     __version__,
+    bf16_available,
     default_dataset,
     evaluate,
     export_onnx,
@@ -66,7 +68,7 @@ class JacquardDataset(Dataset):
 
 __all__ = [
     "Baxter", "CornellDataset", "Dataset", "Detection", "Epoch", "Evaluation", "Grasp",
-    "GraspPlan", "JacquardDataset", "Model", "Sample", "TrainingResult", "default_dataset",
+    "GraspPlan", "JacquardDataset", "Model", "Sample", "TrainingResult", "bf16_available", "default_dataset",
     "evaluate", "export_onnx", "import_checkpoint", "load", "make_synthetic_dataset",
     "plan_grasp", "read_depth", "read_image", "set_threads", "threads", "train", "write_png",
 ]
