@@ -320,7 +320,7 @@ std::vector<double> epoch_losses(const TrainingRun& run) {
 }  // namespace
 
 // A bf16 run's loss falls as the fp32 run's does (GGCNN2, 24 steps: the first epoch's mean within
-// 2 % of fp32's, the last within 25 %, each below a fifth of its first), its weights end elsewhere
+// 2 % of fp32's, the last within 10 %, each below a fifth of its first), its weights end elsewhere
 // (bf16 ran), its checkpoint records the precision and the training leaves the process's
 // precision as it found it; resumed after an epoch, it keeps bf16 and ends on the weights of an
 // uninterrupted bf16 run.
@@ -330,17 +330,20 @@ TEST_F(Bf16Training, FallsLikeFp32AndIsRecordedAndKeptOnResume) {
   o.model = "ggcnn2";
   o.labelled_ratio = 1;
   o.grasp_batches_per_epoch = 4;  // 24 steps
+  // A gentle rate, so that the descent is smooth: at small_options' 3e-3 it spikes in the third
+  // epoch and the runs of two compilers part (last epoch 0.10 by GCC, 0.49 by clang, fp32 and
+  // bf16 alike), which would test the compiler rather than the precision.
+  o.grasp_learning_rate = 1e-3;
   const TrainingRun fp32 = train_two_phase(small_dataset(), {0, 1, 2, 3, 4, 5, 6, 7}, o);
   o.precision = ConvPrecision::bf16;
   const TrainingRun bf16 = train_two_phase(small_dataset(), {0, 1, 2, 3, 4, 5, 6, 7}, o);
   EXPECT_EQ(conv_precision(), ConvPrecision::fp32);
   const std::vector<double> want = epoch_losses(fp32), got = epoch_losses(bf16);
   ASSERT_EQ(got.size(), want.size());
-  // The first epoch's steps barely part (0.2 % measured); later the two trajectories wander
-  // apart, as runs of a steep descent do, and meet again at the end (9 % measured, both 8 times
-  // below their start).
+  // Measured: the first epochs within 0.1 %, the last within 0.2 % (GCC) and 0.8 % (clang with
+  // the sanitizers), both 7 times below their start.
   EXPECT_NEAR(got.front(), want.front(), 0.02 * want.front());
-  EXPECT_NEAR(got.back(), want.back(), 0.25 * want.back());
+  EXPECT_NEAR(got.back(), want.back(), 0.10 * want.back());
   EXPECT_LT(got.back(), 0.2 * got.front());
   EXPECT_LT(want.back(), 0.2 * want.front());
   EXPECT_NE(values_of(*bf16.model), values_of(*fp32.model));
