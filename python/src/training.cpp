@@ -90,8 +90,7 @@ const std::map<std::string, Setter>& run_options() {
        [](auto& v, O& o, RunSource&) {
          // The precision in effect, as train_rggcnn2 records it: fp32, with its one line, where
          // the CPU has no bf16; the process's own setting is left as it was.
-         const ConvPrecisionScope asked(parse_conv_precision(as<std::string>(v)));
-         o.precision = conv_precision();
+         o.precision = usable_conv_precision(parse_conv_precision(as<std::string>(v)));
        }},
       {"pretrained", [](auto& v, O& o, RunSource&) { o.pretrained = as<fs::path>(v); }},
       {"init", [](auto& v, O& o, RunSource&) { o.init = as<fs::path>(v); }},

@@ -37,24 +37,11 @@ std::atomic<ConvEngine>& current() {
   return engine;
 }
 
-// bf16 where it runs, else fp32 with the one line that says why (once per process).
-ConvPrecision usable(ConvPrecision precision) {
-  if (precision == ConvPrecision::fp32 || bf16_available()) return precision;
-  static std::once_flag said;
-  std::call_once(said, [] {
-    std::cerr << "vqgrasp: bf16 asked for, but "
-              << (VQG_WITH_ONEDNN ? "this CPU has no AVX-512 BF16 instructions"
-                                  : "this build of vqgrasp has no oneDNN")
-              << ": the convolutions run in fp32\n";
-  });
-  return ConvPrecision::fp32;
-}
-
 ConvPrecision default_precision() {
   const char* env = std::getenv("VQG_PRECISION");
   if (env == nullptr || *env == '\0') return ConvPrecision::fp32;
   try {
-    return usable(parse_conv_precision(env));
+    return usable_conv_precision(parse_conv_precision(env));
   } catch (const ValueError& e) {
     throw ValueError(std::string("VQG_PRECISION: ") + e.what());
   }
@@ -107,12 +94,24 @@ bool bf16_available() {
 #endif
 }
 
+ConvPrecision usable_conv_precision(ConvPrecision precision) {
+  if (precision == ConvPrecision::fp32 || bf16_available()) return precision;
+  static std::once_flag said;
+  std::call_once(said, [] {
+    std::cerr << "vqgrasp: bf16 asked for, but "
+              << (VQG_WITH_ONEDNN ? "this CPU has no AVX-512 BF16 instructions"
+                                  : "this build of vqgrasp has no oneDNN")
+              << ": the convolutions run in fp32\n";
+  });
+  return ConvPrecision::fp32;
+}
+
 ConvPrecision conv_precision() {
   return current_precision().load();
 }
 
 ConvPrecision set_conv_precision(ConvPrecision precision) {
-  const ConvPrecision used = usable(precision);
+  const ConvPrecision used = usable_conv_precision(precision);
   current_precision().store(used);
   return used;
 }

@@ -272,15 +272,20 @@ TEST(ConvBf16, PrecisionNamesReadBackAndOthersAreRefused) {
 }
 
 // bf16 where the CPU has it; elsewhere fp32, said in one line however often it is asked for
-// (core.bf16_fallback runs this with oneDNN held to AVX-512 without BF16).
+// (core.bf16_fallback runs this with oneDNN held to AVX-512 without BF16); usable_conv_precision
+// answers the same without setting it.
 TEST(ConvBf16, IsUsedWhereTheCpuHasItElseFp32InOneLine) {
   const ConvPrecision before = conv_precision();
   ::testing::internal::CaptureStderr();
+  const ConvPrecision usable = usable_conv_precision(ConvPrecision::bf16);
+  EXPECT_EQ(conv_precision(), before);
   const ConvPrecision first = set_conv_precision(ConvPrecision::bf16);
   const ConvPrecision second = set_conv_precision(ConvPrecision::bf16);
   const std::string said = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(conv_precision(), first);
+  EXPECT_EQ(usable, first);
   EXPECT_EQ(second, first);
+  EXPECT_EQ(usable_conv_precision(ConvPrecision::fp32), ConvPrecision::fp32);
   if (bf16_available()) {
     EXPECT_EQ(first, ConvPrecision::bf16);
     EXPECT_EQ(said, "");

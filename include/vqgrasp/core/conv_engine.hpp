@@ -41,9 +41,12 @@ bool bf16_available();
 /// or "bf16", as set_conv_precision takes it), else fp32.
 ConvPrecision conv_precision();
 
-/// Sets the precision for the whole process and returns the one in effect: bf16 only where
-/// bf16_available(); elsewhere fp32, saying so in one line on stderr (once per process), since
-/// bf16 without the instructions would be emulated, slower than fp32.
+/// The precision that asking for `precision` puts in effect: bf16 only where bf16_available();
+/// elsewhere fp32, saying so in one line on stderr (once per process), since bf16 without the
+/// instructions would be emulated, slower than fp32. Sets nothing.
+ConvPrecision usable_conv_precision(ConvPrecision precision);
+
+/// Sets usable_conv_precision(precision) for the whole process and returns it.
 ConvPrecision set_conv_precision(ConvPrecision precision);
 
 /// Sets `precision` for its lifetime (set_conv_precision), then restores the one before.
