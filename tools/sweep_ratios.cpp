@@ -3,8 +3,9 @@
 // k-fold cross-validation (--folds K, contiguous or, with --fold-seed, shuffled folds); phase 1
 // once per seed and fold, reused by every cascade at every ratio; every cell scored on its fold's
 // test images (and on an out-of-domain folder) from its best-on-validation and last checkpoints
-// and its snapshots (--snapshot-epochs: the budget curve). Writes table1.md, table1.json and
-// table1.png into --out, after every cell; run it
+// and its snapshots (--snapshot-epochs: the budget curve); the labelled images a random choice
+// or, with --label-next-from, those another sweep's networks are least sure of. Writes
+// table1.md, table1.json and table1.png into --out, after every cell; run it
 // again with the same --out to resume an interrupted sweep. Under `mpirun -np N` (a build with
 // VQG_WITH_MPI) the runs are spread over the ranks and rank 0 writes the table.
 #include <algorithm>
@@ -78,6 +79,16 @@ int main(int argc, char** argv) {
   app.add_option("--out-of-domain", out_of_domain_dir,
                  "also score every checkpoint on all images of this Cornell or Jacquard folder "
                  "(table1_out_of_domain.md/json/png)");
+  std::string label_next_from;
+  double label_next_ratio = 0;
+  CLI::Option* label_next_ratio_flag = nullptr;
+  app.add_option("--label-next-from", label_next_from,
+                 "label by uncertainty: each cell labels the images of the cell at "
+                 "--label-next-ratio in this sweep folder (same model, seed, fold and options), "
+                 "then those its last checkpoint is least sure of, instead of a random choice");
+  label_next_ratio_flag =
+      app.add_option("--label-next-ratio", label_next_ratio,
+                     "with --label-next-from: the ratio of the cells whose networks choose");
   app.add_option("--models", models,
                  "comma-separated models, each optionally with its own ratios "
                  "(ggcnn:1 or rggcnn:0.3:1 instead of --ratios)");
@@ -118,6 +129,14 @@ int main(int argc, char** argv) {
       throw UsageError("--models and --ratios need at least one value each");
     if (folds > 0 && !split.empty()) throw UsageError("--folds and --split exclude each other");
     if (*fold_seed_flag && folds == 0) throw UsageError("--fold-seed needs --folds");
+    if (label_next_from.empty() != !*label_next_ratio_flag)
+      throw UsageError("--label-next-from and --label-next-ratio go together");
+    if (!label_next_from.empty()) {
+      if (!(label_next_ratio > 0 && label_next_ratio < 1))
+        throw UsageError("--label-next-ratio: " + std::to_string(label_next_ratio) +
+                         " is not in (0, 1)");
+      sweep.label_next = train::SweepOptions::LabelNext{label_next_from, label_next_ratio};
+    }
     for (const double epoch : tools::parse_number_list(snapshots, "--snapshot-epochs")) {
       if (epoch != std::floor(epoch) || epoch < 1 || epoch > 1e9)
         throw UsageError("--snapshot-epochs: " + std::to_string(epoch) +

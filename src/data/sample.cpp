@@ -1,4 +1,4 @@
-// Loading a sample's image and depth from its files.
+// A sample's id across folders, and loading its image and depth from its files.
 #include "vqgrasp/data/sample.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -7,6 +7,10 @@
 #include "vqgrasp/support/error.hpp"
 
 namespace vqgrasp::data {
+
+std::string image_id(const std::string& folder, const std::string& name) {
+  return folder.empty() ? name : folder + "/" + name;
+}
 
 cv::Mat load_image(const Sample& sample) {
   cv::Mat image = cv::imread(sample.files.rgb.string(), cv::IMREAD_COLOR);

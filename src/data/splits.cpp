@@ -121,14 +121,26 @@ std::vector<Split> k_fold(std::size_t n, int k, std::optional<std::uint64_t> shu
 }
 
 Partition partition_labelled(const std::vector<std::size_t>& train, double ratio,
-                             std::uint64_t seed) {
+                             std::uint64_t seed, const std::vector<std::size_t>& first) {
   if (!(ratio > 0.0 && ratio <= 1.0))
     throw ValueError("labelled ratio " + std::to_string(ratio) + " is outside (0, 1]");
   if (train.empty()) throw ValueError("partition_labelled: the training set is empty");
   const auto n1 = std::max<std::size_t>(
       1, static_cast<std::size_t>(std::llround(ratio * static_cast<double>(train.size()))));
-  auto [labelled, unlabelled] = seeded_split(train, n1, seed);
-  return {std::move(labelled), std::move(unlabelled)};
+  const std::vector<std::size_t> items = sorted(train);
+  std::vector<std::size_t> queue;  // the order of labelling: `first`, then the seeded order
+  for (const std::size_t i : first) {
+    if (!std::binary_search(items.begin(), items.end(), i))
+      throw ValueError("partition_labelled: image " + std::to_string(i) +
+                       " to label first is not a training image");
+    if (std::find(queue.begin(), queue.end(), i) == queue.end()) queue.push_back(i);
+  }
+  std::vector<std::size_t> shuffled = items;
+  Generator(seed).shuffle(shuffled);
+  for (const std::size_t i : shuffled)
+    if (std::find(first.begin(), first.end(), i) == first.end()) queue.push_back(i);
+  const auto cut = queue.begin() + static_cast<std::ptrdiff_t>(n1);
+  return {sorted({queue.begin(), cut}), sorted({cut, queue.end()})};
 }
 
 std::pair<std::vector<std::size_t>, std::vector<std::size_t>> seeded_split(

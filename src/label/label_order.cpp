@@ -1,11 +1,8 @@
 // Folder, uncertainty and random orders of the images to label.
 #include "vqgrasp/label/label_order.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <limits>
-
 #include "vqgrasp/core/random.hpp"
+#include "vqgrasp/detect/uncertainty.hpp"
 #include "vqgrasp/label/refusal.hpp"
 
 namespace vqgrasp::label {
@@ -42,12 +39,7 @@ std::vector<std::size_t> label_order(const std::vector<bool>& labelled,
   std::vector<std::size_t> open, done;
   for (const std::size_t i : all) (labelled[i] ? done : open).push_back(i);
   if (order == LabelOrder::kUncertainty)
-    std::stable_sort(open.begin(), open.end(), [&](std::size_t a, std::size_t b) {
-      const auto key = [&](std::size_t i) {  // no peak (NaN): after every image with one
-        return std::isnan(peaks[i]) ? std::numeric_limits<double>::infinity() : peaks[i];
-      };
-      return key(a) < key(b);
-    });
+    detect::sort_least_sure_first(open, peaks);
   else
     Generator(seed).shuffle(open);
   open.insert(open.end(), done.begin(), done.end());

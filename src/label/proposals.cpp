@@ -7,6 +7,7 @@
 
 #include "vqgrasp/data/rectangle_file.hpp"
 #include "vqgrasp/detect/prediction_files.hpp"
+#include "vqgrasp/detect/uncertainty.hpp"
 #include "vqgrasp/support/atomic_file.hpp"
 #include "vqgrasp/support/error.hpp"
 
@@ -49,9 +50,7 @@ ImageProposals Proposer::propose(const LabelStore& store, const std::string& nam
   ImageProposals out;
   for (const grasp::DetectedGrasp& g : detection.grasps)
     out.grasps.push_back({g.grasp.as_rectangle(), g.quality});
-  double peak = 0.0;
-  cv::minMaxLoc(detection.maps.quality, nullptr, &peak);
-  out.peak = peak;
+  out.peak = detect::quality_peak(detection);
   cache_.emplace(name, out);
   return out;
 }

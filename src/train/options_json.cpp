@@ -49,6 +49,7 @@ std::string options_json(const TrainOptions& o) {
          {"pretrain_only", o.pretrain_only}};
   // Only when given (and bf16), so that the options of runs from before them read back the same.
   if (!o.init.empty()) j["init"] = o.init.string();
+  if (!o.labelled_first.empty()) j["labelled_first"] = o.labelled_first;
   if (o.precision != ConvPrecision::fp32) j["precision"] = to_string(o.precision);
   return j.dump();
 }
@@ -90,6 +91,8 @@ TrainOptions options_from_json(const std::string& text, const std::string& sourc
     o.pretrained = get<std::string>(j, "pretrained");
     o.pretrain_only = get<bool>(j, "pretrain_only");
     if (j.contains("init")) o.init = get<std::string>(j, "init");
+    if (j.contains("labelled_first"))
+      o.labelled_first = get<std::vector<std::string>>(j, "labelled_first");
     // Absent: fp32 (and every run from before the option).
     if (j.contains("precision")) {
       const std::string precision = get<std::string>(j, "precision");

@@ -14,6 +14,7 @@
 
 #include "vqgrasp/detect/detector.hpp"
 #include "vqgrasp/detect/evaluation.hpp"
+#include "vqgrasp/detect/uncertainty.hpp"
 #include "vqgrasp/grasp/metric.hpp"
 #include "vqgrasp/models/registry.hpp"
 #include "vqgrasp/support/atomic_file.hpp"
@@ -47,8 +48,9 @@ json deciding_options(const TrainOptions& o) {
 // trained with other phase-2 settings can still share it.
 json phase1_options(const TrainOptions& o) {
   json j = deciding_options(o);
-  for (const char* key : {"model", "labelled_ratio", "grasp_epochs", "grasp_learning_rate",
-                          "width_loss", "patience", "match_decoder_scale", "pretrain_only"})
+  for (const char* key :
+       {"model", "labelled_ratio", "labelled_first", "grasp_epochs", "grasp_learning_rate",
+        "width_loss", "patience", "match_decoder_scale", "pretrain_only"})
     j.erase(key);
   j["model_options"] = json{{"vqvae", j.at("model_options").value("vqvae", json::object())}};
   return j;
@@ -72,18 +74,13 @@ void check_options(const json& recorded, const json& requested, const fs::path& 
                                          "', which is not asked for now");
 }
 
-// The id a cell's result gives an image: "<folder>/<name>", or the name without a folder.
-std::string image_id(const std::string& folder, const std::string& name) {
-  return folder.empty() ? name : folder + "/" + name;
-}
-
 // FileError naming `file` when the finished cell was scored on other images than the fold's test
 // images (another dataset, or another number of folds).
 void check_test_images(const SweepCell& cell, const data::GraspDataset& dataset,
                        const std::vector<std::size_t>& test, const fs::path& file) {
   bool same = cell.per_image.size() == test.size();
   for (std::size_t k = 0; same && k < test.size(); ++k)
-    same = cell.per_image[k].id == image_id(dataset[test[k]].folder, dataset[test[k]].name);
+    same = cell.per_image[k].id == data::image_id(dataset[test[k]]);
   if (!same)
     throw FileError(
         file.string(),
@@ -358,6 +355,52 @@ TrainOptions cell_options(const SweepOptions& options, const json& base_options,
   return o;
 }
 
+// FileError naming the result.json of the first cell `next` follows that has not finished, so
+// that a sweep that cannot label its cells writes nothing.
+void check_followed_cells(const SweepOptions& options, int folds) {
+  const SweepOptions::LabelNext& next = *options.label_next;
+  for (int s = 1; s <= options.seeds; ++s)
+    for (int f = folds > 1 ? 1 : 0; f <= (folds > 1 ? folds : 0); ++f)
+      for (const std::string& model : options.models) {
+        const fs::path file =
+            cell_folder(next.sweep, model, next.ratio, static_cast<std::uint64_t>(s), f) /
+            kCellResult;
+        if (!fs::exists(file))
+          throw FileError(file.string(),
+                          "is missing: the cell whose network chooses the images to label next "
+                          "has not finished");
+      }
+}
+
+// The images a cell of `o` on `fold` labels first under `next`: the labelled images of the cell
+// it follows, then the others that cell's last checkpoint is least sure of. FileError naming
+// that cell's result.json when it was tested on other images or trained with other options (its
+// labelled images would not be the ones recomputed here).
+std::vector<std::string> labelled_next(const data::GraspDataset& dataset, const data::Split& fold,
+                                       const TrainOptions& o, const SweepOptions::LabelNext& next,
+                                       int fold_number) {
+  TrainOptions before = o;
+  before.labelled_ratio = next.ratio;
+  before.labelled_first.clear();
+  const fs::path dir = cell_folder(next.sweep, o.model, next.ratio, o.seed, fold_number);
+  const fs::path file = dir / kCellResult;
+  const SweepCell cell = read_cell(file);
+  check_test_images(cell, dataset, fold.test, file);
+  if (cell.options.empty())
+    throw FileError(file.string(),
+                    "records no training options, so its labelled images are "
+                    "not known");
+  check_options(json::parse(cell.options), deciding_options(before), file);
+  const RunImages images = run_images(dataset, fold.train, before);
+  const detect::GraspDetector detector(dir / kLastCheckpoint);
+  std::vector<std::string> ids;
+  for (const std::size_t i : images.partition.labelled) ids.push_back(data::image_id(dataset[i]));
+  for (const std::size_t i :
+       detect::least_sure_first(detector, dataset, images.partition.unlabelled))
+    ids.push_back(data::image_id(dataset[i]));
+  return ids;
+}
+
 // What scores each cell's checkpoints: the fold's test images, and every image of the
 // out-of-domain set when there is one.
 struct CellScoring {
@@ -369,7 +412,7 @@ struct CellScoring {
 std::vector<ImageOutcome> outcomes_of(const detect::Evaluation& e) {
   std::vector<ImageOutcome> outcomes;
   for (const detect::ImageResult& image : e.images)
-    outcomes.push_back({image_id(image.folder, image.id), image.score.success});
+    outcomes.push_back({data::image_id(image.folder, image.id), image.score.success});
   return outcomes;
 }
 
@@ -572,8 +615,7 @@ void check_cell_scoring(const SweepCell& cell, const SweepOptions& options,
   for (const CheckpointScores& k : cell.checkpoints) {
     same = same && k.out_of_domain.size() == out_of_domain->size();
     for (std::size_t i = 0; same && i < k.out_of_domain.size(); ++i)
-      same =
-          k.out_of_domain[i].id == image_id((*out_of_domain)[i].folder, (*out_of_domain)[i].name);
+      same = k.out_of_domain[i].id == data::image_id((*out_of_domain)[i]);
   }
   if (!same)
     throw FileError(file.string(),
@@ -592,9 +634,15 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
     if (!entry || !entry->is_grasp_model)
       throw ValueError("sweep: '" + name + "' is not a grasp model (" +
                        models::join_names(models::model_names(true)) + ")");
-    for (const double r : options.ratios_of(name))
+    for (const double r : options.ratios_of(name)) {
       if (!(r > 0 && r <= 1))
         throw ValueError("sweep: labelled ratio " + std::to_string(r) + " is not in (0, 1]");
+      if (options.label_next && !(r > options.label_next->ratio))
+        throw ValueError("sweep: labelled ratio " + ratio_text(r) + " does not exceed " +
+                         ratio_text(options.label_next->ratio) +
+                         ", the ratio of the cells whose networks choose the images to label "
+                         "next");
+    }
   }
   if (options.seeds < 1) throw ValueError("sweep: at least one seed");
   if (options.finished_only && ranks.size() > 1)
@@ -607,6 +655,7 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
   const json base_options =
       json::parse(options.train.model_options.empty() ? "{}" : options.train.model_options);
   const json vqvae_options = base_options.value("vqvae", json::object());
+  if (options.label_next) check_followed_cells(options, static_cast<int>(folds.size()));
   fs::create_directories(out);
   const ConvPrecisionScope precision(options.train.precision);  // the cells' scoring too
   const auto rank = static_cast<std::size_t>(ranks.rank());
@@ -685,7 +734,12 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
   std::vector<std::optional<SweepCell>> known(total);
   const auto cell_options_of = [&](const CellPlace& place) {
     const fs::path vqvae = pretrain_folder(out, place.seed, place.fold) / kPretrainedCheckpoint;
-    return cell_options(options, base_options, place.model, place.ratio, place.seed, vqvae);
+    TrainOptions o =
+        cell_options(options, base_options, place.model, place.ratio, place.seed, vqvae);
+    if (options.label_next)
+      o.labelled_first =
+          labelled_next(dataset, fold_split(place.fold), o, *options.label_next, place.fold);
+    return o;
   };
   std::size_t to_train = 0;
   for (std::size_t i = 0; i < total; ++i) {

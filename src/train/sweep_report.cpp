@@ -224,6 +224,12 @@ void write_report(const fs::path& out, const std::string& stem, Scores scores,
         (t.sample.crop.random_rotate ? ", augmented" : "") + ", learning rate schedule " +
         t.lr_schedule.to_string() + ", width loss " + to_string(t.width_loss) +
         (t.precision == ConvPrecision::bf16 ? ", convolutions in bf16" : "") + ".\n\n";
+  if (options.label_next)
+    md += "Labelled images: each cell's are those of the same cell at ratio " +
+          format("%g", options.label_next->ratio) + " in `" +
+          options.label_next->sweep.lexically_normal().string() +
+          "`, then those that cell's last checkpoint is least sure of (the lowest Q peak), "
+          "instead of a random choice.\n\n";
   const bool several = options.seeds > 1;
   md += several
             ? "Cells: mean ± sd over " + std::to_string(options.seeds) +

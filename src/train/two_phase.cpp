@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <map>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -318,6 +320,40 @@ void calibrate_widths(const data::GraspDataset& dataset, const TrainingRun& run,
   }
 }
 
+// The images of `ids` among `rest` (the run's training images after validation), in order.
+std::vector<std::size_t> indices_of(const data::GraspDataset& dataset,
+                                    const std::vector<std::size_t>& rest,
+                                    const std::vector<std::string>& ids) {
+  std::map<std::string, std::size_t> index;
+  for (const std::size_t i : rest) index.emplace(data::image_id(dataset[i]), i);
+  std::vector<std::size_t> out;
+  for (const std::string& id : ids) {
+    const auto it = index.find(id);
+    if (it == index.end())
+      throw ValueError("train: '" + id +
+                       "', to be labelled first, is not one of the run's training images (" +
+                       std::to_string(rest.size()) + " after validation is held back)");
+    out.push_back(it->second);
+  }
+  return out;
+}
+
+}  // namespace
+
+RunImages run_images(const data::GraspDataset& dataset, const std::vector<std::size_t>& train,
+                     const TrainOptions& options) {
+  const auto held = static_cast<std::size_t>(
+      std::lround(options.validation_share * static_cast<double>(train.size())));
+  RunImages images;
+  std::tie(images.validation, images.training) = data::seeded_split(train, held, options.seed + 4);
+  if (images.training.empty()) throw ValueError("train: no training images left after validation");
+  images.partition =
+      data::partition_labelled(images.training, options.labelled_ratio, options.seed,
+                               indices_of(dataset, images.training, options.labelled_first));
+  return images;
+}
+
+namespace {
 TrainingRun run_training(const data::GraspDataset& dataset, const std::vector<std::size_t>& train,
                          const TrainOptions& options, const RunOutput& output,
                          const EpochCallback& on_epoch, const Communicator& ranks,
@@ -340,12 +376,10 @@ TrainingRun run_training(const data::GraspDataset& dataset, const std::vector<st
                      "weights of an initial checkpoint");
   const ConvPrecisionScope precision(options.precision);
   TrainingRun run;
-  const auto held = static_cast<std::size_t>(
-      std::lround(options.validation_share * static_cast<double>(train.size())));
-  auto [validation, rest] = data::seeded_split(train, held, options.seed + 4);
-  run.validation = std::move(validation);
-  if (rest.empty()) throw ValueError("train: no training images left after validation");
-  run.partition = data::partition_labelled(rest, options.labelled_ratio, options.seed);
+  const RunImages images = run_images(dataset, train, options);
+  const std::vector<std::size_t>& rest = images.training;
+  run.validation = images.validation;
+  run.partition = images.partition;
   run.model = models::make_model(
       options.model, with_input_channels(*entry, options.model_options, options.sample.input),
       options.seed);

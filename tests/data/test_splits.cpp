@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
 
@@ -19,6 +20,25 @@ bool covers(const Split& s, std::size_t n) {
   return all.size() == n && s.train.size() + s.test.size() == n &&
          (n == 0 || *all.rbegin() == n - 1) && std::is_sorted(s.train.begin(), s.train.end()) &&
          std::is_sorted(s.test.begin(), s.test.end());
+}
+
+// The images of `train` in the order partition_labelled labels them (without images to label
+// first): at ratio k / n, the one its labelled set has beyond the set at (k - 1) / n.
+std::vector<std::size_t> seeded_order_of(const std::vector<std::size_t>& train,
+                                         std::uint64_t seed) {
+  std::vector<std::size_t> order, before;
+  const double n = static_cast<double>(train.size());
+  for (std::size_t k = 1; k <= train.size(); ++k) {
+    const std::vector<std::size_t> now =
+        partition_labelled(train, static_cast<double>(k) / n, seed).labelled;
+    std::vector<std::size_t> added;
+    std::set_difference(now.begin(), now.end(), before.begin(), before.end(),
+                        std::back_inserter(added));
+    EXPECT_EQ(added.size(), 1u) << k;
+    order.insert(order.end(), added.begin(), added.end());
+    before = now;
+  }
+  return order;
 }
 }  // namespace
 
@@ -119,6 +139,38 @@ TEST(Partition, SizesFollowTheRatioAndAreNestedAndSeeded) {
   EXPECT_THROW(partition_labelled(train, 0.0, 1), ValueError);
   EXPECT_THROW(partition_labelled(train, 1.01, 1), ValueError);
   EXPECT_THROW(partition_labelled({}, 0.5, 1), ValueError);
+  // It is the seeded split's first n1 (the partition of every run recorded before `first`).
+  EXPECT_EQ(partition_labelled(train, 0.3, 9).labelled, seeded_split(train, 30, 9).first);
+}
+
+// Images to label first come before the seeded order, in the order given (each once): the
+// labelled set is theirs while n1 does not exceed them, then the seeded order fills it up.
+TEST(Partition, ImagesToLabelFirstComeBeforeTheSeededOrder) {
+  std::vector<std::size_t> train;
+  for (std::size_t i = 0; i < 200; i += 2) train.push_back(i);
+  const std::vector<std::size_t> first{98, 4, 98, 150, 60};  // 98 twice: counted once
+  EXPECT_EQ(partition_labelled(train, 0.02, 9, first).labelled, (std::vector<std::size_t>{4, 98}));
+  EXPECT_EQ(partition_labelled(train, 0.04, 9, first).labelled,
+            (std::vector<std::size_t>{4, 60, 98, 150}));
+  // Past them, the seeded order of the other images, as without `first`.
+  std::vector<std::size_t> others;
+  for (const std::size_t i : seeded_order_of(train, 9))
+    if (i != 4 && i != 60 && i != 98 && i != 150) others.push_back(i);
+  std::vector<std::size_t> want{4,         60,        98,        150,       others[0],
+                                others[1], others[2], others[3], others[4], others[5]};
+  std::sort(want.begin(), want.end());
+  const Partition ten = partition_labelled(train, 0.1, 9, first);
+  EXPECT_EQ(ten.labelled, want);
+  EXPECT_EQ(ten.labelled.size() + ten.unlabelled.size(), 100u);
+  EXPECT_EQ(partition_labelled(train, 1.0, 9, first).labelled, train);
+  try {
+    partition_labelled(train, 0.1, 9, {4, 5});
+    ADD_FAILURE() << "an image outside the training set was labelled first";
+  } catch (const ValueError& e) {
+    EXPECT_NE(std::string(e.what()).find("image 5 to label first is not a training image"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace vqgrasp::data

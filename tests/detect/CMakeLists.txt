@@ -1,6 +1,6 @@
 # Tests of detect: the detector on PyTorch weights, and evaluate_iou / predict_grasp run as programs.
 vqg_add_test(test_detector SOURCES test_detector.cpp test_detection_window.cpp
-             test_checkpoint_conversion.cpp
+             test_checkpoint_conversion.cpp test_uncertainty.cpp
              LIBS vqgrasp::vqgrasp opencv_imgcodecs)
 vqg_add_test(test_evaluate_iou SOURCES test_evaluate_iou.cpp
              LIBS vqgrasp::vqgrasp opencv_imgcodecs nlohmann_json::nlohmann_json)

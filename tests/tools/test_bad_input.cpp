@@ -193,6 +193,14 @@ std::vector<Case> cases() {
        "not_a_folder"},
       {"sweep_ratios", "--ratios out of range", data + "--ratios 2 --out W/out", "--ratios"},
       {"sweep_ratios", "--data: empty folder", "--data W/empty --out W/out", "empty"},
+      {"sweep_ratios", "--label-next-from without its ratio",
+       data + "--ratios 0.5 --label-next-from W/sweep --out W/out",
+       "--label-next-from and --label-next-ratio go together"},
+      {"sweep_ratios", "--label-next-from: no such sweep",
+       "--epochs 1 --batch 2 --crop 240 --size 32 " + data +
+           "--models ggcnn2 --ratios 0.5 --label-next-from W/missing --label-next-ratio 0.25 "
+           "--out W/out",
+       "missing"},
       {"sweep_ratios", "--out under a regular file",
        "--epochs 1 --batch 2 --crop 240 --size 32 " + data +
            "--models ggcnn2 --ratios 0.5 --out W/not_a_folder/sweep",

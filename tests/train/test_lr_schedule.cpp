@@ -42,6 +42,7 @@ TEST(TrainOptionsJson, EveryFieldReadsBack) {
   o.model = "rggcnn";
   o.model_options = R"({"vqvae":{"num_codes":64}})";
   o.labelled_ratio = 0.3;
+  o.labelled_first = {"02/pcd0210", "01/pcd0101"};
   o.pretrain_epochs = 7;
   o.grasp_epochs = 11;
   o.pretrain_learning_rate = 3e-4;
@@ -73,6 +74,13 @@ TEST(TrainOptionsJson, EveryFieldReadsBack) {
   EXPECT_TRUE(back.match_decoder_scale);
   EXPECT_EQ(back.init, o.init);
   EXPECT_EQ(back.precision, ConvPrecision::bf16);
+  EXPECT_EQ(back.labelled_first, o.labelled_first);
+  // Without images to label first the options say nothing of them, as before they existed.
+  o.labelled_first.clear();
+  EXPECT_FALSE(nlohmann::json::parse(options_json(o)).contains("labelled_first"));
+  nlohmann::json numbers = nlohmann::json::parse(text);
+  numbers["labelled_first"] = {101, 210};
+  EXPECT_THROW(options_from_json(numbers.dump(), "x"), ValueError);
   // Without --init the options say nothing of it, as those written before it existed.
   o.init.clear();
   EXPECT_FALSE(nlohmann::json::parse(options_json(o)).contains("init"));

@@ -2,7 +2,8 @@
 // once per cell, the pooled and paired figures add up from the per-image outcomes, phase 1 runs
 // once per fold, a second run finds every cell done and trains nothing, and a finished run asked
 // for with other options is refused. The image-wise protocol: shuffled folds, snapshots from one
-// run that equal shorter runs, the last checkpoint's figures, the out-of-domain scores.
+// run that equal shorter runs, the last checkpoint's figures, the out-of-domain scores. Cells
+// that label the images another sweep's networks are least sure of.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,12 +11,14 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "small_run.hpp"
 #include "vqgrasp/data/splits.hpp"
 #include "vqgrasp/detect/detector.hpp"
 #include "vqgrasp/detect/evaluation.hpp"
+#include "vqgrasp/detect/uncertainty.hpp"
 #include "vqgrasp/grasp/metric.hpp"
 #include "vqgrasp/models/checkpoint.hpp"
 #include "vqgrasp/support/build_info.hpp"
@@ -378,6 +381,97 @@ TEST_F(CrossValidatedSweep, ImageWiseFoldsWithSnapshotsScoredOutOfDomain) {
       << budget;
   EXPECT_TRUE(fs::exists(out / "budget.png"));
   EXPECT_FALSE(fs::exists(out / "table1_calibrated.md"));
+}
+
+// Labelling by uncertainty (the labelling tool's order, measured as Table-1 cells): each cell
+// labels the images of another sweep's cell at a lower ratio, then those that cell's last
+// checkpoint is least sure of (the lowest Q peaks first), recorded in its options; a second run
+// finds the cells done; a ratio that does not exceed the other one, or a cell to follow that has
+// not finished, is refused.
+TEST_F(CrossValidatedSweep, LabelsNextTheImagesAnotherCellsNetworkIsLeastSureOf) {
+  const data::GraspDataset& dataset = small_dataset();
+  const std::vector<data::Split> folds = data::k_fold(dataset.size(), 2, 5);
+  SweepOptions first;
+  first.models = {"ggcnn2"};
+  first.ratios = {0.2};
+  first.train = small_options();
+  first.train.grasp_epochs = 1;
+  first.train.validation_share = 0.25;
+  first.score_checkpoint = "last";
+  const fs::path before = testing::process_scratch_folder() / "label_next_before";
+  run_sweep(dataset, folds, first, before);
+  SweepOptions next = first;
+  next.ratios = {0.6};
+  next.label_next = SweepOptions::LabelNext{before, 0.2};
+  const fs::path out = testing::process_scratch_folder() / "label_next";
+  const SweepResult result = run_sweep(dataset, folds, next, out);
+  ASSERT_EQ(result.cells.size(), 2u);
+  for (const SweepCell& c : result.cells) {
+    TrainOptions followed = first.train;
+    followed.model = "ggcnn2";
+    followed.labelled_ratio = 0.2;
+    followed.seed = 1;
+    const std::vector<std::size_t>& train = folds[static_cast<std::size_t>(c.fold - 1)].train;
+    const RunImages images = run_images(dataset, train, followed);
+    ASSERT_EQ(images.partition.labelled.size(), 1u);
+    const detect::GraspDetector detector(cell_folder(before, "ggcnn2", 0.2, 1, c.fold) /
+                                         kLastCheckpoint);
+    // The labelled images of the cell followed, then the others by their Q peaks, lowest first.
+    const auto recorded =
+        nlohmann::json::parse(c.options).at("labelled_first").get<std::vector<std::string>>();
+    ASSERT_EQ(recorded.size(), images.training.size());
+    EXPECT_EQ(recorded[0], data::image_id(dataset[images.partition.labelled[0]]));
+    std::map<std::string, double> peak;
+    for (const std::size_t i : images.partition.unlabelled)
+      peak[data::image_id(dataset[i])] =
+          detect::quality_peak(detector.detect(data::load_image(dataset[i])));
+    ASSERT_EQ(peak.size(), recorded.size() - 1);
+    for (std::size_t k = 1; k < recorded.size(); ++k) {
+      ASSERT_EQ(peak.count(recorded[k]), 1u) << recorded[k];
+      if (k > 1) {
+        EXPECT_LE(peak[recorded[k - 1]], peak[recorded[k]]) << k;
+      }
+    }
+    // The cell labelled the first n1 of them.
+    TrainOptions own = followed;
+    own.labelled_ratio = 0.6;
+    own.labelled_first = recorded;
+    const data::Partition p = run_images(dataset, train, own).partition;
+    EXPECT_EQ(c.labelled_images, p.labelled.size());
+    std::set<std::string> labelled,
+        wanted(recorded.begin(), recorded.begin() + static_cast<std::ptrdiff_t>(p.labelled.size()));
+    for (const std::size_t i : p.labelled) labelled.insert(data::image_id(dataset[i]));
+    EXPECT_EQ(labelled, wanted);
+  }
+  const auto written = fs::last_write_time(cell_folder(out, "ggcnn2", 0.6, 1, 1) / "result.json");
+  EXPECT_EQ(run_sweep(dataset, folds, next, out).cells.size(), 2u);
+  EXPECT_EQ(fs::last_write_time(cell_folder(out, "ggcnn2", 0.6, 1, 1) / "result.json"), written);
+  write_sweep_report(out, result, next, {"synthetic", "kfold:2:5", 8, 10, 2, std::nullopt});
+  std::ifstream in(out / "table1.md");
+  const std::string md(std::istreambuf_iterator<char>(in), {});
+  EXPECT_NE(md.find("then those that cell's last checkpoint is least sure of"), std::string::npos)
+      << md;
+
+  SweepOptions lower = next;
+  lower.ratios = {0.2};
+  try {
+    run_sweep(dataset, folds, lower, testing::process_scratch_folder() / "label_next_lower");
+    ADD_FAILURE() << "labelled next at a ratio that does not exceed the followed cells'";
+  } catch (const ValueError& e) {
+    EXPECT_NE(std::string(e.what()).find("labelled ratio 0.2 does not exceed 0.2"),
+              std::string::npos)
+        << e.what();
+  }
+  SweepOptions unfinished = next;
+  unfinished.label_next->sweep = testing::process_scratch_folder() / "no_such_sweep";
+  try {
+    run_sweep(dataset, folds, unfinished, testing::process_scratch_folder() / "label_next_none");
+    ADD_FAILURE() << "followed a cell that does not exist";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_sweep"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("has not finished"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(testing::process_scratch_folder() / "label_next_none"));
 }
 
 TEST_F(CrossValidatedSweep, ACellMissingAFoldIsMarkedIncomplete) {

@@ -135,6 +135,37 @@ TEST(TwoPhase, ANonFiniteLossStopsTheRunNamingWhere) {
   }
 }
 
+// Images to label first are the labelled share (by id, in the order given), and a validation
+// image cannot be one of them.
+TEST(TwoPhase, ImagesToLabelFirstAreTheLabelledShare) {
+  TrainOptions o = small_options();
+  o.model = "ggcnn2";
+  o.validation_share = 0.25;   // 2 of the 8 held back, 6 to train on
+  o.labelled_ratio = 1.0 / 3;  // 2 of the 6
+  o.grasp_epochs = 1;
+  o.grasp_batches_per_epoch = 1;
+  const std::vector<std::size_t> train{0, 1, 2, 3, 4, 5, 6, 7};
+  const data::GraspDataset& dataset = small_dataset();
+  const TrainingRun plain = train_two_phase(dataset, train, o);
+  const std::vector<std::size_t>& rest = plain.partition.unlabelled;  // 4 images, sorted
+  ASSERT_EQ(rest.size(), 4u);
+  o.labelled_first = {data::image_id(dataset[rest[3]]), data::image_id(dataset[rest[0]])};
+  const TrainingRun chosen = train_two_phase(dataset, train, o);
+  EXPECT_EQ(chosen.validation, plain.validation);
+  EXPECT_EQ(chosen.partition.labelled, (std::vector<std::size_t>{rest[0], rest[3]}));
+  o.labelled_first = {data::image_id(dataset[plain.validation[0]])};
+  try {
+    train_two_phase(dataset, train, o);
+    ADD_FAILURE() << "a validation image was labelled";
+  } catch (const ValueError& e) {
+    EXPECT_NE(std::string(e.what()).find("'" + o.labelled_first[0] +
+                                         "', to be labelled first, is not one of the run's "
+                                         "training images (6 after validation is held back)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // A validation share of 0.25 of 8 images holds back 2, trained on in neither phase, and every
 // phase-2 epoch records their accuracy with its Wilson interval; the model ends in training mode.
 TEST(TwoPhase, ValidationImagesAreHeldBackAndScoredAfterEveryGraspEpoch) {

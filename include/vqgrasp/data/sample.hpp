@@ -55,6 +55,13 @@ struct DatasetContents {
   std::vector<IncompleteSample> incomplete;
 };
 
+/// The id that names an image across folders, as a sweep cell's per-image outcomes name it:
+/// "<folder>/<name>" ("10/pcd1005"), or the name alone without a folder.
+std::string image_id(const std::string& folder, const std::string& name);
+inline std::string image_id(const Sample& sample) {
+  return image_id(sample.folder, sample.name);
+}
+
 /// The sample's image as OpenCV reads it: CV_8UC3 in B, G, R order. FileError when unreadable.
 cv::Mat load_image(const Sample& sample);
 

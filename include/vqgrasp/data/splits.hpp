@@ -56,10 +56,11 @@ struct Partition {
   std::vector<std::size_t> unlabelled;  ///< used for their images only
 };
 
-/// n1 = max(1, round(ratio * n)) of `train` are labelled. The choice follows one seeded order of
-/// `train`, so it is deterministic and nested: the labelled set at 0.3 holds the one at 0.1.
-/// Requires ratio in (0, 1] and a non-empty `train`.
+/// n1 = max(1, round(ratio * n)) of `train` are labelled. The choice follows one order of
+/// `train`: the images of `first` as given, then the others in a seeded order; so it is
+/// deterministic and nested (the labelled set at 0.3 holds the one at 0.1). ValueError for a
+/// ratio outside (0, 1], an empty `train`, or an image of `first` that is not in `train`.
 Partition partition_labelled(const std::vector<std::size_t>& train, double ratio,
-                             std::uint64_t seed);
+                             std::uint64_t seed, const std::vector<std::size_t>& first = {});
 
 }  // namespace vqgrasp::data

@@ -48,6 +48,18 @@ struct SweepOptions {
   /// snapshot's snapshot_name(E). A finished cell read back with another choice gives that
   /// checkpoint's figures, when it scored it.
   std::string score_checkpoint = "best";
+  /// Where a cell's labels go: by default the seeded order of its training images (nested: a
+  /// cell's labelled images hold those of the same cell at a lower ratio). With label_next, each
+  /// cell labels the labelled images of the cell at `ratio` in the sweep folder `sweep` (the same
+  /// model, seed and fold, finished, trained with these options), then the others of its
+  /// training images that cell's last checkpoint is least sure of (detect/uncertainty.hpp):
+  /// the uncertainty order of the labelling tool, against the plain sweep's random one. Every
+  /// ratio of the sweep must exceed `ratio`.
+  struct LabelNext {
+    std::filesystem::path sweep;
+    double ratio = 0;
+  };
+  std::optional<LabelNext> label_next;
 
   /// The ratios `model` runs at: its model_ratios entry, else `ratios`.
   const std::vector<double>& ratios_of(const std::string& model) const;

@@ -32,8 +32,13 @@ struct TrainOptions {
   std::string model = "rggcnn2";  ///< ggcnn, ggcnn2, rggcnn or rggcnn2
   std::string model_options = "{}";
   double labelled_ratio = 1.0;  ///< n1 / (n1 + n2) of the training images, in (0, 1]
-  int pretrain_epochs = 10;     ///< phase 1 (cascades only)
-  int grasp_epochs = 20;        ///< phase 2
+  /// Images to label first, by id ("<folder>/<name>", data::image_id), in order: the labelled
+  /// share is the first n1 of the training images in this order, then in the seeded one
+  /// (data::partition_labelled), e.g. the images a network is least sure of. ValueError naming an
+  /// id that is not one of the run's training images (the validation images are held back).
+  std::vector<std::string> labelled_first;
+  int pretrain_epochs = 10;  ///< phase 1 (cascades only)
+  int grasp_epochs = 20;     ///< phase 2
   /// 3e-4: on real Cornell images phase 1 at 1e-3 has a loss spike in its second epoch, at 3e-4
   /// none (docs/accuracy.md §8).
   double pretrain_learning_rate = 3e-4;
@@ -115,6 +120,18 @@ struct TrainingRun {
   /// The best phase-2 validation accuracy (-1 without validation or phase 2).
   double best_val_accuracy = -1.0;
 };
+
+/// The images a run of `options` on `train` uses: the validation images it holds back (a seeded
+/// choice), the others, and their partition into labelled and unlabelled (labelled_first, then
+/// the seeded order), the same for every run of these options on these images. ValueError when
+/// no image is left after validation or an image to label first is not among the others.
+struct RunImages {
+  std::vector<std::size_t> validation;
+  std::vector<std::size_t> training;  ///< the others: phase 1's images
+  data::Partition partition;          ///< of `training`
+};
+RunImages run_images(const data::GraspDataset& dataset, const std::vector<std::size_t>& train,
+                     const TrainOptions& options);
 
 /// The highest val_accuracy among the phase-2 epochs of `history`, -1 when none has one.
 double best_val_accuracy(const std::vector<EpochRecord>& history);
