@@ -161,13 +161,14 @@ std::string row_text(const SettingsComparison& r) {
 }  // namespace
 
 std::string comparison_markdown(const std::vector<SettingsComparison>& per_fold,
-                                const std::string& first_label, const std::string& second_label) {
-  const std::vector<SettingsComparison> pooled = pool_comparisons(per_fold);
+                                const std::string& first_label, const std::string& second_label,
+                                const OutOfDomainRows& out_of_domain) {
   const std::string header =
       "| model | ratio | seed | folds | images | " + first_label + " | " + second_label +
       " | only " + first_label + " / only " + second_label +
       " | McNemar p | phase-2 epochs | minutes of phase 2 |\n"
       "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  const std::vector<SettingsComparison> pooled = pool_comparisons(per_fold);
   std::string md = "# " + first_label + " against " + second_label + ", image by image\n\n" +
                    "The cells both sweeps have finished, paired on the test images each scored " +
                    "(accuracy with its Wilson 95 % interval, then the successes). Pooled over " +
@@ -184,6 +185,15 @@ std::string comparison_markdown(const std::vector<SettingsComparison>& per_fold,
   }
   md += "\nPer fold:\n\n" + header;
   for (const SettingsComparison& r : per_fold) md += row_text(r);
+  if (out_of_domain.rows.empty()) return md;
+  md += "\n## Out of domain: every image of `" + out_of_domain.set +
+        "`\n\nThe same cells' checkpoints scored on every image of the out-of-domain set (the "
+        "same images for every fold's model, so each counts once per fold), paired the same "
+        "way. Pooled over the folds:\n\n" +
+        header;
+  for (const SettingsComparison& r : pool_comparisons(out_of_domain.rows)) md += row_text(r);
+  md += "\nPer fold:\n\n" + header;
+  for (const SettingsComparison& r : out_of_domain.rows) md += row_text(r);
   return md;
 }
 

@@ -164,6 +164,22 @@ TEST(CompareSweeps, PairsTheCellsBothFinishedPerFoldAndPooled) {
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| only cut / only full |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("Out of domain"), std::string::npos) << md;
+  // The same cells out of domain, in a section of their own.
+  SweepResult first_out, second_out;
+  first_out.cells = {cell("ggcnn2", 0.3, 1, "111", cheap), cell("ggcnn2", 0.3, 2, "110", cheap)};
+  second_out.cells = {cell("ggcnn2", 0.3, 1, "100", full), cell("ggcnn2", 0.3, 2, "000", full)};
+  const std::string both = comparison_markdown(
+      per_fold, "cut", "full", {"jacquard_samples", compare_sweeps(first_out, second_out)});
+  const std::size_t section = both.find("## Out of domain: every image of `jacquard_samples`");
+  ASSERT_NE(section, std::string::npos) << both;
+  EXPECT_EQ(both.substr(0, md.size()), md);
+  EXPECT_NE(
+      both.find("| ggcnn2 | 0.3 | 1 | 1, 2 | 6 | 83.3 % (43.6-97.0), 5 | 16.7 % (3.0-56.4), 1 "
+                "| 4 / 0 | 0.12 |",
+                section),
+      std::string::npos)
+      << both;
 
   second.cells[1].per_image.pop_back();
   second.cells[1].images = 3;

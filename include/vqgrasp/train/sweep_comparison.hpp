@@ -55,10 +55,19 @@ std::vector<SettingsComparison> compare_sweeps(const SweepResult& first, const S
 /// every fold, each named once).
 std::vector<SettingsComparison> pool_comparisons(const std::vector<SettingsComparison>& per_fold);
 
+/// The same cells compared on an out-of-domain set (compare_sweeps of both sweeps'
+/// out_of_domain_view), and the set's name.
+struct OutOfDomainRows {
+  std::string set;
+  std::vector<SettingsComparison> rows;
+};
+
 /// A Markdown report of `per_fold` (as compare_sweeps gives it): the pooled table with each
 /// sweep's accuracy and Wilson interval on the paired images, the discordant counts and p, the
-/// options that differ, then the per-fold table. `first_label` and `second_label` name the sweeps.
+/// options that differ, then the per-fold table; and the same two tables out of domain when
+/// `out_of_domain` has rows. `first_label` and `second_label` name the sweeps.
 std::string comparison_markdown(const std::vector<SettingsComparison>& per_fold,
-                                const std::string& first_label, const std::string& second_label);
+                                const std::string& first_label, const std::string& second_label,
+                                const OutOfDomainRows& out_of_domain = {});
 
 }  // namespace vqgrasp::train
