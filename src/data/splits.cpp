@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <unordered_set>
 
 #include "text_lines.hpp"
 #include "vqgrasp/core/random.hpp"
@@ -129,16 +130,17 @@ Partition partition_labelled(const std::vector<std::size_t>& train, double ratio
       1, static_cast<std::size_t>(std::llround(ratio * static_cast<double>(train.size()))));
   const std::vector<std::size_t> items = sorted(train);
   std::vector<std::size_t> queue;  // the order of labelling: `first`, then the seeded order
+  std::unordered_set<std::size_t> queued;
   for (const std::size_t i : first) {
     if (!std::binary_search(items.begin(), items.end(), i))
       throw ValueError("partition_labelled: image " + std::to_string(i) +
                        " to label first is not a training image");
-    if (std::find(queue.begin(), queue.end(), i) == queue.end()) queue.push_back(i);
+    if (queued.insert(i).second) queue.push_back(i);
   }
   std::vector<std::size_t> shuffled = items;
   Generator(seed).shuffle(shuffled);
   for (const std::size_t i : shuffled)
-    if (std::find(first.begin(), first.end(), i) == first.end()) queue.push_back(i);
+    if (queued.count(i) == 0) queue.push_back(i);
   const auto cut = queue.begin() + static_cast<std::ptrdiff_t>(n1);
   return {sorted({queue.begin(), cut}), sorted({cut, queue.end()})};
 }
