@@ -355,23 +355,6 @@ TrainOptions cell_options(const SweepOptions& options, const json& base_options,
   return o;
 }
 
-// FileError naming the result.json of the first cell `next` follows that has not finished, so
-// that a sweep that cannot label its cells writes nothing.
-void check_followed_cells(const SweepOptions& options, int folds) {
-  const SweepOptions::LabelNext& next = *options.label_next;
-  for (int s = 1; s <= options.seeds; ++s)
-    for (int f = folds > 1 ? 1 : 0; f <= (folds > 1 ? folds : 0); ++f)
-      for (const std::string& model : options.models) {
-        const fs::path file =
-            cell_folder(next.sweep, model, next.ratio, static_cast<std::uint64_t>(s), f) /
-            kCellResult;
-        if (!fs::exists(file))
-          throw FileError(file.string(),
-                          "is missing: the cell whose network chooses the images to label next "
-                          "has not finished");
-      }
-}
-
 // The images a cell of `o` on `fold` labels first under `next`: the labelled images of the cell
 // it follows, then the others that cell's last checkpoint is least sure of. FileError naming
 // that cell's result.json when it was tested on other images or trained with other options (its
@@ -497,6 +480,20 @@ struct CellPlace {
   std::uint64_t seed;
   int fold;  // 0 for the one split
 };
+
+// FileError naming the result.json of the first cell `next` follows that has not finished, so
+// that a sweep that cannot label its cells writes nothing.
+void check_followed_cells(const std::vector<CellPlace>& places,
+                          const SweepOptions::LabelNext& next) {
+  for (const CellPlace& p : places) {
+    const fs::path file =
+        cell_folder(next.sweep, p.model, next.ratio, p.seed, p.fold) / kCellResult;
+    if (!fs::exists(file))
+      throw FileError(file.string(),
+                      "is missing: the cell whose network chooses the images to label next has "
+                      "not finished");
+  }
+}
 
 // One phase 1 (seed, fold), in sweep order, and whether a cascade cell still needs it.
 struct PretrainPlace {
@@ -655,8 +652,6 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
   const json base_options =
       json::parse(options.train.model_options.empty() ? "{}" : options.train.model_options);
   const json vqvae_options = base_options.value("vqvae", json::object());
-  if (options.label_next) check_followed_cells(options, static_cast<int>(folds.size()));
-  fs::create_directories(out);
   const ConvPrecisionScope precision(options.train.precision);  // the cells' scoring too
   const auto rank = static_cast<std::size_t>(ranks.rank());
   const auto rank_count = static_cast<std::size_t>(ranks.size());
@@ -682,6 +677,8 @@ SweepResult run_sweep(const data::GraspDataset& dataset, const std::vector<data:
         }
       pretrains.push_back(pretrain);
     }
+  if (options.label_next) check_followed_cells(places, *options.label_next);
+  fs::create_directories(out);
 
   // Finished runs whose result.json predates the recorded options, so were not checked.
   std::size_t unchecked = 0;
