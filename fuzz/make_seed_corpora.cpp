@@ -90,6 +90,9 @@ void label_request_seeds(const fs::path& dir) {
              "PUT /api/images/pcd0100/labels\n"
              R"({"version": "0", "positives": [], "negatives": []})");
   write_text(dir / "traversal.txt", "GET /api/images/../../etc/passwd\n");
+  write_text(dir / "number_overflow.txt",  // once answered 500 (CI's fuzzing found it)
+             "PUT /api/images/pcd0100/labels\n"
+             R"({"version": "@V", "positiver":  10e7777777725]]]})");
 }
 }  // namespace
 

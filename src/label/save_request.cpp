@@ -60,7 +60,7 @@ SaveRequest parse_save_request(const std::string& body, const cv::Size& image) {
   Json j;
   try {
     j = Json::parse(body);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // a syntax error, or a number beyond a double's range
     refuse(std::string("malformed JSON: ") + e.what());
   }
   if (!j.is_object()) refuse("the body is not a JSON object");

@@ -246,6 +246,9 @@ TEST_F(LabelHttp, RefusesMalformedSavesAndLeavesTheFilesAlone) {
         .dump();
   };
   expect_refused(put("pcd0100", "{\"version\": "), 400, "malformed JSON");
+  // A number no double holds is nlohmann's out_of_range, not its parse_error (found by fuzzing).
+  expect_refused(put("pcd0100", "{\"version\": \"" + version + "\", \"positives\": 1e7777777725}"),
+                 400, "malformed JSON");
   expect_refused(put("pcd0100", "[1, 2]"), 400, "not a JSON object");
   expect_refused(put("pcd0100", R"({"positives": [], "negatives": []})"), 400, "'version'");
   expect_refused(put("pcd0100", Json{{"version", version}, {"positives", Json::array()}}.dump()),
