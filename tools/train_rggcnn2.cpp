@@ -143,7 +143,12 @@ int main(int argc, char** argv) {
     if (ranks.is_root())
       std::cerr << "train_rggcnn2: " << options.model << " on " << parts.train.size()
                 << " training images (" << dataset.incomplete().size()
-                << " incomplete samples skipped), labelled ratio " << options.labelled_ratio
+                << " incomplete samples skipped"
+                << (dataset.unlabelled().empty() ? ""
+                                                 : ", but a phase 1 reads the " +
+                                                       std::to_string(dataset.unlabelled().size()) +
+                                                       " that are images without labels")
+                << "), labelled ratio " << options.labelled_ratio
                 << (options.precision == ConvPrecision::bf16 ? ", convolutions in bf16" : "")
                 << (resume_dir.empty() ? "" : ", resumed from " + resume_dir)
                 << (ranks.size() > 1

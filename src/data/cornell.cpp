@@ -86,6 +86,9 @@ DatasetContents read_cornell_folder(const fs::path& dir) {
                                   : found.files.rgb.empty() ? "r.png"
                                                             : "cpos.txt";
       contents.incomplete.push_back({id, found.folder, missing});
+      if (!found.files.rgb.empty())
+        contents.unlabelled.push_back(
+            {id, found.folder, "pcd" + id, found.files, {}, {}, 0, 0, Framing::kAboutGrasps});
       continue;
     }
     Sample s{id, found.folder, "pcd" + id, found.files, {}, {}, 0, 0, Framing::kAboutGrasps};

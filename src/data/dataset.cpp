@@ -39,6 +39,7 @@ GraspDataset::GraspDataset(const fs::path& dir, const DatasetOptions& options)
                                  : read_jacquard_folder(dir, options.jacquard_depth);
   samples_ = std::move(contents.samples);
   incomplete_ = std::move(contents.incomplete);
+  unlabelled_ = std::move(contents.unlabelled);
 }
 
 }  // namespace vqgrasp::data

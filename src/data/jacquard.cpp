@@ -52,6 +52,13 @@ std::map<long, Found> scan_object(const fs::path& folder) {
   }
   return images;
 }
+
+// The sample's files with the asked depth image as its depth.
+SampleFiles with_depth(const Found& found, JacquardDepth depth) {
+  SampleFiles files = found.files;
+  files.depth = depth == JacquardDepth::kPerfect ? found.perfect_depth : found.stereo_depth;
+  return files;
+}
 }  // namespace
 
 DatasetContents read_jacquard_folder(const fs::path& dir, JacquardDepth depth) {
@@ -68,10 +75,12 @@ DatasetContents read_jacquard_folder(const fs::path& dir, JacquardDepth depth) {
                                       : found.files.rgb.empty() ? "RGB.png"
                                                                 : "grasps.txt";
           contents.incomplete.push_back({id, object, missing});
+          if (!found.files.rgb.empty())
+            contents.unlabelled.push_back(
+                {id, object, id, with_depth(found, depth), {}, {}, 0, 0, Framing::kWholeImage});
           continue;
         }
-        found.files.depth =
-            depth == JacquardDepth::kPerfect ? found.perfect_depth : found.stereo_depth;
+        found.files = with_depth(found, depth);
         Sample s{id, object, id, found.files, {}, {}, 0, 0, Framing::kWholeImage};
         JacquardGraspFile grasps = read_jacquard_grasp_file(s.files.positive);
         s.positives = std::move(grasps.rectangles);

@@ -28,20 +28,42 @@ std::size_t count_batches(std::size_t n, const LoaderOptions& o) {
   if (o.batches_per_epoch > 0) return o.batches_per_epoch;
   return o.drop_last ? n / b : (n + b - 1) / b;
 }
+
+std::vector<const Sample*> samples_at(const GraspDataset& dataset,
+                                      const std::vector<std::size_t>& indices) {
+  std::vector<const Sample*> out;
+  for (std::size_t i : indices) {
+    if (i >= dataset.size())
+      throw ValueError("BatchLoader: index " + std::to_string(i) + " is outside the dataset of " +
+                       std::to_string(dataset.size()));
+    out.push_back(&dataset[i]);
+  }
+  return out;
+}
+
+std::vector<std::size_t> places(std::size_t n) {
+  std::vector<std::size_t> out(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = i;
+  return out;
+}
 }  // namespace
 
 BatchLoader::BatchLoader(const GraspDataset& dataset, std::vector<std::size_t> indices,
                          bool labelled, const LoaderOptions& options)
-    : dataset_(dataset),
+    : BatchLoader(samples_at(dataset, indices), indices, labelled, options) {}
+
+BatchLoader::BatchLoader(std::vector<const Sample*> samples, bool labelled,
+                         const LoaderOptions& options)
+    : BatchLoader(samples, places(samples.size()), labelled, options) {}
+
+BatchLoader::BatchLoader(std::vector<const Sample*> samples, std::vector<std::size_t> indices,
+                         bool labelled, const LoaderOptions& options)
+    : samples_(std::move(samples)),
       indices_(std::move(indices)),
       labelled_(labelled),
       options_(options),
-      batch_count_(count_batches(indices_.size(), options)) {
-  if (indices_.empty()) throw ValueError("BatchLoader: no samples");
-  for (std::size_t i : indices_)
-    if (i >= dataset.size())
-      throw ValueError("BatchLoader: index " + std::to_string(i) + " is outside the dataset of " +
-                       std::to_string(dataset.size()));
+      batch_count_(count_batches(samples_.size(), options)) {
+  if (samples_.empty()) throw ValueError("BatchLoader: no samples");
   for (int w = 0; w < options.workers; ++w) workers_.emplace_back([this] { work(); });
 }
 
@@ -60,11 +82,11 @@ void BatchLoader::start_epoch(int epoch) {
   // One pass, or as many passes (each shuffled anew) as a fixed-length epoch needs.
   const std::size_t wanted = options_.batches_per_epoch > 0
                                  ? batch_count_ * static_cast<std::size_t>(options_.batch_size)
-                                 : indices_.size();
+                                 : samples_.size();
   std::vector<std::size_t> order;
   Generator rng(epoch_seed);
   while (order.size() < wanted) {
-    std::vector<std::size_t> pass = indices_;
+    std::vector<std::size_t> pass = places(samples_.size());
     if (options_.shuffle) rng.shuffle(pass);
     order.insert(order.end(), pass.begin(), pass.end());
   }
@@ -140,10 +162,10 @@ Batch BatchLoader::make_batch(std::uint64_t epoch_seed, std::size_t first_positi
                               const std::vector<std::size_t>& members) const {
   const auto b = static_cast<std::int64_t>(members.size());
   Batch batch;
-  batch.indices = members;
+  for (const std::size_t place : members) batch.indices.push_back(indices_[place]);
   for (std::size_t k = 0; k < members.size(); ++k) {
     Generator rng(detail::stream_seed(epoch_seed, first_position + k));
-    PreparedSample s = prepare_sample(dataset_[members[k]], options_.sample, labelled_, rng);
+    PreparedSample s = prepare_sample(*samples_[members[k]], options_.sample, labelled_, rng);
     const std::int64_t size = s.transform.output_size();
     const std::int64_t plane = size * size;
     if (k == 0) {

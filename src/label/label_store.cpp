@@ -19,21 +19,6 @@ namespace vqgrasp::label {
 namespace fs = std::filesystem;
 
 namespace {
-// The sample of an image that has a picture but no cpos.txt yet.
-data::Sample unlabelled_sample(const fs::path& root, const data::IncompleteSample& incomplete) {
-  data::Sample s;
-  s.id = incomplete.id;
-  s.folder = incomplete.folder;
-  s.name = "pcd" + incomplete.id;
-  const fs::path dir = incomplete.folder.empty() ? root : root / incomplete.folder;
-  s.files.rgb = dir / (s.name + "r.png");
-  if (fs::is_regular_file(dir / (s.name + "cneg.txt")))
-    s.files.negative = dir / (s.name + "cneg.txt");
-  if (fs::is_regular_file(dir / (s.name + "d.tiff"))) s.files.depth = dir / (s.name + "d.tiff");
-  if (fs::is_regular_file(dir / (s.name + ".txt"))) s.files.point_cloud = dir / (s.name + ".txt");
-  return s;
-}
-
 // A file's bytes, or nothing when it does not exist.
 std::optional<std::string> read_bytes(const fs::path& path) {
   if (!fs::exists(path)) return std::nullopt;
@@ -72,8 +57,8 @@ LabelStore::LabelStore(const fs::path& folder) {
   folder_ = fs::canonical(folder);
   data::DatasetContents contents = data::read_cornell_folder(folder_);
   images_ = std::move(contents.samples);
-  for (const data::IncompleteSample& s : contents.incomplete)
-    if (s.missing == "cpos.txt") images_.push_back(unlabelled_sample(folder_, s));
+  images_.insert(images_.end(), std::make_move_iterator(contents.unlabelled.begin()),
+                 std::make_move_iterator(contents.unlabelled.end()));
   if (images_.empty())
     throw FileError(folder.string(),
                     "holds no image pcdNNNNr.png (in it or in its two-digit subfolders); "

@@ -54,17 +54,28 @@ RunData run_data_from_json(const std::string& text, const std::string& file) {
           text_of("dataset", ""), text_of("jacquard_depth", "perfect")};
 }
 
-std::string training_images_stamp(const data::GraspDataset& dataset,
-                                  const std::vector<std::size_t>& train) {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;  // FNV-1a over the ids, each ended by a 0 byte
-  for (std::size_t i : train) {
-    for (const char c : dataset[i].id + '\0')
+namespace {
+// "<n> <what>, fnv1a <FNV-1a 64 over the ids, each ended by a 0 byte>".
+std::string ids_stamp(const std::vector<const data::Sample*>& samples, const char* what) {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (const data::Sample* s : samples)
+    for (const char c : s->id + '\0')
       hash = (hash ^ static_cast<unsigned char>(c)) * 0x100000001b3ULL;
-  }
-  char text[64];
-  std::snprintf(text, sizeof text, "%zu images, fnv1a %016llx", train.size(),
+  char text[96];
+  std::snprintf(text, sizeof text, "%zu %s, fnv1a %016llx", samples.size(), what,
                 static_cast<unsigned long long>(hash));
   return text;
+}
+}  // namespace
+
+std::string training_images_stamp(const data::GraspDataset& dataset,
+                                  const std::vector<std::size_t>& train,
+                                  const std::vector<data::Sample>& unlabelled) {
+  std::vector<const data::Sample*> images, extra;
+  for (std::size_t i : train) images.push_back(&dataset[i]);
+  for (const data::Sample& s : unlabelled) extra.push_back(&s);
+  const std::string stamp = ids_stamp(images, "images");
+  return extra.empty() ? stamp : stamp + " and " + ids_stamp(extra, "without labels");
 }
 
 fs::path snapshot_path(const fs::path& dir, int epoch) {

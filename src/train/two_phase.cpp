@@ -285,6 +285,16 @@ void restore_state(models::Model& model, const ResumePoint& resume) {
 }
 
 // Phase 2 of `cascade` starts from the VQ-VAE in `path`: a "vqvae" checkpoint or a cascade's.
+// The images without labels that phase 1 reads besides the training images: the dataset's
+// unlabelled ones when the model has a phase 1 and runs it, else none.
+const std::vector<data::Sample>& phase_one_unlabelled(const TrainOptions& options,
+                                                      const data::GraspDataset& dataset) {
+  static const std::vector<data::Sample> none;
+  const models::ModelEntry* entry = models::find_model(options.model);
+  return entry && entry->has_pretraining() && options.pretrained.empty() ? dataset.unlabelled()
+                                                                         : none;
+}
+
 void load_pretrained(models::Cascade& cascade, const std::filesystem::path& path) {
   const models::CheckpointInfo info = models::read_checkpoint_info(path);
   try {
@@ -378,6 +388,7 @@ TrainingRun run_training(const data::GraspDataset& dataset, const std::vector<st
   TrainingRun run;
   const RunImages images = run_images(dataset, train, options);
   const std::vector<std::size_t>& rest = images.training;
+  const std::vector<data::Sample>& unlabelled = phase_one_unlabelled(options, dataset);
   run.validation = images.validation;
   run.partition = images.partition;
   run.model = models::make_model(
@@ -387,7 +398,7 @@ TrainingRun run_training(const data::GraspDataset& dataset, const std::vector<st
   Generator gen(options.seed + 1);
   std::optional<RunFolder> folder;
   if (!output.dir.empty() && ranks.is_root())
-    folder.emplace(output, options, training_images_stamp(dataset, train));
+    folder.emplace(output, options, training_images_stamp(dataset, train, unlabelled));
   if (resume) run.history = resume->history;
   PhaseContext context{
       options, ranks, folder ? &*folder : nullptr, output.stop_after_epochs, on_epoch, [&] {
@@ -402,8 +413,14 @@ TrainingRun run_training(const data::GraspDataset& dataset, const std::vector<st
 
   if (entry->has_pretraining() && options.pretrained.empty() && !resume_in_grasp) {
     auto& cascade = dynamic_cast<models::Cascade&>(*run.model);
-    // Phase 1: every training image, its labels unused.
-    data::BatchLoader images(dataset, rest, false,
+    // Phase 1: every training image, its labels unused, and the images without labels yet.
+    std::vector<const data::Sample*> pictures;
+    for (const std::size_t i : rest) pictures.push_back(&dataset[i]);
+    for (const data::Sample& s : unlabelled) pictures.push_back(&s);
+    if (!unlabelled.empty() && ranks.is_root())
+      std::cerr << "pretrain: " << rest.size() << " training images and " << unlabelled.size()
+                << " without labels\n";
+    data::BatchLoader images(std::move(pictures), false,
                              loader_options(options, options.seed + 2, ranks));
     optim::Adam adam(trainable(cascade.vqvae()), {options.pretrain_learning_rate});
     int first = 1;
@@ -538,7 +555,8 @@ TrainingRun resume_two_phase(const data::GraspDataset& dataset,
   if (resume.phase != "pretrain" && resume.phase != "grasp")
     throw FileError(resume.path.string(),
                     "metadata phase '" + resume.phase + "' is neither pretrain nor grasp");
-  const std::string stamp = training_images_stamp(dataset, train);
+  const std::string stamp =
+      training_images_stamp(dataset, train, phase_one_unlabelled(record.options, dataset));
   if (value("train_images") != stamp)
     throw ValueError("train: " + output.dir.string() + " was trained on " + value("train_images") +
                      ", not on these " + stamp);

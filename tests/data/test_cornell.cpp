@@ -81,6 +81,36 @@ TEST(CornellDataset, IncompleteSamplesAreCountedNotLoaded) {
   EXPECT_EQ(d.incomplete()[2].folder, "01");
 }
 
+// An image still to be labelled (its picture, no cpos.txt) is a sample without rectangles beside
+// the dataset, with every file it has; an id without a picture is not.
+TEST(CornellDataset, ImagesWithoutLabelsAreListedAsUnlabelledSamples) {
+  TempDir dir;
+  write_sample(dir, "01", "0100");
+  write_png(dir.path() / "01" / "pcd0104r.png");
+  dir.write("01/pcd0104cneg.txt", kRectangle);
+  write_png(dir.path() / "01" / "pcd0104d.tiff");
+  write_png(dir.path() / "pcd0102r.png");
+  dir.write("01/pcd0103cpos.txt", kRectangle);  // no image: incomplete only
+  const GraspDataset d(dir.path());
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d.incomplete().size(), 3u);
+  ASSERT_EQ(d.unlabelled().size(), 2u);
+  const Sample& top = d.unlabelled()[0];
+  EXPECT_EQ(top.id, "0102");
+  EXPECT_EQ(top.folder, "");
+  EXPECT_EQ(top.name, "pcd0102");
+  EXPECT_EQ(top.files.rgb, dir.path() / "pcd0102r.png");
+  EXPECT_TRUE(top.files.positive.empty());
+  const Sample& sub = d.unlabelled()[1];
+  EXPECT_EQ(sub.id, "0104");
+  EXPECT_EQ(sub.folder, "01");
+  EXPECT_EQ(sub.files.depth, dir.path() / "01" / "pcd0104d.tiff");
+  EXPECT_EQ(sub.files.negative, dir.path() / "01" / "pcd0104cneg.txt");
+  EXPECT_TRUE(sub.positives.empty());
+  EXPECT_TRUE(sub.negatives.empty());  // a label of an image that has none yet is not read
+  EXPECT_EQ(sub.framing, Framing::kAboutGrasps);
+}
+
 TEST(CornellDataset, DuplicateIdIsAnErrorNamingBothFiles) {
   TempDir dir;
   write_sample(dir, "01", "0100");

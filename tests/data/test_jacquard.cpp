@@ -146,6 +146,11 @@ TEST(JacquardDataset, FindsSamplesByObjectFolderAndImageNumber) {
   EXPECT_EQ(d.incomplete()[0].missing, "grasps.txt");
   EXPECT_EQ(d.incomplete()[1].id, "1_bbb");
   EXPECT_EQ(d.incomplete()[1].missing, "RGB.png");
+  ASSERT_EQ(d.unlabelled().size(), 1u);  // the image without grasps, for a phase 1
+  EXPECT_EQ(d.unlabelled()[0].id, "3_aaa");
+  EXPECT_EQ(d.unlabelled()[0].files.rgb, dir.path() / (stem("aaa", 3) + "RGB.png"));
+  EXPECT_TRUE(d.unlabelled()[0].positives.empty());
+  EXPECT_EQ(d.unlabelled()[0].framing, Framing::kWholeImage);
   EXPECT_EQ(default_split(d.kind()), "object");
 }
 

@@ -145,6 +145,33 @@ TEST_F(Loader, UnlabelledBatchesHoldImagesOnly) {
   EXPECT_TRUE(batches[0].positives.empty());
 }
 
+// A loader of samples from anywhere (phase 1's training images and the images without labels)
+// gives the batches a loader of the same dataset indices gives, in the same order with the same
+// augmentation, and names each sample by its place in the list.
+TEST_F(Loader, SamplesFromAnywhereBatchLikeTheirDatasetIndices) {
+  const std::vector<std::size_t> picked{7, 2, 9, 4, 11, 0};
+  std::vector<const Sample*> samples;
+  for (const std::size_t i : picked) samples.push_back(&(*dataset_)[i]);
+  for (const bool labelled : {true, false}) {
+    BatchLoader by_index(*dataset_, picked, labelled, small(2));
+    BatchLoader by_sample(samples, labelled, small(1));
+    const std::vector<Batch> a = epoch(by_index, 1), b = epoch(by_sample, 1);
+    ASSERT_EQ(a.size(), 2u);
+    ASSERT_EQ(b.size(), a.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_TRUE(same(a[k].input, b[k].input)) << k;
+      EXPECT_EQ(a[k].whole_size, b[k].whole_size);
+      ASSERT_EQ(a[k].indices.size(), b[k].indices.size());
+      for (std::size_t j = 0; j < a[k].indices.size(); ++j)
+        EXPECT_EQ(a[k].indices[j], picked.at(b[k].indices[j])) << k << " " << j;
+      if (labelled) {
+        EXPECT_TRUE(same(a[k].targets.quality, b[k].targets.quality)) << k;
+      }
+    }
+  }
+  EXPECT_THROW(BatchLoader(std::vector<const Sample*>{}, false, small(1)), ValueError);
+}
+
 TEST_F(Loader, BadArgumentsAndWorkerErrorsAreReported) {
   EXPECT_THROW(BatchLoader(*dataset_, {}, true, small(1)), ValueError);
   EXPECT_THROW(BatchLoader(*dataset_, {99}, true, small(1)), ValueError);

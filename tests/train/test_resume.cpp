@@ -161,6 +161,54 @@ TEST_F(Resume, RefusesAFolderWithoutARunAndOtherTrainingImages) {
   EXPECT_TRUE(resume_two_phase(dataset, eight(), into(dir)).finished);
 }
 
+// A folder's images that have no labels yet (2 of 10 here) are phase 1's besides the training
+// images, never phase 2's nor a baseline's; the run's stamp counts them, so a run resumed after
+// another image without labels appeared is refused (phase 1 would read other images).
+TEST_F(Resume, PhaseOneAlsoLearnsFromTheImagesWithoutLabels) {
+  const fs::path folder = fresh_dir("partly_labelled");
+  fs::copy(small_dataset().root(), folder, fs::copy_options::recursive);
+  const auto copied = [&](const fs::path& file) {
+    return folder / fs::relative(file, small_dataset().root());
+  };
+  for (const std::size_t i : {3, 8}) fs::remove(copied(small_dataset()[i].files.positive));
+  const data::GraspDataset dataset(folder);
+  ASSERT_EQ(dataset.size(), 8u);
+  ASSERT_EQ(dataset.unlabelled().size(), 2u);
+  TrainOptions o = small_options();
+  o.grasp_epochs = 2;
+  const fs::path dir = fresh_dir("with_unlabelled");
+  const TrainingRun stopped = train_two_phase(dataset, eight(), o, into(dir, 1));
+  ASSERT_EQ(stopped.history.size(), 1u);
+  EXPECT_EQ(stopped.history[0].phase, "pretrain");
+  EXPECT_EQ(stopped.history[0].images, 10u);  // the 8 training images and the 2 without labels
+  const std::string stamp = training_images_stamp(dataset, eight(), dataset.unlabelled());
+  EXPECT_EQ(
+      stamp.rfind(training_images_stamp(dataset, eight()) + " and 2 without labels, fnv1a ", 0), 0u)
+      << stamp;
+  EXPECT_EQ(models::read_checkpoint_info(dir / "last.safetensors").extra.at("train_images"), stamp);
+
+  fs::copy_file(copied(small_dataset()[3].files.rgb), folder / "pcd0150r.png");
+  const data::GraspDataset grown(folder);
+  ASSERT_EQ(grown.unlabelled().size(), 3u);
+  try {
+    resume_two_phase(grown, eight(), into(dir));
+    ADD_FAILURE() << "resumed with other images without labels";
+  } catch (const ValueError& e) {
+    EXPECT_NE(std::string(e.what()).find("and 3 without labels"), std::string::npos) << e.what();
+  }
+  const TrainingRun resumed = resume_two_phase(dataset, eight(), into(dir));
+  EXPECT_TRUE(resumed.finished);
+  EXPECT_EQ(resumed.history.back().phase, "grasp");
+  EXPECT_EQ(resumed.history.back().images, 4u);  // phase 2: half of the 8 labelled images
+
+  o.model = "ggcnn2";  // no phase 1: the images without labels are not read, nor stamped
+  o.grasp_epochs = 1;
+  const fs::path baseline = fresh_dir("baseline_with_unlabelled");
+  train_two_phase(dataset, eight(), o, into(baseline));
+  EXPECT_EQ(models::read_checkpoint_info(baseline / "last.safetensors").extra.at("train_images"),
+            training_images_stamp(dataset, eight()));
+}
+
 // The data a run records for resuming comes back as written, its folder made absolute; a
 // checkpoint whose metadata names no folder and split is refused naming the file.
 TEST(RunData, RoundTripsThroughItsMetadataText) {

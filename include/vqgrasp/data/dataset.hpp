@@ -49,12 +49,16 @@ class GraspDataset {
   const Sample& operator[](std::size_t i) const { return samples_.at(i); }
   const std::vector<Sample>& samples() const { return samples_; }
   const std::vector<IncompleteSample>& incomplete() const { return incomplete_; }
+  /// The images that have no labels file yet, as samples without rectangles (see
+  /// DatasetContents): not among the samples, so no split reaches them; phase 1 reads them.
+  const std::vector<Sample>& unlabelled() const { return unlabelled_; }
 
  private:
   std::filesystem::path root_;
   DatasetKind kind_;
   std::vector<Sample> samples_;
   std::vector<IncompleteSample> incomplete_;
+  std::vector<Sample> unlabelled_;
 };
 
 }  // namespace vqgrasp::data

@@ -43,8 +43,10 @@ struct LoaderOptions {
 };
 
 struct Batch {
-  std::vector<std::size_t> indices;  ///< dataset indices of the samples (of this shard), in order
-  std::size_t whole_size = 0;        ///< samples in the whole batch, every shard's together
+  /// The samples' dataset indices (of this shard), in order; their places in the list a loader
+  /// of samples was given.
+  std::vector<std::size_t> indices;
+  std::size_t whole_size = 0;  ///< samples in the whole batch, every shard's together
   Tensor input;
   grasp::NetworkMaps<Tensor> targets;                         ///< labelled loaders only
   std::vector<std::vector<grasp::GraspRectangle>> positives;  ///< per sample, output pixels
@@ -57,6 +59,9 @@ class BatchLoader {
   /// have fewer samples than shards.
   BatchLoader(const GraspDataset& dataset, std::vector<std::size_t> indices, bool labelled,
               const LoaderOptions& options);
+  /// The same over samples from anywhere (each must outlive the loader), the batches' indices
+  /// being their places in `samples`: a dataset's images and its unlabelled ones together.
+  BatchLoader(std::vector<const Sample*> samples, bool labelled, const LoaderOptions& options);
   ~BatchLoader();
   BatchLoader(const BatchLoader&) = delete;
   BatchLoader& operator=(const BatchLoader&) = delete;
@@ -73,8 +78,11 @@ class BatchLoader {
   Batch make_batch(std::uint64_t epoch_seed, std::size_t first_position,
                    const std::vector<std::size_t>& members) const;
 
-  const GraspDataset& dataset_;
-  const std::vector<std::size_t> indices_;
+  BatchLoader(std::vector<const Sample*> samples, std::vector<std::size_t> indices, bool labelled,
+              const LoaderOptions& options);
+
+  const std::vector<const Sample*> samples_;
+  const std::vector<std::size_t> indices_;  ///< what a batch reports for each of samples_
   const bool labelled_;
   const LoaderOptions options_;
   const std::size_t batch_count_;
@@ -85,7 +93,7 @@ class BatchLoader {
   bool started_ = false;
   std::uint64_t generation_ = 0;  ///< bumped by start_epoch; stale work is dropped
   std::uint64_t epoch_seed_ = 0;
-  std::vector<std::size_t> order_;
+  std::vector<std::size_t> order_;  ///< places in samples_
   std::size_t next_to_prepare_ = 0;
   std::size_t next_to_deliver_ = 0;
   std::map<std::size_t, Batch> ready_;

@@ -53,6 +53,9 @@ struct IncompleteSample {
 struct DatasetContents {
   std::vector<Sample> samples;
   std::vector<IncompleteSample> incomplete;
+  /// The incomplete ids that have their image but no labels file yet (an image still to be
+  /// labelled), as samples without rectangles, sorted: a cascade's phase 1 learns from them.
+  std::vector<Sample> unlabelled;
 };
 
 /// The id that names an image across folders, as a sweep cell's per-image outcomes name it:

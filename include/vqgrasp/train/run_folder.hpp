@@ -54,10 +54,12 @@ std::string run_data_json(const RunData& data);
 /// it names no data folder and split.
 RunData run_data_from_json(const std::string& text, const std::string& file);
 
-/// A stamp of the training images (their count and ids), stored to check that a resumed run
-/// trains on the same images.
+/// A stamp of the training images (their count and ids) and of the images without labels that
+/// phase 1 reads besides (none: the stamp of the training images alone), stored to check that a
+/// resumed run trains on the same images.
 std::string training_images_stamp(const data::GraspDataset& dataset,
-                                  const std::vector<std::size_t>& train);
+                                  const std::vector<std::size_t>& train,
+                                  const std::vector<data::Sample>& unlabelled = {});
 
 class RunFolder {
  public:
