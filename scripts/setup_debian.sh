@@ -8,7 +8,7 @@ packages=(build-essential cmake pkg-config libeigen3-dev libopencv-core-dev libo
           libopencv-imgcodecs-dev libopencv-photo-dev libopencv-dnn-dev libsuitesparse-dev
           libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
           libopenmpi-dev openmpi-bin libdnnl-dev ocl-icd-opencl-dev libcpp-httplib-dev)
-if [ "${VQG_WITH_PYTORCH:-0}" = 1 ]; then packages+=(python3-torch python3-numpy); fi
+if [ "${VQG_WITH_PYTORCH:-0}" = 1 ]; then packages+=(python3-torch python3-numpy python3-pil); fi
 # The test command (run_tests.sh): ONNX's own checker, run on every exported model,
 # and the labelling page's test in a real headless browser (chromium, chromedriver, selenium).
 if [ "${VQG_FOR_TESTS:-0}" = 1 ]; then

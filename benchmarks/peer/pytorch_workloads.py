@@ -8,11 +8,16 @@ above 0.2). `predict` is the same with the image read from a PNG file every call
 as vqgrasp_bench's predict reads its file with OpenCV.
 
   /usr/bin/python3 benchmarks/peer/pytorch_workloads.py --model ggcnn2 --workload inference \
-      --batch 1 --size 300 --threads 2 --repetitions 20
+      --batch 1 --size 300 --threads 2 --repetitions 20 [--precision bf16]
+
+--precision bf16 runs inference and the training step's forward and loss under CPU autocast to
+bfloat16 (PyTorch's mixed precision: convolutions in bf16 on oneDNN, fp32 weights and Adam),
+as vqgrasp's --precision bf16 runs its convolutions.
 
 Peak memory is that of this whole Python process (interpreter and torch included).
 """
 import argparse
+import contextlib
 import json
 import os
 import resource
@@ -178,7 +183,14 @@ def main():
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--repetitions", type=int, default=20)
     parser.add_argument("--warmup", type=int, default=2)
+    parser.add_argument("--precision", choices=["fp32", "bf16"], default="fp32")
     args = parser.parse_args()
+    if args.precision == "bf16" and args.workload in ("detect", "predict"):
+        parser.error("--precision bf16 is for the inference and train_step workloads")
+
+    def mixed():
+        return (torch.autocast("cpu", dtype=torch.bfloat16) if args.precision == "bf16"
+                else contextlib.nullcontext())
     torch.set_num_threads(args.threads)
     torch.manual_seed(0)
     model = make(args.model)
@@ -203,7 +215,7 @@ def main():
         model.eval()
 
         def step():
-            with torch.no_grad():
+            with torch.no_grad(), mixed():
                 model(x)
     else:
         model.train()
@@ -212,11 +224,12 @@ def main():
 
         def step():
             optimiser.zero_grad()
-            if args.model == "vqvae":
-                reconstruction, vq_loss = model(x)
-                loss = F.mse_loss(reconstruction, x) + vq_loss
-            else:
-                loss = grasp_loss(model(x), targets)
+            with mixed():
+                if args.model == "vqvae":
+                    reconstruction, vq_loss = model(x)
+                    loss = F.mse_loss(reconstruction.float(), x) + vq_loss.float()
+                else:
+                    loss = grasp_loss([o.float() for o in model(x)], targets)
             loss.backward()
             optimiser.step()
 
@@ -229,6 +242,7 @@ def main():
         times.append((time.perf_counter() - start) * 1000.0 / args.batch)
     print(json.dumps({
         "model": args.model, "workload": args.workload, "batch": args.batch,
+        "precision": args.precision,
         "threads": torch.get_num_threads(), "ms_per_image_min": min(times),
         "ms_per_image_median": statistics.median(times), "runs_ms": times,
         "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
