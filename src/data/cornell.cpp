@@ -80,18 +80,16 @@ DatasetContents read_cornell_folder(const fs::path& dir) {
   std::sort(sorted.begin(), sorted.end(), id_less);
   for (const std::string& id : sorted) {
     const Found& found = ids.at(id);
+    Sample s{id, found.folder, "pcd" + id, found.files, {}, {}, 0, 0, Framing::kAboutGrasps};
     if (found.files.rgb.empty() || found.files.positive.empty()) {
       const std::string missing = found.files.rgb.empty() && found.files.positive.empty()
                                       ? "r.png, cpos.txt"
                                   : found.files.rgb.empty() ? "r.png"
                                                             : "cpos.txt";
       contents.incomplete.push_back({id, found.folder, missing});
-      if (!found.files.rgb.empty())
-        contents.unlabelled.push_back(
-            {id, found.folder, "pcd" + id, found.files, {}, {}, 0, 0, Framing::kAboutGrasps});
+      if (!found.files.rgb.empty()) contents.unlabelled.push_back(std::move(s));
       continue;
     }
-    Sample s{id, found.folder, "pcd" + id, found.files, {}, {}, 0, 0, Framing::kAboutGrasps};
     RectangleFile pos = read_rectangle_file(s.files.positive);
     s.positives = std::move(pos.rectangles);
     s.dropped_nan_positive = pos.dropped_nan;

@@ -52,13 +52,6 @@ std::map<long, Found> scan_object(const fs::path& folder) {
   }
   return images;
 }
-
-// The sample's files with the asked depth image as its depth.
-SampleFiles with_depth(const Found& found, JacquardDepth depth) {
-  SampleFiles files = found.files;
-  files.depth = depth == JacquardDepth::kPerfect ? found.perfect_depth : found.stereo_depth;
-  return files;
-}
 }  // namespace
 
 DatasetContents read_jacquard_folder(const fs::path& dir, JacquardDepth depth) {
@@ -69,19 +62,17 @@ DatasetContents read_jacquard_folder(const fs::path& dir, JacquardDepth depth) {
       const std::string object = folder.filename().string();
       for (auto& [number, found] : scan_object(folder)) {
         const std::string id = std::to_string(number) + "_" + object;
+        Sample s{id, object, id, found.files, {}, {}, 0, 0, Framing::kWholeImage};
+        s.files.depth = depth == JacquardDepth::kPerfect ? found.perfect_depth : found.stereo_depth;
         if (found.files.rgb.empty() || found.files.positive.empty()) {
           const std::string missing = found.files.rgb.empty() && found.files.positive.empty()
                                           ? "RGB.png, grasps.txt"
                                       : found.files.rgb.empty() ? "RGB.png"
                                                                 : "grasps.txt";
           contents.incomplete.push_back({id, object, missing});
-          if (!found.files.rgb.empty())
-            contents.unlabelled.push_back(
-                {id, object, id, with_depth(found, depth), {}, {}, 0, 0, Framing::kWholeImage});
+          if (!found.files.rgb.empty()) contents.unlabelled.push_back(std::move(s));
           continue;
         }
-        found.files = with_depth(found, depth);
-        Sample s{id, object, id, found.files, {}, {}, 0, 0, Framing::kWholeImage};
         JacquardGraspFile grasps = read_jacquard_grasp_file(s.files.positive);
         s.positives = std::move(grasps.rectangles);
         s.dropped_nan_positive = grasps.dropped_nan;

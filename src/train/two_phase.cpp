@@ -284,7 +284,6 @@ void restore_state(models::Model& model, const ResumePoint& resume) {
   }
 }
 
-// Phase 2 of `cascade` starts from the VQ-VAE in `path`: a "vqvae" checkpoint or a cascade's.
 // The images without labels that phase 1 reads besides the training images: the dataset's
 // unlabelled ones when the model has a phase 1 and runs it, else none.
 const std::vector<data::Sample>& phase_one_unlabelled(const TrainOptions& options,
@@ -295,6 +294,7 @@ const std::vector<data::Sample>& phase_one_unlabelled(const TrainOptions& option
                                                                          : none;
 }
 
+// Phase 2 of `cascade` starts from the VQ-VAE in `path`: a "vqvae" checkpoint or a cascade's.
 void load_pretrained(models::Cascade& cascade, const std::filesystem::path& path) {
   const models::CheckpointInfo info = models::read_checkpoint_info(path);
   try {
