@@ -399,15 +399,16 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMillisecond);
   }
   // The engines alternating, on the layers of issue 41's table: GGCNN2's 11x11 first layer, its
-  // 5x5 and 3x3 16-channel layers at 300 px and its dilated one, the VQ-VAE's 128-channel 3x3, and
-  // GGCNN's 9x9 stride-3 transposed convolution (its forward is backward_image, its input
-  // gradient the forward).
+  // 5x5 and 3x3 16-channel layers at 300 px and its dilated one, the VQ-VAE's 128-channel 3x3,
+  // GGCNN2's and GGCNN's heads (4 output channels), and GGCNN's 9x9 stride-3 transposed
+  // convolution (its forward is backward_image, its input gradient the forward).
   const std::pair<const char*, Pass> passes[] = {{"forward", Pass::forward},
                                                  {"input_grad", Pass::input_grad},
                                                  {"weight_grad", Pass::weight_grad}};
   for (const Layer& l : kLayers)
-    for (const char* name : {"conv11x11_3to16_300", "conv5x5_16to16_300", "conv3x3_16to16_300",
-                             "conv3x3_128to128_75", "dil4_5x5_32to32_75"})
+    for (const char* name :
+         {"conv11x11_3to16_300", "conv5x5_16to16_300", "conv3x3_16to16_300", "conv3x3_128to128_75",
+          "dil4_5x5_32to32_75", "heads1x1_16to4_300", "ggcnn_heads2x2_32to4_301"})
       if (std::string(l.name) == name)
         for (const auto& [pass_name, pass] : passes)
           benchmark::RegisterBenchmark(

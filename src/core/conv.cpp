@@ -1,8 +1,11 @@
 // conv2d and conv_transpose2d: shape checks, the kernel calls, and their backward functions.
 #include "vqgrasp/core/conv.hpp"
 
+#include <memory>
+
 #include "conv_dispatch.hpp"
 #include "vqgrasp/core/autograd.hpp"
+#include "vqgrasp/core/conv_engine.hpp"
 #include "vqgrasp/core/op_trace.hpp"
 #include "vqgrasp/core/profiler.hpp"
 #include "vqgrasp/support/error.hpp"
@@ -58,27 +61,43 @@ void trace_conv(const char* onnx_type, const Tensor& x, const Tensor& weight, co
   op_trace::record(std::move(node));
 }
 
+// Where the forward's converted input is worth keeping for the backward (ConvCopies): in bf16,
+// where the weight will want a gradient (the pass that reads the input again). In fp32 the copy
+// would hold as many bytes as the input until the backward (RGGCNN2's step: 30 % more memory) for
+// a step 1-3 % faster (docs/performance.md), so it is made again there.
+kernels::ConvCopies* kept_for_backward(const Tensor& weight, kernels::ConvCopies& copies) {
+  const bool worth =
+      conv_precision() == ConvPrecision::bf16 && autograd::any_requires_grad({weight});
+  return worth ? &copies : nullptr;
+}
+
 // Records the backward function both ops share: the input's gradient by `input_grad` and the
 // weight's and the bias's by `weight_grad` (the engine's kernels with the op's roles of image and
-// columns; a gradient not needed is passed as null).
+// columns; a gradient not needed is passed as null), both with the copies the forward kept, and
+// the copies dropped once the backward has run (its output gradient's among them).
 template <typename InputGrad, typename WeightGrad>
 Tensor record_conv(const Tensor& out, const char* name, const Tensor& x, const Tensor& weight,
-                   const Tensor& bias, const ConvGeometry& g, InputGrad input_grad,
+                   const Tensor& bias, const ConvGeometry& g,
+                   std::shared_ptr<kernels::ConvCopies> copies, InputGrad input_grad,
                    WeightGrad weight_grad) {
   return autograd::record(
       out, name, {x, weight, bias},
-      [g, xd = x.detach(), wd = weight.detach(), input_grad, weight_grad](const Tensor& grad,
-                                                                          const auto& need) {
+      [g, xd = x.detach(), wd = weight.detach(), copies = std::move(copies), input_grad,
+       weight_grad](const Tensor& grad, const auto& need) {
+        struct Drop {
+          kernels::ConvCopies& copies;
+          ~Drop() { copies.copies.clear(); }
+        } drop{*copies};
         std::vector<Tensor> grads(3);
         if (need[0]) {
           grads[0] = Tensor::empty(xd.shape());
-          input_grad(g, grad.data(), wd.data(), grads[0].data());
+          input_grad(g, grad.data(), wd.data(), grads[0].data(), copies.get());
         }
         if (need[1]) grads[1] = Tensor::empty(wd.shape());
         if (need[2]) grads[2] = Tensor::empty({grad.size(1)});
         if (need[1] || need[2])
           weight_grad(g, xd.data(), grad.data(), need[1] ? grads[1].data() : nullptr,
-                      need[2] ? grads[2].data() : nullptr);
+                      need[2] ? grads[2].data() : nullptr, copies.get());
         profiler::count_flops(2 * g.macs() * ((need[0] ? 1 : 0) + (need[1] ? 1 : 0)));
         return grads;
       });
@@ -107,13 +126,14 @@ Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
   if (g.image_height + 2 * g.padding < span_h || g.image_width + 2 * g.padding < span_w)
     throw ShapeError("conv2d: kernel larger than the padded input: " + geometry_text(x, weight));
   Tensor out = Tensor::empty({g.batch, g.column_channels, g.column_height, g.column_width});
+  auto copies = std::make_shared<kernels::ConvCopies>();
   kernels::dispatch::forward(g, x.data(), weight.data(), bias.defined() ? bias.data() : nullptr,
-                             out.data());
+                             out.data(), kept_for_backward(weight, *copies));
   profiler::count_flops(2 * g.macs());
   trace_conv("Conv", x, weight, bias, out, g, 0);
   // conv2d's adjoint: the input gradient is the image side, the weight gradient as usual.
-  return record_conv(out, "conv2d", x, weight, bias, g, kernels::dispatch::backward_image,
-                     kernels::dispatch::backward_weight);
+  return record_conv(out, "conv2d", x, weight, bias, g, std::move(copies),
+                     kernels::dispatch::backward_image, kernels::dispatch::backward_weight);
 }
 
 Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
@@ -143,7 +163,9 @@ Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bia
   if (g.image_height < 1 || g.image_width < 1)
     throw ShapeError("conv_transpose2d: empty output for " + geometry_text(x, weight));
   Tensor out = Tensor::empty({g.batch, g.image_channels, g.image_height, g.image_width});
-  kernels::dispatch::backward_image(g, x.data(), weight.data(), out.data());
+  auto copies = std::make_shared<kernels::ConvCopies>();
+  kernels::dispatch::backward_image(g, x.data(), weight.data(), out.data(),
+                                    kept_for_backward(weight, *copies));
   profiler::count_flops(2 * g.macs());
   if (bias.defined()) {
     const std::int64_t plane = g.image_height * g.image_width;
@@ -159,14 +181,15 @@ Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bia
   // gradient, the weight gradient takes the output gradient as the image, and the bias sums the
   // output gradient, the image side.
   return record_conv(
-      out, "conv_transpose2d", x, weight, bias, g,
-      [](const ConvGeometry& geometry, const float* grad, const float* w, float* x_grad) {
-        kernels::dispatch::forward(geometry, grad, w, nullptr, x_grad);
+      out, "conv_transpose2d", x, weight, bias, g, std::move(copies),
+      [](const ConvGeometry& geometry, const float* grad, const float* w, float* x_grad,
+         kernels::ConvCopies* kept) {
+        kernels::dispatch::forward(geometry, grad, w, nullptr, x_grad, kept);
       },
       [](const ConvGeometry& geometry, const float* columns, const float* grad, float* w_grad,
-         float* b_grad) {
+         float* b_grad, kernels::ConvCopies* kept) {
         if (w_grad != nullptr)
-          kernels::dispatch::backward_weight(geometry, grad, columns, w_grad, nullptr);
+          kernels::dispatch::backward_weight(geometry, grad, columns, w_grad, nullptr, kept);
         if (b_grad != nullptr)
           kernels::channel_sums(geometry.batch, geometry.image_channels,
                                 geometry.image_height * geometry.image_width, grad, b_grad);

@@ -52,10 +52,14 @@ std::atomic<ConvPrecision>& current_precision() {
   return precision;
 }
 
-// The precision oneDNN runs a pass on `g` in, or nothing where the own kernels run it.
+// The precision oneDNN runs a pass on `g` in, or nothing where the own kernels run it. Layers
+// with fewer than 8 channels on the columns side (the models' heads: GGCNN2's 1x1 16 -> 4 at
+// 300 px, GGCNN's 2x2 32 -> 4 at 301) stay on the own kernels: oneDNN pads the 4 channels to
+// its 16-channel blocks, and ran each of their passes at 0.46-0.66 of the own kernels' speed in
+// fp32 and 0.49-0.99 in bf16 (docs/performance.md).
 [[maybe_unused]] std::optional<ConvPrecision> on_onednn(const kernels::ConvGeometry& g) {
 #if VQG_WITH_ONEDNN
-  if (!kernels::onednn::applies(g)) return std::nullopt;
+  if (!kernels::onednn::applies(g) || g.column_channels < 8) return std::nullopt;
   const ConvPrecision precision = current_precision().load(std::memory_order_relaxed);
   if (precision == ConvPrecision::bf16 ||
       current().load(std::memory_order_relaxed) == ConvEngine::onednn)
@@ -126,29 +130,36 @@ ConvPrecisionScope::~ConvPrecisionScope() {
 
 namespace kernels::dispatch {
 void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
-             float* columns) {
+             float* columns, ConvCopies* copies) {
 #if VQG_WITH_ONEDNN
   if (const auto precision = on_onednn(g))
-    return onednn::forward(g, image, weight, bias, columns, *precision);
+    return onednn::forward(g, image, weight, bias, columns, *precision, copies);
+#else
+  (void)copies;
 #endif
   kernels::forward(g, image, weight, bias, columns);
 }
 
 void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
-                    float* image_grad) {
+                    float* image_grad, ConvCopies* copies) {
 #if VQG_WITH_ONEDNN
   if (const auto precision = on_onednn(g))
-    return onednn::backward_image(g, column_grad, weight, image_grad, *precision);
+    return onednn::backward_image(g, column_grad, weight, image_grad, *precision, copies);
+#else
+  (void)copies;
 #endif
   kernels::backward_image(g, column_grad, weight, image_grad);
 }
 
 void backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
-                     float* weight_grad, float* bias_grad) {
+                     float* weight_grad, float* bias_grad, ConvCopies* copies) {
 #if VQG_WITH_ONEDNN
   const auto precision = on_onednn(g);
   if (precision && weight_grad != nullptr)
-    return onednn::backward_weight(g, image, column_grad, weight_grad, bias_grad, *precision);
+    return onednn::backward_weight(g, image, column_grad, weight_grad, bias_grad, *precision,
+                                   copies);
+#else
+  (void)copies;
 #endif
   if (weight_grad != nullptr) kernels::backward_weight(g, image, column_grad, weight_grad);
   if (bias_grad != nullptr)

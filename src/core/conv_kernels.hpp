@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "vqgrasp/core/conv_engine.hpp"
@@ -42,6 +43,19 @@ struct ConvGeometry {
   double macs() const {
     return static_cast<double>(batch) * column_channels * column_plane() * patch_size();
   }
+};
+
+/// Converted copies of a convolution's activations, kept for the later passes of the same op
+/// that read the same buffers: on oneDNN, the output gradient's blocked (in bf16 also rounded)
+/// copy serves both backward passes, and in bf16 the copy of the op's input that its forward made
+/// serves its weight gradient, so those tensors are converted once per op instead of once per
+/// pass (conv.cpp says why the forward's copy is kept in bf16 only). A copy is found by the
+/// buffer's address and the layout a pass wants, so the buffers must not change, nor be freed and
+/// reused, while the copies live: an op keeps them beside its saved tensors and drops them all
+/// once its backward has run. The own kernels read the buffers as they are and keep none.
+struct ConvCopies {
+  struct Copy;  // the engine's (conv_onednn.cpp)
+  std::vector<std::shared_ptr<const Copy>> copies;
 };
 
 /// columns = weight * im2col(image) (+ bias[o] when bias is not null): direct_forward or
@@ -149,17 +163,22 @@ void channel_sums(std::int64_t batch, std::int64_t channels, std::int64_t plane,
 /// applies() is false where the image reaches a stride or more beyond the window's last tap,
 /// which oneDNN cannot describe (a transposed convolution's output_padding of stride + padding
 /// or more, possible where the dilation exceeds the stride).
+/// `copies`, where not null, holds the blocked copies of the activations a pass read (its image
+/// and column gradient, never its weights) for later passes over the same buffers, which then
+/// read them instead of converting again (ConvCopies).
 namespace onednn {
 bool applies(const ConvGeometry& g);
 /// The CPU, as oneDNN sees it, has AVX-512 BF16 (avx512_core_bf16 or later).
 bool bf16_available();
 void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
-             float* columns, ConvPrecision precision = ConvPrecision::fp32);
+             float* columns, ConvPrecision precision = ConvPrecision::fp32,
+             ConvCopies* copies = nullptr);
 void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
-                    float* image_grad, ConvPrecision precision = ConvPrecision::fp32);
+                    float* image_grad, ConvPrecision precision = ConvPrecision::fp32,
+                    ConvCopies* copies = nullptr);
 void backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
                      float* weight_grad, float* bias_grad,
-                     ConvPrecision precision = ConvPrecision::fp32);
+                     ConvPrecision precision = ConvPrecision::fp32, ConvCopies* copies = nullptr);
 }  // namespace onednn
 
 /// The same three by direct loops with double accumulation: slow, obviously right.

@@ -4,7 +4,8 @@
 // thread count and kept, with the reorders between the tensors' plain float layouts (NCHW, OIHW)
 // and the blocked ones oneDNN chooses (format_tag::any; in bf16 the inputs' reorders round them
 // to bfloat16, the outputs and the bias stay float32); the blocked copies live in the library's
-// storage cache for one call.
+// storage cache for one call, or, for the activations a caller's ConvCopies collects, as long as
+// that lives.
 #include <omp.h>
 
 #include <array>
@@ -19,10 +20,19 @@
 #include "vqgrasp/core/allocator.hpp"
 #include "vqgrasp/support/threads.hpp"
 
-namespace vqgrasp::kernels::onednn {
+namespace vqgrasp::kernels {
+using Buffer = std::vector<float, StorageAllocator<float>>;
+
+// The blocked copy of the activation at `user` in the layout `inner`.
+struct ConvCopies::Copy {
+  const float* user = nullptr;
+  dnnl::memory::desc inner;
+  Buffer data;
+};
+
+namespace onednn {
 namespace {
 using dnnl::memory;
-using Buffer = std::vector<float, StorageAllocator<float>>;
 
 dnnl::engine& cpu() {
   static dnnl::engine engine(dnnl::engine::kind::cpu, 0);
@@ -87,14 +97,21 @@ dnnl::convolution_forward::primitive_desc forward_desc(const Dims& d, bool bias,
 
 // One argument of a primitive: the caller's plain buffer, and the layout the primitive wants with
 // the reorder between the two (user to primitive for inputs, back for outputs) where they differ.
+// An activation input's blocked copy may be shared with other passes (ConvCopies); the weights'
+// may not, as an optimiser changes them in place between steps.
 struct Operand {
   int argument = 0;
   bool output = false;
+  bool shared = false;
   memory::desc user, inner;
   dnnl::reorder convert;
 
   Operand(int arg, bool is_output, const memory::desc& user_desc, const memory::desc& inner_desc)
-      : argument(arg), output(is_output), user(user_desc), inner(inner_desc) {
+      : argument(arg),
+        output(is_output),
+        shared(!is_output && (arg == DNNL_ARG_SRC || arg == DNNL_ARG_DIFF_DST)),
+        user(user_desc),
+        inner(inner_desc) {
     if (user != inner)
       convert = is_output ? dnnl::reorder(dnnl::reorder::primitive_desc(cpu(), inner, cpu(), user))
                           : dnnl::reorder(dnnl::reorder::primitive_desc(cpu(), user, cpu(), inner));
@@ -200,8 +217,17 @@ Plan& plan_for(Pass pass, const ConvGeometry& g, ConvPrecision precision) {
   return *plan;
 }
 
-// Runs a plan on the caller's buffers (one per operand, in the plan's order).
-void run(Plan& plan, const std::vector<const float*>& buffers) {
+// The copy of `user` in `inner` that `copies` holds, or null.
+const Buffer* find_copy(const ConvCopies* copies, const float* user, const memory::desc& inner) {
+  if (copies == nullptr) return nullptr;
+  for (const auto& copy : copies->copies)
+    if (copy->user == user && copy->inner == inner) return &copy->data;
+  return nullptr;
+}
+
+// Runs a plan on the caller's buffers (one per operand, in the plan's order), reading the shared
+// inputs' blocked copies from `copies` where it holds them and adding the ones it makes.
+void run(Plan& plan, const std::vector<const float*>& buffers, ConvCopies* copies) {
   const std::lock_guard<std::mutex> lock(plan.running);
   dnnl::stream stream(cpu());
   std::vector<Buffer> blocked;
@@ -215,8 +241,24 @@ void run(Plan& plan, const std::vector<const float*>& buffers) {
       arguments.emplace(op.argument, user);
       continue;
     }
-    blocked.emplace_back((op.inner.get_size() + sizeof(float) - 1) / sizeof(float));
-    memory inner(op.inner, cpu(), blocked.back().data());
+    if (const Buffer* kept = op.shared ? find_copy(copies, buffers[k], op.inner) : nullptr) {
+      arguments.emplace(op.argument, memory(op.inner, cpu(), const_cast<float*>(kept->data())));
+      continue;
+    }
+    const std::size_t floats = (op.inner.get_size() + sizeof(float) - 1) / sizeof(float);
+    float* data = nullptr;
+    if (op.shared && copies != nullptr) {
+      auto copy = std::make_shared<ConvCopies::Copy>();
+      copy->user = buffers[k];
+      copy->inner = op.inner;
+      copy->data.resize(floats);
+      data = copy->data.data();
+      copies->copies.push_back(std::move(copy));
+    } else {
+      blocked.emplace_back(floats);
+      data = blocked.back().data();
+    }
+    memory inner(op.inner, cpu(), data);
     if (op.output) {
       converted_outputs.emplace_back(inner, user);
     } else {
@@ -247,27 +289,29 @@ bool bf16_available() {
 }
 
 void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
-             float* columns, ConvPrecision precision) {
+             float* columns, ConvPrecision precision, ConvCopies* copies) {
   if (bias == nullptr) {
-    run(plan_for(Pass::forward, g, precision), {image, weight, columns});
+    run(plan_for(Pass::forward, g, precision), {image, weight, columns}, copies);
   } else {
-    run(plan_for(Pass::forward_bias, g, precision), {image, weight, bias, columns});
+    run(plan_for(Pass::forward_bias, g, precision), {image, weight, bias, columns}, copies);
   }
 }
 
 void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
-                    float* image_grad, ConvPrecision precision) {
-  run(plan_for(Pass::backward_image, g, precision), {column_grad, weight, image_grad});
+                    float* image_grad, ConvPrecision precision, ConvCopies* copies) {
+  run(plan_for(Pass::backward_image, g, precision), {column_grad, weight, image_grad}, copies);
 }
 
 void backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
-                     float* weight_grad, float* bias_grad, ConvPrecision precision) {
+                     float* weight_grad, float* bias_grad, ConvPrecision precision,
+                     ConvCopies* copies) {
   if (bias_grad == nullptr) {
-    run(plan_for(Pass::backward_weight, g, precision), {image, column_grad, weight_grad});
+    run(plan_for(Pass::backward_weight, g, precision), {image, column_grad, weight_grad}, copies);
   } else {
     run(plan_for(Pass::backward_weight_bias, g, precision),
-        {image, column_grad, weight_grad, bias_grad});
+        {image, column_grad, weight_grad, bias_grad}, copies);
   }
 }
 
-}  // namespace vqgrasp::kernels::onednn
+}  // namespace onednn
+}  // namespace vqgrasp::kernels

@@ -1,7 +1,8 @@
 // The oneDNN convolution engine against the naive reference kernels on random geometries (values,
 // input, weight and bias gradients; conv2d's strides, paddings and dilations and
 // conv_transpose2d's output_padding), at one thread and at two; and conv2d / conv_transpose2d on
-// oneDNN against the own engine through the public ops and autograd.
+// oneDNN against the own engine through the public ops and autograd; the blocked copies one pass
+// keeps for the next.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "vqgrasp/core/conv.hpp"
 #include "vqgrasp/core/conv_engine.hpp"
 #include "vqgrasp/core/random.hpp"
+#include "vqgrasp/core/shape_ops.hpp"
 #include "vqgrasp/support/threads.hpp"
 
 namespace vqgrasp::kernels {
@@ -108,6 +110,69 @@ TEST(ConvOneDnn, ModelSizedLayersMatchTheReference) {
   check_against_reference(first_layer(), 21, "11x11 3 to 16");
   check_against_reference(dilated_layer(), 22, "5x5 dilation 4, 32 to 32");
 }
+
+// The blocked copies a pass keeps (ConvCopies) serve the later passes over the same buffers, with
+// the bits a fresh conversion gives, and only those buffers in that layout: another buffer of the
+// same shape, or the same buffer in bf16, is converted anew.
+TEST(ConvOneDnn, KeptCopiesServeLaterPassesOverTheSameBuffers) {
+  ConvGeometry g = dilated_layer();  // 32 channels, 3x3 undilated: blocked layouts on AVX2 and up
+  g.kernel_height = g.kernel_width = 3;
+  g.dilation = g.padding = 1;
+  Generator gen(41);
+  const auto image = random_vector(g.batch * g.image_size(), gen);
+  const auto other_image = random_vector(g.batch * g.image_size(), gen);
+  const auto weight = random_vector(g.column_channels * g.patch_size(), gen);
+  const auto column_grad = random_vector(g.batch * g.column_channels * g.column_plane(), gen);
+  std::vector<float> columns(column_grad.size()), fresh_columns(columns.size());
+  std::vector<float> image_grad(image.size()), fresh_image_grad(image.size());
+  std::vector<float> weight_grad(weight.size()), fresh_weight_grad(weight.size());
+  std::vector<float> bias_grad(g.column_channels), fresh_bias_grad(g.column_channels);
+  set_num_threads(1);
+  ConvCopies copies;
+  onednn::forward(g, image.data(), weight.data(), nullptr, columns.data(), ConvPrecision::fp32,
+                  &copies);
+  if (copies.copies.empty()) {
+    set_num_threads(0);
+    GTEST_SKIP() << "oneDNN runs this layer in the plain layout on this CPU: nothing to keep";
+  }
+  EXPECT_EQ(copies.copies.size(), 1u) << "the forward keeps its image's copy";
+  onednn::backward_image(g, column_grad.data(), weight.data(), image_grad.data(),
+                         ConvPrecision::fp32, &copies);
+  EXPECT_EQ(copies.copies.size(), 2u) << "the input gradient adds the column gradient's";
+  onednn::backward_weight(g, image.data(), column_grad.data(), weight_grad.data(), nullptr,
+                          ConvPrecision::fp32, &copies);
+  EXPECT_EQ(copies.copies.size(), 2u) << "the weight gradient reads both from the copies";
+  onednn::forward(g, image.data(), weight.data(), nullptr, fresh_columns.data());
+  onednn::backward_image(g, column_grad.data(), weight.data(), fresh_image_grad.data());
+  onednn::backward_weight(g, image.data(), column_grad.data(), fresh_weight_grad.data(), nullptr);
+  EXPECT_EQ(columns, fresh_columns);
+  EXPECT_EQ(image_grad, fresh_image_grad);
+  EXPECT_EQ(weight_grad, fresh_weight_grad);
+
+  onednn::backward_weight(g, other_image.data(), column_grad.data(), weight_grad.data(), nullptr,
+                          ConvPrecision::fp32, &copies);
+  EXPECT_EQ(copies.copies.size(), 3u) << "another image is converted, not taken for the kept one";
+  onednn::backward_weight(g, other_image.data(), column_grad.data(), fresh_weight_grad.data(),
+                          nullptr);
+  EXPECT_EQ(weight_grad, fresh_weight_grad);
+  // With the bias's gradient (oneDNN may choose other layouts for it): the same bits either way.
+  onednn::backward_weight(g, image.data(), column_grad.data(), weight_grad.data(), bias_grad.data(),
+                          ConvPrecision::fp32, &copies);
+  onednn::backward_weight(g, image.data(), column_grad.data(), fresh_weight_grad.data(),
+                          fresh_bias_grad.data());
+  EXPECT_EQ(weight_grad, fresh_weight_grad);
+  EXPECT_EQ(bias_grad, fresh_bias_grad);
+  if (onednn::bf16_available()) {
+    const std::size_t before = copies.copies.size();
+    onednn::backward_weight(g, image.data(), column_grad.data(), weight_grad.data(), nullptr,
+                            ConvPrecision::bf16, &copies);
+    EXPECT_EQ(copies.copies.size(), before + 2) << "bf16 wants copies of its own";
+    onednn::backward_weight(g, image.data(), column_grad.data(), fresh_weight_grad.data(), nullptr,
+                            ConvPrecision::bf16);
+    EXPECT_EQ(weight_grad, fresh_weight_grad);
+  }
+  set_num_threads(0);
+}
 }  // namespace vqgrasp::kernels
 
 namespace vqgrasp {
@@ -147,14 +212,16 @@ void expect_engines_agree(Op op, const Tensor& x, const Tensor& w, const Tensor&
 TEST(ConvOneDnn, OpsAgreeWithTheOwnEngine) {
   const ConvEngine before = conv_engine();
   Generator gen(31);
-  const Tensor x = Tensor::uniform({2, 5, 17, 13}, -1.0f, 1.0f, gen);
-  const Tensor w = Tensor::uniform({7, 5, 3, 4}, -1.0f, 1.0f, gen);
-  const Tensor b = Tensor::uniform({7}, -1.0f, 1.0f, gen);
+  // 8 channels on the columns side (conv2d's output, conv_transpose2d's input): fewer are left
+  // to the own kernels (conv_engine.cpp).
+  const Tensor x = Tensor::uniform({2, 8, 17, 13}, -1.0f, 1.0f, gen);
+  const Tensor w = Tensor::uniform({8, 8, 3, 4}, -1.0f, 1.0f, gen);
+  const Tensor b = Tensor::uniform({8}, -1.0f, 1.0f, gen);
   for (const Conv2dParams p : {Conv2dParams{1, 1, 1}, Conv2dParams{2, 3, 2}, Conv2dParams{3, 0, 1}})
     expect_engines_agree(
         [p](const Tensor& a, const Tensor& wt, const Tensor& bs) { return conv2d(a, wt, bs, p); },
         x, w, b, "conv2d stride " + std::to_string(p.stride));
-  const Tensor wt = Tensor::uniform({5, 6, 4, 3}, -1.0f, 1.0f, gen);
+  const Tensor wt = Tensor::uniform({8, 6, 4, 3}, -1.0f, 1.0f, gen);
   const Tensor bt = Tensor::uniform({6}, -1.0f, 1.0f, gen);
   // The last: an output_padding oneDNN cannot describe, left to the own kernels.
   for (const ConvTranspose2dParams p :
@@ -163,6 +230,128 @@ TEST(ConvOneDnn, OpsAgreeWithTheOwnEngine) {
     expect_engines_agree([p](const Tensor& a, const Tensor& wk,
                              const Tensor& bs) { return conv_transpose2d(a, wk, bs, p); },
                          x, wt, bt, "conv_transpose2d stride " + std::to_string(p.stride));
+  set_conv_engine(before);
+}
+
+// Layers of 16 channels, which oneDNN runs in blocked layouts: the copies conv2d's and
+// conv_transpose2d's forwards keep for their backward, and their backwards share, give the
+// gradients the own engine computes from the tensors themselves.
+TEST(ConvOneDnn, OpsOnBlockedLayoutsAgreeWithTheOwnEngine) {
+  const ConvEngine before = conv_engine();
+  Generator gen(32);
+  const Tensor x = Tensor::uniform({2, 16, 21, 19}, -1.0f, 1.0f, gen);
+  const Tensor w = Tensor::uniform({16, 16, 3, 3}, -1.0f, 1.0f, gen);
+  const Tensor b = Tensor::uniform({16}, -1.0f, 1.0f, gen);
+  expect_engines_agree(
+      [](const Tensor& a, const Tensor& wt, const Tensor& bs) {
+        return conv2d(a, wt, bs, Conv2dParams{1, 2, 2});
+      },
+      x, w, b, "conv2d 16 to 16, dilation 2");
+  expect_engines_agree(
+      [](const Tensor& a, const Tensor& wt, const Tensor& bs) {
+        return conv_transpose2d(a, wt, bs, ConvTranspose2dParams{2, 1, 1, 1});
+      },
+      x, w, b, "conv_transpose2d 16 to 16, stride 2");
+  set_conv_engine(before);
+}
+
+// In bf16 conv2d's and conv_transpose2d's forwards keep their input's copy for the weight
+// gradient: their outputs and gradients are, bit for bit, those of oneDNN's passes called one by
+// one without copies.
+TEST(ConvOneDnn, Bf16OpsGiveTheBitsOfTheirPassesCalledAlone) {
+  if (!kernels::onednn::bf16_available())
+    GTEST_SKIP() << "this CPU (as oneDNN sees it) has no AVX-512 BF16 instructions";
+  const ConvPrecisionScope bf16(ConvPrecision::bf16);
+  set_num_threads(1);
+  Generator gen(33);
+  const Tensor x = Tensor::uniform({2, 16, 21, 19}, -1.0f, 1.0f, gen);
+  const Tensor w = Tensor::uniform({16, 16, 3, 3}, -1.0f, 1.0f, gen);
+  const Tensor b = Tensor::uniform({16}, -1.0f, 1.0f, gen);
+  const auto probe_for = [](const Shape& shape) {
+    Generator probe_gen(7);  // op_gradients' output gradient
+    return Tensor::uniform(shape, -1.0f, 1.0f, probe_gen).to_vector();
+  };
+  using kernels::ConvGeometry;
+  namespace onednn = kernels::onednn;
+  const auto p = ConvPrecision::bf16;
+  ConvGeometry g;  // conv2d 3x3, padding 2, dilation 2: 21 x 19 to 21 x 19
+  g.batch = 2;
+  g.image_channels = g.column_channels = 16;
+  g.image_height = g.column_height = 21;
+  g.image_width = g.column_width = 19;
+  g.kernel_height = g.kernel_width = 3;
+  g.padding = g.dilation = 2;
+  {
+    const Gradients op = kernels::conv_testing::op_gradients(
+        [](const Tensor& a, const Tensor& wt, const Tensor& bs) {
+          return conv2d(a, wt, bs, Conv2dParams{1, 2, 2});
+        },
+        x, w, b);
+    const auto probe = probe_for({2, 16, 21, 19});
+    std::vector<float> out(probe.size()), dx(x.numel()), dw(w.numel()), db(16);
+    onednn::forward(g, x.data(), w.data(), b.data(), out.data(), p);
+    onednn::backward_image(g, probe.data(), w.data(), dx.data(), p);
+    onednn::backward_weight(g, x.data(), probe.data(), dw.data(), db.data(), p);
+    EXPECT_EQ(op.out, out);
+    EXPECT_EQ(op.x, dx);
+    EXPECT_EQ(op.weight, dw);
+    EXPECT_EQ(op.bias, db);
+  }
+  // conv_transpose2d stride 2, padding 1, output_padding 1: x is the columns side, 21 x 19 to
+  // 42 x 38.
+  g.image_height = 42;
+  g.image_width = 38;
+  g.stride = 2;
+  g.padding = 1;
+  g.dilation = 1;
+  const Gradients op = kernels::conv_testing::op_gradients(
+      [](const Tensor& a, const Tensor& wt, const Tensor& bs) {
+        return conv_transpose2d(a, wt, bs, ConvTranspose2dParams{2, 1, 1, 1});
+      },
+      x, w, b);
+  const auto probe = probe_for({2, 16, 42, 38});
+  std::vector<float> out(probe.size()), dx(x.numel()), dw(w.numel());
+  onednn::backward_image(g, x.data(), w.data(), out.data(), p);
+  for (std::size_t e = 0; e < out.size(); ++e) out[e] += b.data()[e / (42 * 38) % 16];
+  onednn::forward(g, probe.data(), w.data(), nullptr, dx.data(), p);
+  onednn::backward_weight(g, probe.data(), x.data(), dw.data(), nullptr, p);
+  EXPECT_EQ(op.out, out);
+  EXPECT_EQ(op.x, dx);
+  EXPECT_EQ(op.weight, dw);
+  set_num_threads(0);
+}
+
+// A layer with fewer than 8 output channels (a grasp head) runs on the own kernels whatever the
+// engine and precision: the same bits as the own engine in fp32; one of 8 channels does not.
+TEST(ConvOneDnn, LayersOfFewOutputChannelsStayOnTheOwnKernels) {
+  const ConvEngine before = conv_engine();
+  Generator gen(34);
+  const Tensor x = Tensor::uniform({2, 16, 13, 11}, -1.0f, 1.0f, gen);
+  const Tensor b = Tensor::uniform({8}, -1.0f, 1.0f, gen);
+  const auto head = [](const Tensor& a, const Tensor& wt, const Tensor& bs) {
+    return conv2d(a, wt, bs);
+  };
+  for (std::int64_t outputs : {4, 8}) {
+    const Tensor w = Tensor::uniform({outputs, 16, 1, 1}, -1.0f, 1.0f, gen);
+    const Tensor bias = narrow(b, 0, 0, outputs);
+    const Gradients own = run(ConvEngine::own, head, x, w, bias, true);
+    for (const bool bf16 : {false, true}) {
+      if (bf16 && !kernels::onednn::bf16_available()) continue;
+      const ConvPrecisionScope precision(bf16 ? ConvPrecision::bf16 : ConvPrecision::fp32);
+      for (const ConvEngine engine : {ConvEngine::onednn, ConvEngine::own}) {
+        const Gradients got = run(engine, head, x, w, bias, true);
+        const std::string where = std::to_string(outputs) + " outputs" + (bf16 ? " in bf16" : "");
+        if (outputs < 8) {
+          EXPECT_EQ(got.out, own.out) << where;
+          EXPECT_EQ(got.x, own.x) << where;
+          EXPECT_EQ(got.weight, own.weight) << where;
+          EXPECT_EQ(got.bias, own.bias) << where;
+        } else if (bf16) {
+          EXPECT_NE(got.out, own.out) << where << ": bf16 on oneDNN";
+        }
+      }
+    }
+  }
   set_conv_engine(before);
 }
 

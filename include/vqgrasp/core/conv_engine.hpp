@@ -14,7 +14,9 @@ enum class ConvEngine { own, onednn };
 /// "onednn"), else own. The own kernels are the default because their sums do not depend on the
 /// thread count (a run gives the same bits on 1 and 2 threads, ThreadCounts in tests/train);
 /// oneDNN's do, and its speed and accuracy on every model's training are still being measured
-/// (issue 41, docs/performance.md).
+/// (issue 41, docs/performance.md). On oneDNN, layers with fewer than 8 output channels (conv2d's;
+/// conv_transpose2d's input channels), such as the grasp heads, still run on the own kernels,
+/// which measured faster there.
 ConvEngine conv_engine();
 
 /// Sets the engine for the whole process; ValueError for oneDNN in a build without it.
@@ -24,8 +26,9 @@ void set_conv_engine(ConvEngine engine);
 /// weights and the output gradient rounded to bfloat16 (8 significant bits) and accumulate and
 /// write the output, the input and weight gradients and the bias in float32; the tensors, and so
 /// the master weights, optimiser state, losses and checkpoints, stay float32. bf16 runs on oneDNN
-/// whatever the engine (the own kernels are float32 only); a geometry oneDNN cannot describe
-/// stays on the own kernels in float32.
+/// whatever the engine (the own kernels are float32 only); a geometry oneDNN cannot describe, and
+/// a layer the own kernels run faster (fewer than 8 output channels, see conv_engine()), stays on
+/// the own kernels in float32.
 enum class ConvPrecision { fp32, bf16 };
 
 /// "fp32" or "bf16".
