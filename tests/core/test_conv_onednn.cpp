@@ -209,49 +209,36 @@ void expect_engines_agree(Op op, const Tensor& x, const Tensor& w, const Tensor&
 }
 }  // namespace
 
+// conv2d and conv_transpose2d on oneDNN against the own engine, with 8 channels on the columns
+// side (conv2d's output, conv_transpose2d's input; fewer are left to the own kernels,
+// conv_engine.cpp) and a non-square window, and with 16 channels and a square one, which oneDNN
+// runs in blocked layouts with the output gradient's copy shared by both backward passes (the
+// stride-1 conv2d's output has its input's shape, so a copy served for the wrong buffer would
+// still fit).
 TEST(ConvOneDnn, OpsAgreeWithTheOwnEngine) {
   const ConvEngine before = conv_engine();
   Generator gen(31);
-  // 8 channels on the columns side (conv2d's output, conv_transpose2d's input): fewer are left
-  // to the own kernels (conv_engine.cpp).
-  const Tensor x = Tensor::uniform({2, 8, 17, 13}, -1.0f, 1.0f, gen);
-  const Tensor w = Tensor::uniform({8, 8, 3, 4}, -1.0f, 1.0f, gen);
-  const Tensor b = Tensor::uniform({8}, -1.0f, 1.0f, gen);
-  for (const Conv2dParams p : {Conv2dParams{1, 1, 1}, Conv2dParams{2, 3, 2}, Conv2dParams{3, 0, 1}})
-    expect_engines_agree(
-        [p](const Tensor& a, const Tensor& wt, const Tensor& bs) { return conv2d(a, wt, bs, p); },
-        x, w, b, "conv2d stride " + std::to_string(p.stride));
-  const Tensor wt = Tensor::uniform({8, 6, 4, 3}, -1.0f, 1.0f, gen);
-  const Tensor bt = Tensor::uniform({6}, -1.0f, 1.0f, gen);
-  // The last: an output_padding oneDNN cannot describe, left to the own kernels.
-  for (const ConvTranspose2dParams p :
-       {ConvTranspose2dParams{2, 1, 1, 1}, ConvTranspose2dParams{3, 2, 2, 2},
-        ConvTranspose2dParams{2, 0, 1, 3}, ConvTranspose2dParams{1, 0, 2, 3}})
-    expect_engines_agree([p](const Tensor& a, const Tensor& wk,
-                             const Tensor& bs) { return conv_transpose2d(a, wk, bs, p); },
-                         x, wt, bt, "conv_transpose2d stride " + std::to_string(p.stride));
-  set_conv_engine(before);
-}
-
-// Layers of 16 channels, which oneDNN runs in blocked layouts: the copies conv2d's and
-// conv_transpose2d's forwards keep for their backward, and their backwards share, give the
-// gradients the own engine computes from the tensors themselves.
-TEST(ConvOneDnn, OpsOnBlockedLayoutsAgreeWithTheOwnEngine) {
-  const ConvEngine before = conv_engine();
-  Generator gen(32);
-  const Tensor x = Tensor::uniform({2, 16, 21, 19}, -1.0f, 1.0f, gen);
-  const Tensor w = Tensor::uniform({16, 16, 3, 3}, -1.0f, 1.0f, gen);
-  const Tensor b = Tensor::uniform({16}, -1.0f, 1.0f, gen);
-  expect_engines_agree(
-      [](const Tensor& a, const Tensor& wt, const Tensor& bs) {
-        return conv2d(a, wt, bs, Conv2dParams{1, 2, 2});
-      },
-      x, w, b, "conv2d 16 to 16, dilation 2");
-  expect_engines_agree(
-      [](const Tensor& a, const Tensor& wt, const Tensor& bs) {
-        return conv_transpose2d(a, wt, bs, ConvTranspose2dParams{2, 1, 1, 1});
-      },
-      x, w, b, "conv_transpose2d 16 to 16, stride 2");
+  for (const std::int64_t channels : {8, 16}) {
+    const std::string size = std::to_string(channels) + " channels, ";
+    const std::int64_t window_width = channels == 8 ? 4 : 3;
+    const Tensor x = Tensor::uniform({2, channels, 17, 13}, -1.0f, 1.0f, gen);
+    const Tensor w = Tensor::uniform({channels, channels, 3, window_width}, -1.0f, 1.0f, gen);
+    const Tensor b = Tensor::uniform({channels}, -1.0f, 1.0f, gen);
+    for (const Conv2dParams p :
+         {Conv2dParams{1, 1, 1}, Conv2dParams{2, 3, 2}, Conv2dParams{3, 0, 1}})
+      expect_engines_agree(
+          [p](const Tensor& a, const Tensor& wt, const Tensor& bs) { return conv2d(a, wt, bs, p); },
+          x, w, b, size + "conv2d stride " + std::to_string(p.stride));
+    const Tensor wt = Tensor::uniform({channels, 6, 4, window_width}, -1.0f, 1.0f, gen);
+    const Tensor bt = Tensor::uniform({6}, -1.0f, 1.0f, gen);
+    // The last: an output_padding oneDNN cannot describe, left to the own kernels.
+    for (const ConvTranspose2dParams p :
+         {ConvTranspose2dParams{2, 1, 1, 1}, ConvTranspose2dParams{3, 2, 2, 2},
+          ConvTranspose2dParams{2, 0, 1, 3}, ConvTranspose2dParams{1, 0, 2, 3}})
+      expect_engines_agree([p](const Tensor& a, const Tensor& wk,
+                               const Tensor& bs) { return conv_transpose2d(a, wk, bs, p); },
+                           x, wt, bt, size + "conv_transpose2d stride " + std::to_string(p.stride));
+  }
   set_conv_engine(before);
 }
 
