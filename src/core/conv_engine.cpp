@@ -130,36 +130,30 @@ ConvPrecisionScope::~ConvPrecisionScope() {
 
 namespace kernels::dispatch {
 void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
-             float* columns, ConvCopies* copies) {
+             float* columns, [[maybe_unused]] ConvCopies* copies) {
 #if VQG_WITH_ONEDNN
   if (const auto precision = on_onednn(g))
     return onednn::forward(g, image, weight, bias, columns, *precision, copies);
-#else
-  (void)copies;
 #endif
   kernels::forward(g, image, weight, bias, columns);
 }
 
 void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
-                    float* image_grad, ConvCopies* copies) {
+                    float* image_grad, [[maybe_unused]] ConvCopies* copies) {
 #if VQG_WITH_ONEDNN
   if (const auto precision = on_onednn(g))
     return onednn::backward_image(g, column_grad, weight, image_grad, *precision, copies);
-#else
-  (void)copies;
 #endif
   kernels::backward_image(g, column_grad, weight, image_grad);
 }
 
 void backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
-                     float* weight_grad, float* bias_grad, ConvCopies* copies) {
+                     float* weight_grad, float* bias_grad, [[maybe_unused]] ConvCopies* copies) {
 #if VQG_WITH_ONEDNN
   const auto precision = on_onednn(g);
   if (precision && weight_grad != nullptr)
     return onednn::backward_weight(g, image, column_grad, weight_grad, bias_grad, *precision,
                                    copies);
-#else
-  (void)copies;
 #endif
   if (weight_grad != nullptr) kernels::backward_weight(g, image, column_grad, weight_grad);
   if (bias_grad != nullptr)
