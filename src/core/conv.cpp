@@ -71,10 +71,11 @@ kernels::ConvCopies* kept_for_backward(const Tensor& weight, kernels::ConvCopies
   return worth ? &copies : nullptr;
 }
 
-// Records the backward function both ops share: the input's gradient by `input_grad` and the
-// weight's and the bias's by `weight_grad` (the engine's kernels with the op's roles of image and
-// columns; a gradient not needed is passed as null), both with the copies the forward kept, and
-// the copies dropped once the backward has run (its output gradient's among them).
+// Records the backward function both ops share: the input's gradient by `input_grad` (a new
+// tensor) and the weight's and the bias's by `weight_grad` (the engine's kernels with the op's
+// roles of image and columns; a gradient not needed is passed as null), both with the copies the
+// forward kept, and the copies dropped once the backward has run (its output gradient's among
+// them).
 template <typename InputGrad, typename WeightGrad>
 Tensor record_conv(const Tensor& out, const char* name, const Tensor& x, const Tensor& weight,
                    const Tensor& bias, const ConvGeometry& g,
@@ -89,14 +90,11 @@ Tensor record_conv(const Tensor& out, const char* name, const Tensor& x, const T
           ~Drop() { copies.copies.clear(); }
         } drop{*copies};
         std::vector<Tensor> grads(3);
-        if (need[0]) {
-          grads[0] = Tensor::empty(xd.shape());
-          input_grad(g, grad.data(), wd.data(), grads[0].data(), copies.get());
-        }
+        if (need[0]) grads[0] = input_grad(g, grad, wd, copies.get());
         if (need[1]) grads[1] = Tensor::empty(wd.shape());
         if (need[2]) grads[2] = Tensor::empty({grad.size(1)});
         if (need[1] || need[2])
-          weight_grad(g, xd.data(), grad.data(), need[1] ? grads[1].data() : nullptr,
+          weight_grad(g, xd, grad, need[1] ? grads[1].data() : nullptr,
                       need[2] ? grads[2].data() : nullptr, copies.get());
         profiler::count_flops(2 * g.macs() * ((need[0] ? 1 : 0) + (need[1] ? 1 : 0)));
         return grads;
@@ -125,15 +123,18 @@ Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
   g.column_width = (g.image_width + 2 * g.padding - span_w) / g.stride + 1;
   if (g.image_height + 2 * g.padding < span_h || g.image_width + 2 * g.padding < span_w)
     throw ShapeError("conv2d: kernel larger than the padded input: " + geometry_text(x, weight));
-  Tensor out = Tensor::empty({g.batch, g.column_channels, g.column_height, g.column_width});
   auto copies = std::make_shared<kernels::ConvCopies>();
-  kernels::dispatch::forward(g, x.data(), weight.data(), bias.defined() ? bias.data() : nullptr,
-                             out.data(), kept_for_backward(weight, *copies));
+  Tensor out = kernels::dispatch::forward(g, x, weight, bias, kept_for_backward(weight, *copies));
   profiler::count_flops(2 * g.macs());
   trace_conv("Conv", x, weight, bias, out, g, 0);
   // conv2d's adjoint: the input gradient is the image side, the weight gradient as usual.
-  return record_conv(out, "conv2d", x, weight, bias, g, std::move(copies),
-                     kernels::dispatch::backward_image, kernels::dispatch::backward_weight);
+  return record_conv(
+      out, "conv2d", x, weight, bias, g, std::move(copies),
+      [](const ConvGeometry& geometry, const Tensor& grad, const Tensor& w,
+         kernels::ConvCopies* kept) {
+        return kernels::dispatch::backward_image(geometry, grad, w, Tensor(), kept);
+      },
+      kernels::dispatch::backward_weight);
 }
 
 Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
@@ -162,37 +163,27 @@ Tensor conv_transpose2d(const Tensor& x, const Tensor& weight, const Tensor& bia
                   g.dilation * (g.kernel_width - 1) + options.output_padding + 1;
   if (g.image_height < 1 || g.image_width < 1)
     throw ShapeError("conv_transpose2d: empty output for " + geometry_text(x, weight));
-  Tensor out = Tensor::empty({g.batch, g.image_channels, g.image_height, g.image_width});
   auto copies = std::make_shared<kernels::ConvCopies>();
-  kernels::dispatch::backward_image(g, x.data(), weight.data(), out.data(),
-                                    kept_for_backward(weight, *copies));
+  Tensor out =
+      kernels::dispatch::backward_image(g, x, weight, bias, kept_for_backward(weight, *copies));
   profiler::count_flops(2 * g.macs());
-  if (bias.defined()) {
-    const std::int64_t plane = g.image_height * g.image_width;
-    for (std::int64_t n = 0; n < g.batch; ++n)
-      for (std::int64_t c = 0; c < g.image_channels; ++c) {
-        float* p = out.data() + (n * g.image_channels + c) * plane;
-        const float b = bias.data()[c];
-        for (std::int64_t e = 0; e < plane; ++e) p[e] += b;
-      }
-  }
   trace_conv("ConvTranspose", x, weight, bias, out, g, options.output_padding);
   // The roles swapped: x is the columns side, so its gradient is conv2d's forward of the output
   // gradient, the weight gradient takes the output gradient as the image, and the bias sums the
   // output gradient, the image side.
   return record_conv(
       out, "conv_transpose2d", x, weight, bias, g, std::move(copies),
-      [](const ConvGeometry& geometry, const float* grad, const float* w, float* x_grad,
+      [](const ConvGeometry& geometry, const Tensor& grad, const Tensor& w,
          kernels::ConvCopies* kept) {
-        kernels::dispatch::forward(geometry, grad, w, nullptr, x_grad, kept);
+        return kernels::dispatch::forward(geometry, grad, w, Tensor(), kept);
       },
-      [](const ConvGeometry& geometry, const float* columns, const float* grad, float* w_grad,
+      [](const ConvGeometry& geometry, const Tensor& columns, const Tensor& grad, float* w_grad,
          float* b_grad, kernels::ConvCopies* kept) {
         if (w_grad != nullptr)
           kernels::dispatch::backward_weight(geometry, grad, columns, w_grad, nullptr, kept);
         if (b_grad != nullptr)
           kernels::channel_sums(geometry.batch, geometry.image_channels,
-                                geometry.image_height * geometry.image_width, grad, b_grad);
+                                geometry.image_height * geometry.image_width, grad.data(), b_grad);
       });
 }
 

@@ -129,25 +129,34 @@ ConvPrecisionScope::~ConvPrecisionScope() {
 }
 
 namespace kernels::dispatch {
-void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
-             float* columns, [[maybe_unused]] ConvCopies* copies) {
+Tensor forward(const ConvGeometry& g, const Tensor& image, const Tensor& weight, const Tensor& bias,
+               [[maybe_unused]] ConvCopies* copies) {
+  const float* b = bias.defined() ? bias.data() : nullptr;
 #if VQG_WITH_ONEDNN
   if (const auto precision = on_onednn(g))
-    return onednn::forward(g, image, weight, bias, columns, *precision, copies);
+    return onednn::forward(g, image, weight.data(), b, *precision, copies);
 #endif
-  kernels::forward(g, image, weight, bias, columns);
+  Tensor columns = Tensor::empty({g.batch, g.column_channels, g.column_height, g.column_width});
+  kernels::forward(g, image.data(), weight.data(), b, columns.data());
+  return columns;
 }
 
-void backward_image(const ConvGeometry& g, const float* column_grad, const float* weight,
-                    float* image_grad, [[maybe_unused]] ConvCopies* copies) {
+Tensor backward_image(const ConvGeometry& g, const Tensor& column_grad, const Tensor& weight,
+                      const Tensor& bias, [[maybe_unused]] ConvCopies* copies) {
+  const float* b = bias.defined() ? bias.data() : nullptr;
 #if VQG_WITH_ONEDNN
   if (const auto precision = on_onednn(g))
-    return onednn::backward_image(g, column_grad, weight, image_grad, *precision, copies);
+    return onednn::backward_image(g, column_grad, weight.data(), b, *precision, copies);
 #endif
-  kernels::backward_image(g, column_grad, weight, image_grad);
+  Tensor image_grad = Tensor::empty({g.batch, g.image_channels, g.image_height, g.image_width});
+  kernels::backward_image(g, column_grad.data(), weight.data(), image_grad.data());
+  if (b != nullptr)
+    add_channel_bias(g.batch, g.image_channels, g.image_height * g.image_width, 1, b,
+                     image_grad.data());
+  return image_grad;
 }
 
-void backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
+void backward_weight(const ConvGeometry& g, const Tensor& image, const Tensor& column_grad,
                      float* weight_grad, float* bias_grad, [[maybe_unused]] ConvCopies* copies) {
 #if VQG_WITH_ONEDNN
   const auto precision = on_onednn(g);
@@ -155,9 +164,10 @@ void backward_weight(const ConvGeometry& g, const float* image, const float* col
     return onednn::backward_weight(g, image, column_grad, weight_grad, bias_grad, *precision,
                                    copies);
 #endif
-  if (weight_grad != nullptr) kernels::backward_weight(g, image, column_grad, weight_grad);
+  if (weight_grad != nullptr)
+    kernels::backward_weight(g, image.data(), column_grad.data(), weight_grad);
   if (bias_grad != nullptr)
-    channel_sums(g.batch, g.column_channels, g.column_plane(), column_grad, bias_grad);
+    channel_sums(g.batch, g.column_channels, g.column_plane(), column_grad.data(), bias_grad);
 }
 }  // namespace kernels::dispatch
 }  // namespace vqgrasp

@@ -138,6 +138,18 @@ void channel_sums(std::int64_t batch, std::int64_t channels, std::int64_t plane,
   }
 }
 
+void add_channel_bias(std::int64_t batch, std::int64_t channels, std::int64_t plane,
+                      std::int64_t lanes, const float* bias, float* x) {
+  const std::int64_t blocks = (channels + lanes - 1) / lanes;
+  for (std::int64_t n = 0; n < batch; ++n)
+    for (std::int64_t b = 0; b < blocks; ++b) {
+      float* p = x + (n * blocks + b) * plane * lanes;
+      const std::int64_t used = std::min(lanes, channels - b * lanes);
+      for (std::int64_t e = 0; e < plane; ++e)
+        for (std::int64_t l = 0; l < used; ++l) p[e * lanes + l] += bias[b * lanes + l];
+    }
+}
+
 void forward(const ConvGeometry& g, const float* image, const float* weight, const float* bias,
              float* columns) {
   if (direct_forward_applies(g)) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "vqgrasp/core/conv_engine.hpp"
+#include "vqgrasp/core/tensor.hpp"
 
 namespace vqgrasp::kernels {
 
@@ -156,6 +157,11 @@ void phase_backward_weight(const ConvGeometry& g, const float* image, const floa
 void channel_sums(std::int64_t batch, std::int64_t channels, std::int64_t plane, const float* x,
                   float* sums);
 
+/// x [batch, channels, plane] += bias[c] on each channel c's plane; with `lanes` > 1, x in a layout
+/// that blocks channels by that many (layout_twin.hpp; padded lanes left as they are).
+void add_channel_bias(std::int64_t batch, std::int64_t channels, std::int64_t plane,
+                      std::int64_t lanes, const float* bias, float* x);
+
 /// The same three on oneDNN (conv_onednn.cpp; in builds with VQG_WITH_ONEDNN only), the weight
 /// gradient with the bias's (the column gradient's channel sums) when bias_grad is not null, in
 /// `precision` (bf16: the inputs rounded to bfloat16, the outputs and sums float32; only where
@@ -179,6 +185,19 @@ void backward_image(const ConvGeometry& g, const float* column_grad, const float
 void backward_weight(const ConvGeometry& g, const float* image, const float* column_grad,
                      float* weight_grad, float* bias_grad,
                      ConvPrecision precision = ConvPrecision::fp32, ConvCopies* copies = nullptr);
+/// The same on tensors, for conv2d and conv_transpose2d: an activation input with a twin of
+/// this engine's (layout_twin.hpp) is read from it, and the output of forward and
+/// backward_image is a new tensor left as the twin of the primitive's layout where that is not
+/// the plain one, so a pass that reads it next finds it in the layout it wants.
+Tensor forward(const ConvGeometry& g, const Tensor& image, const float* weight, const float* bias,
+               ConvPrecision precision, ConvCopies* copies);
+/// backward_image, a transposed convolution's forward, adds `bias` (where not null) per image
+/// channel.
+Tensor backward_image(const ConvGeometry& g, const Tensor& column_grad, const float* weight,
+                      const float* bias, ConvPrecision precision, ConvCopies* copies);
+void backward_weight(const ConvGeometry& g, const Tensor& image, const Tensor& column_grad,
+                     float* weight_grad, float* bias_grad, ConvPrecision precision,
+                     ConvCopies* copies);
 }  // namespace onednn
 
 /// The same three by direct loops with double accumulation: slow, obviously right.

@@ -5,7 +5,9 @@
 // and the blocked ones oneDNN chooses (format_tag::any; in bf16 the inputs' reorders round them
 // to bfloat16, the outputs and the bias stay float32); the blocked copies live in the library's
 // storage cache for one call, or, for the activations a caller's ConvCopies collects, as long as
-// that lives.
+// that lives. The passes on tensors leave their output in the primitive's layout, as the
+// tensor's twin (layout_twin.hpp), and read an input's twin as it is where its layout is the
+// one the primitive wants (converted from the twin, not from the plain layout, where not).
 #include <omp.h>
 
 #include <array>
@@ -13,19 +15,24 @@
 #include <memory>
 #include <mutex>
 #include <oneapi/dnnl/dnnl.hpp>
+#include <stdexcept>
 #include <unordered_map>
 #include <vector>
 
 #include "conv_kernels.hpp"
+#include "layout_twin.hpp"
 #include "vqgrasp/core/allocator.hpp"
 #include "vqgrasp/support/threads.hpp"
 
 namespace vqgrasp::kernels {
 using Buffer = std::vector<float, StorageAllocator<float>>;
 
-// The blocked copy of the activation at `user` in the layout `inner`.
+// The copy in the layout `inner` of the activation at `user`: a tensor's plain buffer, or its
+// twin's values (the twin then held here, so that its address stays its own while the copy lives,
+// even if the tensor is read plain meanwhile and lets go of it).
 struct ConvCopies::Copy {
   const float* user = nullptr;
+  std::shared_ptr<const layout::Twin> twin;
   dnnl::memory::desc inner;
   Buffer data;
 };
@@ -217,63 +224,186 @@ Plan& plan_for(Pass pass, const ConvGeometry& g, ConvPrecision precision) {
   return *plan;
 }
 
-// The copy of `user` in `inner` that `copies` holds, or null.
-const Buffer* find_copy(const ConvCopies* copies, const float* user, const memory::desc& inner) {
+// The reorder from `from` to `to`, made on first use and kept for the process.
+const dnnl::reorder& reorder_between(const memory::desc& from, const memory::desc& to) {
+  struct Known {
+    memory::desc from, to;
+    dnnl::reorder reorder;
+  };
+  static std::mutex mutex;
+  static std::vector<std::unique_ptr<Known>> known;
+  const std::lock_guard<std::mutex> lock(mutex);
+  for (const auto& k : known)
+    if (k->from == from && k->to == to) return k->reorder;
+  known.push_back(std::make_unique<Known>(
+      Known{from, to, dnnl::reorder(dnnl::reorder::primitive_desc(cpu(), from, cpu(), to))}));
+  return known.back()->reorder;
+}
+
+std::size_t floats_of(const memory::desc& d) {
+  return (d.get_size() + sizeof(float) - 1) / sizeof(float);
+}
+
+// The layouts that block channels (layout::Twin::channel_block), by their blocks' lanes.
+const std::array<std::pair<std::int64_t, memory::format_tag>, 2> kChannelBlocks{
+    {{16, memory::format_tag::nChw16c}, {8, memory::format_tag::nChw8c}}};
+
+// A pass's output left in the layout its primitive chose (float32, oneDNN's zero padding
+// included), as the twin of a tensor (layout_twin.hpp) for the next pass to read as it is.
+class BlockedTwin final : public layout::Twin {
+ public:
+  BlockedTwin(const memory::desc& inner, const memory::desc& plain)
+      : inner_(inner), plain_(plain), values_(floats_of(inner)) {}
+  const float* values() const override { return values_.data(); }
+  float* values() override { return values_.data(); }
+  std::int64_t floats() const override { return static_cast<std::int64_t>(values_.size()); }
+  bool same_layout(const layout::Twin& other) const override {
+    const auto* blocked = dynamic_cast<const BlockedTwin*>(&other);
+    return blocked != nullptr && blocked->inner_ == inner_;
+  }
+  std::int64_t channel_block() const override {
+    const memory::dims d = inner_.dims();
+    if (d.size() != 4) return 0;
+    for (const auto& [lanes, tag] : kChannelBlocks)
+      if (inner_ == memory::desc(d, memory::data_type::f32, tag)) return lanes;
+    return 0;
+  }
+  std::shared_ptr<layout::Twin> like(const Shape& shape) const override {
+    const memory::dims d(shape.begin(), shape.end());
+    if (d == inner_.dims()) return std::make_shared<BlockedTwin>(inner_, plain_);
+    const std::int64_t lanes = channel_block();
+    for (const auto& [block, tag] : kChannelBlocks)
+      if (block == lanes)
+        return std::make_shared<BlockedTwin>(memory::desc(d, memory::data_type::f32, tag),
+                                             plain(d));
+    throw std::logic_error("BlockedTwin::like: another shape of a layout that blocks no channels");
+  }
+  void write_plain(float* out) const override {
+    call_threads();
+    dnnl::stream stream(cpu());
+    memory from(inner_, cpu(), const_cast<float*>(values()));
+    memory to(plain_, cpu(), out);
+    reorder_between(inner_, plain_).execute(stream, from, to);
+    stream.wait();
+  }
+  const memory::desc& desc() const { return inner_; }
+
+ private:
+  memory::desc inner_, plain_;
+  Buffer values_;
+};
+
+// One operand's tensor for run(), in the plan's order. An input: its plain values, or its twin
+// (plain then null). An output: its plain buffer, or, with `made` set, the twin run() makes for
+// it where the primitive's layout is not the plain one (the plain buffer then unused).
+struct Argument {
+  const float* plain = nullptr;
+  std::shared_ptr<const BlockedTwin> twin;
+  std::shared_ptr<BlockedTwin>* made = nullptr;
+  Argument(const float* values) : plain(values) {}  // NOLINT(google-explicit-constructor)
+  Argument() = default;
+};
+
+// An activation input: its twin where it has one of this engine's, else its plain values.
+Argument input(const Tensor& t) {
+  Argument a;
+  a.twin = std::dynamic_pointer_cast<const BlockedTwin>(layout::twin_of(t));
+  if (a.twin == nullptr) a.plain = t.data();
+  return a;
+}
+
+// The copy of the values at `source` in `inner` that `copies` holds, or null.
+const Buffer* find_copy(const ConvCopies* copies, const float* source, const memory::desc& inner) {
   if (copies == nullptr) return nullptr;
   for (const auto& copy : copies->copies)
-    if (copy->user == user && copy->inner == inner) return &copy->data;
+    if (copy->user == source && copy->inner == inner) return &copy->data;
   return nullptr;
 }
 
-// Runs a plan on the caller's buffers (one per operand, in the plan's order), reading the shared
-// inputs' blocked copies from `copies` where it holds them and adding the ones it makes.
-void run(Plan& plan, const std::vector<const float*>& buffers, ConvCopies* copies) {
+// Runs a plan on the caller's tensors (one per operand, in the plan's order), reading the shared
+// inputs' converted copies from `copies` where it holds them and adding the ones it makes.
+void run(Plan& plan, const std::vector<Argument>& args, ConvCopies* copies) {
   const std::lock_guard<std::mutex> lock(plan.running);
   dnnl::stream stream(cpu());
   std::vector<Buffer> blocked;
   blocked.reserve(plan.operands.size());
-  std::vector<std::pair<memory, memory>> converted_outputs;  // (primitive's, user's)
+  struct Conversion {
+    const dnnl::reorder* reorder;
+    memory from, to;
+  };
+  std::vector<Conversion> outputs;  // from the primitive's layout to the user's
   std::unordered_map<int, memory> arguments;
   for (std::size_t k = 0; k < plan.operands.size(); ++k) {
     const Operand& op = plan.operands[k];
-    memory user(op.user, cpu(), const_cast<float*>(buffers[k]));
-    if (op.user == op.inner) {
-      arguments.emplace(op.argument, user);
+    const Argument& arg = args[k];
+    const float* source = arg.twin ? arg.twin->values() : arg.plain;
+    const memory::desc& layout = arg.twin ? arg.twin->desc() : op.user;
+    if (layout == op.inner && !(op.output && arg.made != nullptr)) {
+      arguments.emplace(op.argument, memory(op.inner, cpu(), const_cast<float*>(source)));
       continue;
     }
-    if (const Buffer* kept = op.shared ? find_copy(copies, buffers[k], op.inner) : nullptr) {
+    if (const Buffer* kept = op.shared ? find_copy(copies, source, op.inner) : nullptr) {
       arguments.emplace(op.argument, memory(op.inner, cpu(), const_cast<float*>(kept->data())));
       continue;
     }
-    const std::size_t floats = (op.inner.get_size() + sizeof(float) - 1) / sizeof(float);
     float* data = nullptr;
-    if (op.shared && copies != nullptr) {
+    if (op.output && arg.made != nullptr) {
+      auto twin = std::make_shared<BlockedTwin>(op.inner, op.user);
+      data = twin->values();
+      *arg.made = std::move(twin);
+    } else if (op.shared && copies != nullptr) {
       auto copy = std::make_shared<ConvCopies::Copy>();
-      copy->user = buffers[k];
+      copy->user = source;
+      copy->twin = arg.twin;
       copy->inner = op.inner;
-      copy->data.resize(floats);
+      copy->data.resize(floats_of(op.inner));
       data = copy->data.data();
       copies->copies.push_back(std::move(copy));
     } else {
-      blocked.emplace_back(floats);
+      blocked.emplace_back(floats_of(op.inner));
       data = blocked.back().data();
     }
     memory inner(op.inner, cpu(), data);
     if (op.output) {
-      converted_outputs.emplace_back(inner, user);
+      if (arg.made == nullptr)
+        outputs.push_back({&op.convert, inner, memory(op.user, cpu(), const_cast<float*>(source))});
     } else {
-      op.convert.execute(stream, user, inner);
+      memory from(layout, cpu(), const_cast<float*>(source));
+      (arg.twin ? reorder_between(layout, op.inner) : op.convert).execute(stream, from, inner);
     }
     arguments.emplace(op.argument, inner);
   }
   plan.primitive.execute(stream, arguments);
-  std::size_t next = 0;
-  for (const Operand& op : plan.operands)
-    if (op.output && op.user != op.inner) {
-      op.convert.execute(stream, converted_outputs[next].first, converted_outputs[next].second);
-      ++next;
-    }
+  for (Conversion& c : outputs) c.reorder->execute(stream, c.from, c.to);
   stream.wait();
+}
+
+// Runs a plan whose last operand is its one output, a 4-d tensor of `shape`: left in the
+// primitive's layout as its twin where that is not the plain one, `bias` (where not null) added
+// per channel.
+Tensor run_to_tensor(Plan& plan, std::vector<Argument> args, const Shape& shape, const float* bias,
+                     ConvCopies* copies) {
+  const Operand& out = plan.operands.back();
+  const std::int64_t plane = shape[2] * shape[3];
+  std::shared_ptr<BlockedTwin> twin;
+  if (out.user != out.inner) {
+    args.back().made = &twin;
+    run(plan, args, copies);
+    if (bias == nullptr) return layout::deferred(shape, std::move(twin));
+    if (const std::int64_t lanes = twin->channel_block(); lanes > 0) {
+      add_channel_bias(shape[0], shape[1], plane, lanes, bias, twin->values());
+      return layout::deferred(shape, std::move(twin));
+    }
+  }
+  Tensor t = Tensor::empty(shape);
+  if (twin != nullptr) {
+    twin->write_plain(t.data());
+  } else {
+    args.back() = Argument(t.data());
+    run(plan, args, copies);
+  }
+  if (bias != nullptr) add_channel_bias(shape[0], shape[1], plane, 1, bias, t.data());
+  return t;
 }
 }  // namespace
 
@@ -310,6 +440,35 @@ void backward_weight(const ConvGeometry& g, const float* image, const float* col
   } else {
     run(plan_for(Pass::backward_weight_bias, g, precision),
         {image, column_grad, weight_grad, bias_grad}, copies);
+  }
+}
+
+Tensor forward(const ConvGeometry& g, const Tensor& image, const float* weight, const float* bias,
+               ConvPrecision precision, ConvCopies* copies) {
+  const Shape shape{g.batch, g.column_channels, g.column_height, g.column_width};
+  if (bias == nullptr)
+    return run_to_tensor(plan_for(Pass::forward, g, precision), {input(image), weight, {}}, shape,
+                         nullptr, copies);
+  return run_to_tensor(plan_for(Pass::forward_bias, g, precision), {input(image), weight, bias, {}},
+                       shape, nullptr, copies);
+}
+
+Tensor backward_image(const ConvGeometry& g, const Tensor& column_grad, const float* weight,
+                      const float* bias, ConvPrecision precision, ConvCopies* copies) {
+  return run_to_tensor(plan_for(Pass::backward_image, g, precision),
+                       {input(column_grad), weight, {}},
+                       {g.batch, g.image_channels, g.image_height, g.image_width}, bias, copies);
+}
+
+void backward_weight(const ConvGeometry& g, const Tensor& image, const Tensor& column_grad,
+                     float* weight_grad, float* bias_grad, ConvPrecision precision,
+                     ConvCopies* copies) {
+  if (bias_grad == nullptr) {
+    run(plan_for(Pass::backward_weight, g, precision),
+        {input(image), input(column_grad), weight_grad}, copies);
+  } else {
+    run(plan_for(Pass::backward_weight_bias, g, precision),
+        {input(image), input(column_grad), weight_grad, bias_grad}, copies);
   }
 }
 

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "layout_twin.hpp"
 #include "shape_helpers.hpp"
 #include "vqgrasp/core/autograd.hpp"
 #include "vqgrasp/core/op_trace.hpp"
@@ -53,6 +54,48 @@ Tensor unary_map(const Tensor& x, const char* op, F f) {
   return out;
 }
 
+// f over the twin of x (layout_twin.hpp) into a new tensor's twin of the same layout, so that an
+// activation a oneDNN convolution left in its layout stays there; undefined where x has no twin.
+// f(0) must be 0, as a layout's padding holds zeros.
+template <typename F>
+Tensor unary_map_twin(const Tensor& x, const char* op, F f) {
+  const std::shared_ptr<const layout::Twin> twin = layout::twin_of(x);
+  if (twin == nullptr) return Tensor();
+  profiler::Scope scope(op);
+  const std::shared_ptr<layout::Twin> out = twin->like(x.shape());
+  const float* px = twin->values();
+  float* po = out->values();
+  const std::int64_t n = twin->floats();
+#pragma omp parallel for if (n > kParallelMin)
+  for (std::int64_t i = 0; i < n; ++i) po[i] = f(px[i]);
+  return layout::deferred(x.shape(), out);
+}
+
+// f over the twins of a and b where both have one of the same layout, as unary_map_twin (f(0, 0)
+// must be 0); undefined otherwise.
+template <typename F>
+Tensor binary_map_twin(const Tensor& a, const Tensor& b, const char* op, F f) {
+  const std::shared_ptr<const layout::Twin> ta = layout::twin_of(a);
+  const std::shared_ptr<const layout::Twin> tb = layout::twin_of(b);
+  if (ta == nullptr || tb == nullptr || a.shape() != b.shape() || !ta->same_layout(*tb))
+    return Tensor();
+  profiler::Scope scope(op);
+  const std::shared_ptr<layout::Twin> out = ta->like(a.shape());
+  const float* pa = ta->values();
+  const float* pb = tb->values();
+  float* po = out->values();
+  const std::int64_t n = ta->floats();
+#pragma omp parallel for if (n > kParallelMin)
+  for (std::int64_t i = 0; i < n; ++i) po[i] = f(pa[i], pb[i]);
+  return layout::deferred(a.shape(), out);
+}
+
+// g * f(saved) over twins of one layout, as binary_map_twin.
+template <typename F>
+Tensor grad_map_twin(const Tensor& g, const Tensor& saved, F f) {
+  return binary_map_twin(g, saved, "backward", [f](float gv, float s) { return gv * f(s); });
+}
+
 // Elementwise g * f(x, y) for the backward of unary ops that need their input or output.
 template <typename F>
 Tensor grad_map(const Tensor& g, const Tensor& saved, F f) {
@@ -74,8 +117,11 @@ Shape broadcast_shapes(const Shape& a, const Shape& b, const char* op) {
   return out;
 }
 
+// On twins where both have one of the same layout (a residual block's sum, gradients summed).
 Tensor add(const Tensor& a, const Tensor& b) {
-  Tensor out = binary_map(a, b, "add", [](float x, float y) { return x + y; });
+  const auto f = [](float x, float y) { return x + y; };
+  Tensor out = binary_map_twin(a, b, "add", f);
+  if (!out.defined()) out = binary_map(a, b, "add", f);
   if (op_trace::active()) op_trace::record({"Add", {{a}, {b}}, out, {}});
   return autograd::record(out, "add", {a, b},
                           [sa = a.shape(), sb = b.shape()](const Tensor& g, const auto& need) {
@@ -133,11 +179,17 @@ Tensor neg(const Tensor& x) {
                           [](const Tensor& g, const auto&) { return std::vector<Tensor>{neg(g)}; });
 }
 
+// On a twin where x has one (ReLU maps 0 to 0), and so its backward where the gradient has one
+// of the same layout.
 Tensor relu(const Tensor& x) {
-  Tensor out = unary_map(x, "relu", [](float v) { return v > 0.0f ? v : 0.0f; });
+  const auto f = [](float v) { return v > 0.0f ? v : 0.0f; };
+  Tensor out = unary_map_twin(x, "relu", f);
+  if (!out.defined()) out = unary_map(x, "relu", f);
   if (op_trace::active()) op_trace::record({"Relu", {{x}}, out, {}});
   return autograd::record(out, "relu", {x}, [od = out.detach()](const Tensor& g, const auto&) {
-    return std::vector<Tensor>{grad_map(g, od, [](float y) { return y > 0.0f ? 1.0f : 0.0f; })};
+    const auto step = [](float y) { return y > 0.0f ? 1.0f : 0.0f; };
+    Tensor grad = grad_map_twin(g, od, step);
+    return std::vector<Tensor>{grad.defined() ? grad : grad_map(g, od, step)};
   });
 }
 

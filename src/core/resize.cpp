@@ -1,10 +1,12 @@
 // Bilinear up/down-sampling: per output row and column, two source indices and a weight, shared
-// by the forward gather and the backward scatter.
+// by the forward gather and the backward scatter, on the plain layout or on a twin whose layout
+// blocks channels (layout_twin.hpp).
 #include "vqgrasp/core/resize.hpp"
 
 #include <algorithm>
 #include <cmath>
 
+#include "layout_twin.hpp"
 #include "vqgrasp/core/autograd.hpp"
 #include "vqgrasp/core/op_trace.hpp"
 #include "vqgrasp/core/profiler.hpp"
@@ -36,6 +38,62 @@ Taps make_taps(std::int64_t in, std::int64_t out, bool align_corners, double sca
   return t;
 }
 
+std::int64_t blocks(std::int64_t channels, std::int64_t lanes) {
+  return (channels + lanes - 1) / lanes;
+}
+
+// The forward over `planes` planes of H x W pixels of `lanes` values side by side (1: the plain
+// layout; more: a twin whose layout blocks channels, layout_twin.hpp), the same arithmetic for
+// each lane.
+void gather(const Taps& rows, const Taps& cols, const float* in, float* out, std::int64_t planes,
+            std::int64_t H, std::int64_t W, std::int64_t oh, std::int64_t ow, std::int64_t lanes) {
+#pragma omp parallel for if (planes > 1)
+  for (std::int64_t p = 0; p < planes; ++p) {
+    const float* plane = in + p * H * W * lanes;
+    float* o = out + p * oh * ow * lanes;
+    for (std::int64_t y = 0; y < oh; ++y) {
+      const float wy = rows.weight_high[y];
+      const float* r0 = plane + rows.low[y] * W * lanes;
+      const float* r1 = plane + rows.high[y] * W * lanes;
+      for (std::int64_t xx = 0; xx < ow; ++xx) {
+        const float wx = cols.weight_high[xx];
+        const std::int64_t c0 = cols.low[xx] * lanes, c1 = cols.high[xx] * lanes;
+        float* to = o + (y * ow + xx) * lanes;
+        for (std::int64_t l = 0; l < lanes; ++l)
+          to[l] = (1 - wy) * ((1 - wx) * r0[c0 + l] + wx * r0[c1 + l]) +
+                  wy * ((1 - wx) * r1[c0 + l] + wx * r1[c1 + l]);
+      }
+    }
+  }
+}
+
+// The backward in the same layouts: each output's gradient added to its four taps, in the
+// forward's order.
+void scatter(const Taps& rows, const Taps& cols, const float* g, float* gx, std::int64_t planes,
+             std::int64_t H, std::int64_t W, std::int64_t oh, std::int64_t ow, std::int64_t lanes) {
+#pragma omp parallel for if (planes > 1)
+  for (std::int64_t p = 0; p < planes; ++p) {
+    const float* gi = g + p * oh * ow * lanes;
+    float* go = gx + p * H * W * lanes;
+    for (std::int64_t y = 0; y < oh; ++y) {
+      const float wy = rows.weight_high[y];
+      float* r0 = go + rows.low[y] * W * lanes;
+      float* r1 = go + rows.high[y] * W * lanes;
+      for (std::int64_t xx = 0; xx < ow; ++xx) {
+        const float wx = cols.weight_high[xx];
+        const std::int64_t c0 = cols.low[xx] * lanes, c1 = cols.high[xx] * lanes;
+        const float* v = gi + (y * ow + xx) * lanes;
+        for (std::int64_t l = 0; l < lanes; ++l) {
+          r0[c0 + l] += (1 - wy) * (1 - wx) * v[l];
+          r0[c1 + l] += (1 - wy) * wx * v[l];
+          r1[c0 + l] += wy * (1 - wx) * v[l];
+          r1[c1 + l] += wy * wx * v[l];
+        }
+      }
+    }
+  }
+}
+
 Tensor upsample(const Tensor& x, std::int64_t oh, std::int64_t ow, bool align_corners,
                 double scale_h, double scale_w) {
   profiler::Scope scope("upsample_bilinear2d");
@@ -48,24 +106,18 @@ Tensor upsample(const Tensor& x, std::int64_t oh, std::int64_t ow, bool align_co
   const std::int64_t planes = x.size(0) * x.size(1), H = x.size(2), W = x.size(3);
   auto rows = std::make_shared<Taps>(make_taps(H, oh, align_corners, scale_h));
   auto cols = std::make_shared<Taps>(make_taps(W, ow, align_corners, scale_w));
-  Tensor out = Tensor::empty({x.size(0), x.size(1), oh, ow});
-  const float* px = x.data();
-  float* po = out.data();
-#pragma omp parallel for if (planes > 1)
-  for (std::int64_t p = 0; p < planes; ++p) {
-    const float* in = px + p * H * W;
-    float* o = po + p * oh * ow;
-    for (std::int64_t y = 0; y < oh; ++y) {
-      const float wy = rows->weight_high[y];
-      const float* r0 = in + rows->low[y] * W;
-      const float* r1 = in + rows->high[y] * W;
-      for (std::int64_t xx = 0; xx < ow; ++xx) {
-        const float wx = cols->weight_high[xx];
-        const std::int64_t c0 = cols->low[xx], c1 = cols->high[xx];
-        o[y * ow + xx] =
-            (1 - wy) * ((1 - wx) * r0[c0] + wx * r0[c1]) + wy * ((1 - wx) * r1[c0] + wx * r1[c1]);
-      }
-    }
+  const Shape out_shape{x.size(0), x.size(1), oh, ow};
+  Tensor out;
+  const std::shared_ptr<const layout::Twin> twin = layout::twin_of(x);
+  if (twin != nullptr && twin->channel_block() > 0) {
+    const std::int64_t lanes = twin->channel_block();
+    const std::shared_ptr<layout::Twin> to = twin->like(out_shape);
+    gather(*rows, *cols, twin->values(), to->values(), x.size(0) * blocks(x.size(1), lanes), H, W,
+           oh, ow, lanes);
+    out = layout::deferred(out_shape, to);
+  } else {
+    out = Tensor::empty(out_shape);
+    gather(*rows, *cols, x.data(), out.data(), planes, H, W, oh, ow, 1);
   }
   if (op_trace::active()) {
     // ONNX's Resize to the output size maps coordinates by the size ratio; a scale factor whose
@@ -88,27 +140,17 @@ Tensor upsample(const Tensor& x, std::int64_t oh, std::int64_t ow, bool align_co
   return autograd::record(
       out, "upsample_bilinear2d", {x},
       [rows, cols, in_shape = x.shape(), planes, H, W, oh, ow](const Tensor& g, const auto&) {
-        Tensor gx = Tensor::zeros(in_shape);
-        const float* pg = g.data();
-        float* pgx = gx.data();
-#pragma omp parallel for if (planes > 1)
-        for (std::int64_t p = 0; p < planes; ++p) {
-          const float* gi = pg + p * oh * ow;
-          float* go = pgx + p * H * W;
-          for (std::int64_t y = 0; y < oh; ++y) {
-            const float wy = rows->weight_high[y];
-            float* r0 = go + rows->low[y] * W;
-            float* r1 = go + rows->high[y] * W;
-            for (std::int64_t xx = 0; xx < ow; ++xx) {
-              const float wx = cols->weight_high[xx], v = gi[y * ow + xx];
-              const std::int64_t c0 = cols->low[xx], c1 = cols->high[xx];
-              r0[c0] += (1 - wy) * (1 - wx) * v;
-              r0[c1] += (1 - wy) * wx * v;
-              r1[c0] += wy * (1 - wx) * v;
-              r1[c1] += wy * wx * v;
-            }
-          }
+        const std::shared_ptr<const layout::Twin> tg = layout::twin_of(g);
+        if (tg != nullptr && tg->channel_block() > 0) {
+          const std::int64_t lanes = tg->channel_block();
+          const std::shared_ptr<layout::Twin> gx = tg->like(in_shape);
+          std::fill(gx->values(), gx->values() + gx->floats(), 0.0f);
+          scatter(*rows, *cols, tg->values(), gx->values(),
+                  in_shape[0] * blocks(in_shape[1], lanes), H, W, oh, ow, lanes);
+          return std::vector<Tensor>{layout::deferred(in_shape, gx)};
         }
+        Tensor gx = Tensor::zeros(in_shape);
+        scatter(*rows, *cols, g.data(), gx.data(), planes, H, W, oh, ow, 1);
         return std::vector<Tensor>{gx};
       });
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "layout_twin.hpp"
 #include "vqgrasp/core/autograd.hpp"
 #include "vqgrasp/core/random.hpp"
 #include "vqgrasp/support/error.hpp"
@@ -108,10 +109,12 @@ std::int64_t Tensor::size(std::int64_t d) const {
 }
 
 float* Tensor::data() {
-  return checked().storage->data();
+  layout::materialise(checked());
+  return impl_->storage->data();
 }
 const float* Tensor::data() const {
-  return checked().storage->data();
+  layout::materialise(checked());
+  return impl_->storage->data();
 }
 
 float Tensor::item() const {

@@ -1,5 +1,5 @@
 set(VQG_CORE_TEST_SOURCES test_allocator.cpp test_tensor.cpp test_random.cpp test_autograd.cpp
-    test_gradcheck_ops.cpp test_conv_kernels.cpp test_profiler.cpp test_pytorch_parity.cpp)
+    test_gradcheck_ops.cpp test_conv_kernels.cpp test_layout_twin.cpp test_profiler.cpp test_pytorch_parity.cpp)
 if(VQG_WITH_ONEDNN)
   list(APPEND VQG_CORE_TEST_SOURCES test_conv_onednn.cpp test_conv_bf16.cpp)
 endif()

@@ -2,19 +2,24 @@
 // input, weight and bias gradients; conv2d's strides, paddings and dilations and
 // conv_transpose2d's output_padding), at one thread and at two; and conv2d / conv_transpose2d on
 // oneDNN against the own engine through the public ops and autograd; the blocked copies one pass
-// keeps for the next.
+// keeps for the next; activations passed from layer to layer in oneDNN's layout.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "conv_geometries.hpp"
 #include "core/conv_kernels.hpp"
+#include "core/layout_twin.hpp"
 #include "vqgrasp/core/conv.hpp"
 #include "vqgrasp/core/conv_engine.hpp"
+#include "vqgrasp/core/elementwise.hpp"
+#include "vqgrasp/core/pool.hpp"
 #include "vqgrasp/core/random.hpp"
+#include "vqgrasp/core/resize.hpp"
 #include "vqgrasp/core/shape_ops.hpp"
 #include "vqgrasp/support/threads.hpp"
 
@@ -336,6 +341,83 @@ TEST(ConvOneDnn, LayersOfFewOutputChannelsStayOnTheOwnKernels) {
         } else if (bf16) {
           EXPECT_NE(got.out, own.out) << where << ": bf16 on oneDNN";
         }
+      }
+    }
+  }
+  set_conv_engine(before);
+}
+
+namespace {
+struct Chain {
+  bool twinned = false;  // the activation between the layers was a twin
+  std::vector<float> out, x, weight1, bias1, weight2;
+};
+
+// Two conv2d layers joined by a ReLU and `between` (max pooling, resizing or nothing),
+// on oneDNN, forward and backward; with `through_plain` the activation is multiplied by 1 before
+// the second layer, which reads it plain.
+Chain run_chain(const Tensor& x, const Tensor& w1, const Tensor& b1, const Tensor& w2,
+                const std::function<Tensor(const Tensor&)>& between, bool through_plain) {
+  Tensor xl = x.clone().set_requires_grad(true), w1l = w1.clone().set_requires_grad(true),
+         b1l = b1.clone().set_requires_grad(true), w2l = w2.clone().set_requires_grad(true);
+  Tensor h = between(relu(conv2d(xl, w1l, b1l, Conv2dParams{1, 1, 1})));
+  Chain c;
+  c.twinned = layout::twin_of(h) != nullptr;
+  if (through_plain) h = mul(h, 1.0f);
+  const Tensor out = conv2d(h, w2l, Tensor(), Conv2dParams{1, 2, 2});
+  Generator gen(7);
+  out.backward(Tensor::uniform(out.shape(), -1.0f, 1.0f, gen));
+  c.out = out.to_vector();
+  c.x = xl.grad().to_vector();
+  c.weight1 = w1l.grad().to_vector();
+  c.bias1 = b1l.grad().to_vector();
+  c.weight2 = w2l.grad().to_vector();
+  return c;
+}
+}  // namespace
+
+// An activation passed from one oneDNN convolution through a ReLU, and a 2x2 max pooling or a
+// bilinear resize as GGCNN2's, a residual sum or a transposed convolution with bias as the
+// VQ-VAE's, to the next stays in oneDNN's layout (layout_twin.hpp), forward and backward: the same
+// bits as the same layers with the activation read plain before the second, in fp32 and in bf16.
+TEST(ConvOneDnn, ActivationsPassBetweenLayersInTheirPrimitivesLayout) {
+  const ConvEngine before = conv_engine();
+  set_conv_engine(ConvEngine::onednn);
+  Generator gen(35);
+  // 8 channels: half of a 16-channel block is padding, which must stay zero.
+  for (const std::int64_t channels : {16, 8}) {
+    const Tensor x = Tensor::uniform({2, channels, 15, 13}, -1.0f, 1.0f, gen);
+    const Tensor w1 = Tensor::uniform({channels, channels, 3, 3}, -0.3f, 0.3f, gen);
+    const Tensor b1 = Tensor::uniform({channels}, -0.3f, 0.3f, gen);
+    const Tensor w2 = Tensor::uniform({channels, channels, 3, 3}, -0.3f, 0.3f, gen);
+    const Tensor wt = Tensor::uniform({channels, channels, 3, 3}, -0.3f, 0.3f, gen);
+    const Tensor bt = Tensor::uniform({channels}, -0.3f, 0.3f, gen);
+    const std::vector<std::pair<std::string, std::function<Tensor(const Tensor&)>>> between = {
+        {"ReLU", [](const Tensor& t) { return t; }},
+        {"ReLU, max pool", [](const Tensor& t) { return max_pool2d(t); }},
+        {"ReLU, resize", [](const Tensor& t) { return upsample_bilinear2d(t, 2.0, true); }},
+        {"ReLU, residual sum", [](const Tensor& t) { return add(t, relu(t)); }},
+        {"ReLU, transposed with bias", [&](const Tensor& t) {
+           return conv_transpose2d(t, wt, bt, ConvTranspose2dParams{2, 1, 1, 1});
+         }}};
+    for (const bool bf16 : {false, true}) {
+      if (bf16 && !kernels::onednn::bf16_available()) continue;
+      const ConvPrecisionScope precision(bf16 ? ConvPrecision::bf16 : ConvPrecision::fp32);
+      for (const auto& [name, op] : between) {
+        const Chain twinned = run_chain(x, w1, b1, w2, op, false);
+        const Chain plain = run_chain(x, w1, b1, w2, op, true);
+        const std::string where =
+            std::to_string(channels) + " channels, " + name + (bf16 ? " in bf16" : " in fp32");
+        if (!twinned.twinned) {
+          set_conv_engine(before);
+          GTEST_SKIP() << "oneDNN runs these layers in the plain layout on this CPU: nothing to "
+                          "pass";
+        }
+        EXPECT_EQ(twinned.out, plain.out) << where;
+        EXPECT_EQ(twinned.x, plain.x) << where;
+        EXPECT_EQ(twinned.weight1, plain.weight1) << where;
+        EXPECT_EQ(twinned.bias1, plain.bias1) << where;
+        EXPECT_EQ(twinned.weight2, plain.weight2) << where;
       }
     }
   }
