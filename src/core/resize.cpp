@@ -42,56 +42,52 @@ std::int64_t blocks(std::int64_t channels, std::int64_t lanes) {
   return (channels + lanes - 1) / lanes;
 }
 
-// The forward over `planes` planes of H x W pixels of `lanes` values side by side (1: the plain
-// layout; more: a twin whose layout blocks channels, layout_twin.hpp), the same arithmetic for
-// each lane.
-void gather(const Taps& rows, const Taps& cols, const float* in, float* out, std::int64_t planes,
-            std::int64_t H, std::int64_t W, std::int64_t oh, std::int64_t ow, std::int64_t lanes) {
+// Calls f(o, a, b, c, d, wy, wx) for each output pixel of `planes` planes of H x W pixels of
+// `lanes` values side by side (1: the plain layout; more: a twin whose layout blocks channels,
+// layout_twin.hpp): o the offset of the output pixel's first lane, a, b, c, d those of its
+// source pixels (low row: low and high column, then the high row's), wy and wx the weights of
+// the high row and column. Planes run in parallel, pixels in order within one.
+template <typename F>
+void for_each_output(const Taps& rows, const Taps& cols, std::int64_t planes, std::int64_t H,
+                     std::int64_t W, std::int64_t oh, std::int64_t ow, std::int64_t lanes, F f) {
 #pragma omp parallel for if (planes > 1)
-  for (std::int64_t p = 0; p < planes; ++p) {
-    const float* plane = in + p * H * W * lanes;
-    float* o = out + p * oh * ow * lanes;
+  for (std::int64_t p = 0; p < planes; ++p)
     for (std::int64_t y = 0; y < oh; ++y) {
-      const float wy = rows.weight_high[y];
-      const float* r0 = plane + rows.low[y] * W * lanes;
-      const float* r1 = plane + rows.high[y] * W * lanes;
+      const std::int64_t r0 = (p * H + rows.low[y]) * W, r1 = (p * H + rows.high[y]) * W;
       for (std::int64_t xx = 0; xx < ow; ++xx) {
-        const float wx = cols.weight_high[xx];
-        const std::int64_t c0 = cols.low[xx] * lanes, c1 = cols.high[xx] * lanes;
-        float* to = o + (y * ow + xx) * lanes;
-        for (std::int64_t l = 0; l < lanes; ++l)
-          to[l] = (1 - wy) * ((1 - wx) * r0[c0 + l] + wx * r0[c1 + l]) +
-                  wy * ((1 - wx) * r1[c0 + l] + wx * r1[c1 + l]);
+        const std::int64_t c0 = cols.low[xx], c1 = cols.high[xx];
+        f(((p * oh + y) * ow + xx) * lanes, (r0 + c0) * lanes, (r0 + c1) * lanes, (r1 + c0) * lanes,
+          (r1 + c1) * lanes, rows.weight_high[y], cols.weight_high[xx]);
       }
     }
-  }
 }
 
-// The backward in the same layouts: each output's gradient added to its four taps, in the
-// forward's order.
+// The forward: each lane of each output pixel from its four taps.
+void gather(const Taps& rows, const Taps& cols, const float* in, float* out, std::int64_t planes,
+            std::int64_t H, std::int64_t W, std::int64_t oh, std::int64_t ow, std::int64_t lanes) {
+  for_each_output(rows, cols, planes, H, W, oh, ow, lanes,
+                  [&](std::int64_t o, std::int64_t a, std::int64_t b, std::int64_t c,
+                      std::int64_t d, float wy, float wx) {
+                    for (std::int64_t l = 0; l < lanes; ++l)
+                      out[o + l] = (1 - wy) * ((1 - wx) * in[a + l] + wx * in[b + l]) +
+                                   wy * ((1 - wx) * in[c + l] + wx * in[d + l]);
+                  });
+}
+
+// The backward: each output's gradient added to its four taps, in the forward's order.
 void scatter(const Taps& rows, const Taps& cols, const float* g, float* gx, std::int64_t planes,
              std::int64_t H, std::int64_t W, std::int64_t oh, std::int64_t ow, std::int64_t lanes) {
-#pragma omp parallel for if (planes > 1)
-  for (std::int64_t p = 0; p < planes; ++p) {
-    const float* gi = g + p * oh * ow * lanes;
-    float* go = gx + p * H * W * lanes;
-    for (std::int64_t y = 0; y < oh; ++y) {
-      const float wy = rows.weight_high[y];
-      float* r0 = go + rows.low[y] * W * lanes;
-      float* r1 = go + rows.high[y] * W * lanes;
-      for (std::int64_t xx = 0; xx < ow; ++xx) {
-        const float wx = cols.weight_high[xx];
-        const std::int64_t c0 = cols.low[xx] * lanes, c1 = cols.high[xx] * lanes;
-        const float* v = gi + (y * ow + xx) * lanes;
-        for (std::int64_t l = 0; l < lanes; ++l) {
-          r0[c0 + l] += (1 - wy) * (1 - wx) * v[l];
-          r0[c1 + l] += (1 - wy) * wx * v[l];
-          r1[c0 + l] += wy * (1 - wx) * v[l];
-          r1[c1 + l] += wy * wx * v[l];
-        }
-      }
-    }
-  }
+  for_each_output(rows, cols, planes, H, W, oh, ow, lanes,
+                  [&](std::int64_t o, std::int64_t a, std::int64_t b, std::int64_t c,
+                      std::int64_t d, float wy, float wx) {
+                    for (std::int64_t l = 0; l < lanes; ++l) {
+                      const float v = g[o + l];
+                      gx[a + l] += (1 - wy) * (1 - wx) * v;
+                      gx[b + l] += (1 - wy) * wx * v;
+                      gx[c + l] += wy * (1 - wx) * v;
+                      gx[d + l] += wy * wx * v;
+                    }
+                  });
 }
 
 Tensor upsample(const Tensor& x, std::int64_t oh, std::int64_t ow, bool align_corners,
