@@ -192,9 +192,8 @@ Tensor max_pool2d(const Tensor& x, const MaxPool2dOptions& options) {
   const bool tracked = autograd::any_requires_grad({x});
   auto winners = std::make_shared<std::vector<std::int64_t>>();
   if (k == 2 && s == 2 && d == 1 && p == 0) {
-    const Tensor out = max_pool_2x2_twin(x, Ho, Wo, tracked, *winners);
-    const std::int64_t lanes = out.defined() ? layout::twin_of(out)->channel_block() : 0;
-    if (out.defined()) {
+    if (const Tensor out = max_pool_2x2_twin(x, Ho, Wo, tracked, *winners); out.defined()) {
+      const std::int64_t lanes = layout::twin_of(out)->channel_block();
       trace_pool(x, out, k, s, p, d);
       return autograd::record(
           out, "max_pool2d", {x},
