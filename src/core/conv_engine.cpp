@@ -52,20 +52,25 @@ std::atomic<ConvPrecision>& current_precision() {
   return precision;
 }
 
-// The precision oneDNN runs a pass on `g` in, or nothing where the own kernels run it. Layers
-// with fewer than 8 channels on the columns side (the models' heads: GGCNN2's 1x1 16 -> 4 at
-// 300 px, GGCNN's 2x2 32 -> 4 at 301) stay on the own kernels: oneDNN pads the 4 channels to
-// its 16-channel blocks, and ran each of their passes at 0.46-0.66 of the own kernels' speed in
-// fp32 and 0.49-0.99 in bf16 (docs/performance.md).
-[[maybe_unused]] std::optional<ConvPrecision> on_onednn(const kernels::ConvGeometry& g) {
+// The precision oneDNN runs a pass on `g` in, or nothing where the own kernels run it. In fp32
+// the own kernels run the layers with fewer than 8 channels on the columns side (the grasp heads:
+// GGCNN2's 1x1 16 -> 4 at 300 px, GGCNN's 2x2 32 -> 4 at 301), whose passes oneDNN ran at
+// 0.46-0.66 of their speed, and the input gradients into fewer than 8 image channels (the
+// cascades' first grasp layer, 11x11 to 3 channels, at 0.46; the decoders' transposed forward to
+// 3): oneDNN pads such channels to its 16-channel blocks. In bf16 every pass runs on oneDNN: there
+// the heads read their input's twin as it is, and the steps measured faster so
+// (docs/performance.md).
+[[maybe_unused]] std::optional<ConvPrecision> on_onednn(const kernels::ConvGeometry& g,
+                                                        bool image_gradient) {
 #if VQG_WITH_ONEDNN
-  if (!kernels::onednn::applies(g) || g.column_channels < 8) return std::nullopt;
+  if (!kernels::onednn::applies(g)) return std::nullopt;
   const ConvPrecision precision = current_precision().load(std::memory_order_relaxed);
-  if (precision == ConvPrecision::bf16 ||
-      current().load(std::memory_order_relaxed) == ConvEngine::onednn)
-    return precision;
+  if (precision == ConvPrecision::bf16) return precision;
+  const bool few = g.column_channels < 8 || (image_gradient && g.image_channels < 8);
+  if (current().load(std::memory_order_relaxed) == ConvEngine::onednn && !few) return precision;
 #else
   (void)g;
+  (void)image_gradient;
 #endif
   return std::nullopt;
 }
@@ -133,7 +138,7 @@ Tensor forward(const ConvGeometry& g, const Tensor& image, const Tensor& weight,
                [[maybe_unused]] ConvCopies* copies) {
   const float* b = bias.defined() ? bias.data() : nullptr;
 #if VQG_WITH_ONEDNN
-  if (const auto precision = on_onednn(g))
+  if (const auto precision = on_onednn(g, false))
     return onednn::forward(g, image, weight.data(), b, *precision, copies);
 #endif
   Tensor columns = Tensor::empty({g.batch, g.column_channels, g.column_height, g.column_width});
@@ -145,7 +150,7 @@ Tensor backward_image(const ConvGeometry& g, const Tensor& column_grad, const Te
                       const Tensor& bias, [[maybe_unused]] ConvCopies* copies) {
   const float* b = bias.defined() ? bias.data() : nullptr;
 #if VQG_WITH_ONEDNN
-  if (const auto precision = on_onednn(g))
+  if (const auto precision = on_onednn(g, true))
     return onednn::backward_image(g, column_grad, weight.data(), b, *precision, copies);
 #endif
   Tensor image_grad = Tensor::empty({g.batch, g.image_channels, g.image_height, g.image_width});
@@ -159,7 +164,7 @@ Tensor backward_image(const ConvGeometry& g, const Tensor& column_grad, const Te
 void backward_weight(const ConvGeometry& g, const Tensor& image, const Tensor& column_grad,
                      float* weight_grad, float* bias_grad, [[maybe_unused]] ConvCopies* copies) {
 #if VQG_WITH_ONEDNN
-  const auto precision = on_onednn(g);
+  const auto precision = on_onednn(g, false);
   if (precision && weight_grad != nullptr)
     return onednn::backward_weight(g, image, column_grad, weight_grad, bias_grad, *precision,
                                    copies);

@@ -214,8 +214,8 @@ void expect_engines_agree(Op op, const Tensor& x, const Tensor& w, const Tensor&
 }
 }  // namespace
 
-// conv2d and conv_transpose2d on oneDNN against the own engine, with 8 channels on the columns
-// side (conv2d's output, conv_transpose2d's input; fewer are left to the own kernels,
+// conv2d and conv_transpose2d on oneDNN against the own engine, with 8 channels on every side
+// (so every pass runs on oneDNN: in fp32 a pass writing fewer is left to the own kernels,
 // conv_engine.cpp) and a non-square window, and with 16 channels and a square one, which oneDNN
 // runs in blocked layouts with the output gradient's copy shared by both backward passes (the
 // stride-1 conv2d's output has its input's shape, so a copy served for the wrong buffer would
@@ -234,8 +234,8 @@ TEST(ConvOneDnn, OpsAgreeWithTheOwnEngine) {
       expect_engines_agree(
           [p](const Tensor& a, const Tensor& wt, const Tensor& bs) { return conv2d(a, wt, bs, p); },
           x, w, b, size + "conv2d stride " + std::to_string(p.stride));
-    const Tensor wt = Tensor::uniform({channels, 6, 4, window_width}, -1.0f, 1.0f, gen);
-    const Tensor bt = Tensor::uniform({6}, -1.0f, 1.0f, gen);
+    const Tensor wt = Tensor::uniform({channels, 8, 4, window_width}, -1.0f, 1.0f, gen);
+    const Tensor bt = Tensor::uniform({8}, -1.0f, 1.0f, gen);
     // The last: an output_padding oneDNN cannot describe, left to the own kernels.
     for (const ConvTranspose2dParams p :
          {ConvTranspose2dParams{2, 1, 1, 1}, ConvTranspose2dParams{3, 2, 2, 2},
@@ -313,36 +313,61 @@ TEST(ConvOneDnn, Bf16OpsGiveTheBitsOfTheirPassesCalledAlone) {
   set_num_threads(0);
 }
 
-// A layer with fewer than 8 output channels (a grasp head) runs on the own kernels whatever the
-// engine and precision: the same bits as the own engine in fp32; one of 8 channels does not.
-TEST(ConvOneDnn, LayersOfFewOutputChannelsStayOnTheOwnKernels) {
+// In fp32 the own kernels run, whatever the engine, every pass of a layer with fewer than 8
+// output channels (a grasp head) and the input gradient into fewer than 8 channels (of a layer
+// reading the 3-channel image; a transposed convolution's forward to 3): the own engine's bits,
+// where 8 channels run on oneDNN. In bf16 every pass runs on oneDNN.
+TEST(ConvOneDnn, FewChannelPassesStayOnTheOwnKernelsInFp32) {
   const ConvEngine before = conv_engine();
   Generator gen(34);
-  const Tensor x = Tensor::uniform({2, 16, 13, 11}, -1.0f, 1.0f, gen);
-  const Tensor b = Tensor::uniform({8}, -1.0f, 1.0f, gen);
-  const auto head = [](const Tensor& a, const Tensor& wt, const Tensor& bs) {
-    return conv2d(a, wt, bs);
-  };
-  for (std::int64_t outputs : {4, 8}) {
-    const Tensor w = Tensor::uniform({outputs, 16, 1, 1}, -1.0f, 1.0f, gen);
-    const Tensor bias = narrow(b, 0, 0, outputs);
-    const Gradients own = run(ConvEngine::own, head, x, w, bias, true);
-    for (const bool bf16 : {false, true}) {
-      if (bf16 && !kernels::onednn::bf16_available()) continue;
-      const ConvPrecisionScope precision(bf16 ? ConvPrecision::bf16 : ConvPrecision::fp32);
-      for (const ConvEngine engine : {ConvEngine::onednn, ConvEngine::own}) {
-        const Gradients got = run(engine, head, x, w, bias, true);
-        const std::string where = std::to_string(outputs) + " outputs" + (bf16 ? " in bf16" : "");
-        if (outputs < 8) {
-          EXPECT_EQ(got.out, own.out) << where;
-          EXPECT_EQ(got.x, own.x) << where;
-          EXPECT_EQ(got.weight, own.weight) << where;
-          EXPECT_EQ(got.bias, own.bias) << where;
-        } else if (bf16) {
-          EXPECT_NE(got.out, own.out) << where << ": bf16 on oneDNN";
-        }
-      }
+  const auto layer = [&](std::int64_t inputs, std::int64_t outputs, bool transposed) {
+    const Tensor x = Tensor::uniform({2, inputs, 13, 11}, -1.0f, 1.0f, gen);
+    const Tensor w = transposed ? Tensor::uniform({inputs, outputs, 4, 4}, -1.0f, 1.0f, gen)
+                                : Tensor::uniform({outputs, inputs, 3, 3}, -1.0f, 1.0f, gen);
+    const Tensor b = Tensor::uniform({outputs}, -1.0f, 1.0f, gen);
+    const auto op = [transposed](const Tensor& a, const Tensor& wt, const Tensor& bs) {
+      return transposed ? conv_transpose2d(a, wt, bs, ConvTranspose2dParams{2, 1, 0, 1})
+                        : conv2d(a, wt, bs, Conv2dParams{1, 1, 1});
+    };
+    const std::string what = std::to_string(inputs) + " -> " + std::to_string(outputs) +
+                             (transposed ? " transposed" : "");
+    const Gradients own = run(ConvEngine::own, op, x, w, b, true);
+    const Gradients onednn = run(ConvEngine::onednn, op, x, w, b, true);
+    if (kernels::onednn::bf16_available()) {
+      const ConvPrecisionScope precision(ConvPrecision::bf16);
+      const Gradients bf16 = run(ConvEngine::own, op, x, w, b, true);
+      EXPECT_NE(bf16.out, own.out) << what << ": in bf16";
+      EXPECT_NE(bf16.x, own.x) << what << ": in bf16";
+      EXPECT_NE(bf16.weight, own.weight) << what << ": in bf16";
     }
+    return std::make_pair(own, onednn);
+  };
+  {  // a head (3x3 16 -> 4): every pass own; 8 outputs on oneDNN
+    const auto [own, onednn] = layer(16, 4, false);
+    EXPECT_EQ(onednn.out, own.out);
+    EXPECT_EQ(onednn.x, own.x);
+    EXPECT_EQ(onednn.weight, own.weight);
+    EXPECT_EQ(onednn.bias, own.bias);
+    const auto [own8, onednn8] = layer(16, 8, false);
+    EXPECT_NE(onednn8.out, own8.out) << "16 -> 8 on oneDNN";
+    EXPECT_NE(onednn8.x, own8.x) << "16 -> 8 on oneDNN";
+    EXPECT_NE(onednn8.weight, own8.weight) << "16 -> 8 on oneDNN";
+  }
+  {  // reading 3 channels: the input gradient own, the other passes on oneDNN; reading 8, all
+    const auto [own, onednn] = layer(3, 16, false);
+    EXPECT_EQ(onednn.x, own.x);
+    EXPECT_NE(onednn.out, own.out) << "the forward from 3 channels on oneDNN";
+    EXPECT_NE(onednn.weight, own.weight) << "the weight gradient from 3 channels on oneDNN";
+    const auto [own8, onednn8] = layer(8, 16, false);
+    EXPECT_NE(onednn8.x, own8.x) << "the input gradient to 8 channels on oneDNN";
+  }
+  {  // transposed to 3 channels: the forward (an input gradient's pass) own, its input gradient
+     // (a forward) on oneDNN; to 8, the forward too
+    const auto [own, onednn] = layer(16, 3, true);
+    EXPECT_EQ(onednn.out, own.out);
+    EXPECT_NE(onednn.x, own.x) << "the transposed input gradient (a forward) on oneDNN";
+    const auto [own8, onednn8] = layer(16, 8, true);
+    EXPECT_NE(onednn8.out, own8.out) << "the transposed forward to 8 channels on oneDNN";
   }
   set_conv_engine(before);
 }

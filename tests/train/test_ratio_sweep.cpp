@@ -194,7 +194,7 @@ TEST_F(CrossValidatedSweep, ScoresEveryImageOncePerCellAndPairsThem) {
   }
 
   // The report: a pooled row per model, the paired row, the per-fold table.
-  write_sweep_report(out, result, options, {"synthetic", "kfold:2", 8, 10, 2});
+  write_sweep_report(out, result, options, {"synthetic", "kfold:2", 8, 10, 2, std::nullopt});
   std::ifstream in(out / "table1.md");
   const std::string md(std::istreambuf_iterator<char>(in), {});
   EXPECT_NE(md.find("2-fold cross-validation"), std::string::npos) << md;
@@ -365,9 +365,7 @@ TEST_F(CrossValidatedSweep, ImageWiseFoldsWithSnapshotsScoredOutOfDomain) {
               static_cast<long>(c.snapshots[0].successes) - static_cast<long>(gain.only_second));
     EXPECT_EQ(c.best_against_last.images, dataset.size());
   }
-  SweepContext context{"synthetic", "kfold:2:5", 5, 10, 2};
-  context.fold_seed = 5;
-  write_sweep_report(out, result, options, context);
+  write_sweep_report(out, result, options, {"synthetic", "kfold:2:5", 5, 10, 2, 5});
   std::ifstream md_in(out / "table1.md");
   const std::string md(std::istreambuf_iterator<char>(md_in), {});
   EXPECT_NE(md.find("shuffled with seed 5"), std::string::npos) << md;

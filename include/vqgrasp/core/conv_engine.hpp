@@ -14,9 +14,10 @@ enum class ConvEngine { own, onednn };
 /// "onednn"), else own. The own kernels are the default because their sums do not depend on the
 /// thread count (a run gives the same bits on 1 and 2 threads, ThreadCounts in tests/train);
 /// oneDNN's do, and its speed and accuracy on every model's training are still being measured
-/// (issue 41, docs/performance.md). On oneDNN, layers with fewer than 8 output channels (conv2d's;
-/// conv_transpose2d's input channels), such as the grasp heads, still run on the own kernels,
-/// which measured faster there.
+/// (issue 41, docs/performance.md). On oneDNN in fp32, the layers with fewer than 8 output
+/// channels (conv2d's; conv_transpose2d's input channels), such as the grasp heads, and the input
+/// gradients into fewer than 8 channels (of a layer reading an image; a transposed convolution's
+/// forward to one) still run on the own kernels, which measured faster there.
 ConvEngine conv_engine();
 
 /// Sets the engine for the whole process; ValueError for oneDNN in a build without it.
@@ -26,9 +27,8 @@ void set_conv_engine(ConvEngine engine);
 /// weights and the output gradient rounded to bfloat16 (8 significant bits) and accumulate and
 /// write the output, the input and weight gradients and the bias in float32; the tensors, and so
 /// the master weights, optimiser state, losses and checkpoints, stay float32. bf16 runs on oneDNN
-/// whatever the engine (the own kernels are float32 only); a geometry oneDNN cannot describe, and
-/// a layer the own kernels run faster (fewer than 8 output channels, see conv_engine()), stays on
-/// the own kernels in float32.
+/// whatever the engine (the own kernels are float32 only), every pass of every layer, the heads
+/// included; only a geometry oneDNN cannot describe stays on the own kernels, in float32.
 enum class ConvPrecision { fp32, bf16 };
 
 /// "fp32" or "bf16".
