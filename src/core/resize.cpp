@@ -5,12 +5,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "layout_twin.hpp"
 #include "vqgrasp/core/autograd.hpp"
 #include "vqgrasp/core/op_trace.hpp"
 #include "vqgrasp/core/profiler.hpp"
+#include "vqgrasp/support/config.hpp"
 #include "vqgrasp/support/error.hpp"
+
+// A sanitizer's instrumentation keeps clang from vectorising the lanes' loops below, which it
+// then warns of; they compute the same either way.
+#if defined(__clang__) && VQG_SANITIZED
+#pragma clang diagnostic ignored "-Wpass-failed"
+#endif
 
 namespace vqgrasp {
 namespace {
@@ -62,32 +70,49 @@ void for_each_output(const Taps& rows, const Taps& cols, std::int64_t planes, st
     }
 }
 
+// Calls f with the lanes of a pixel: as a compile-time count where a twin's layout blocks
+// channels by 16 or 8, so that the loops over them vectorise (the lanes never touch one another,
+// and each lane's sums keep their order: the same bits), else as it is.
+template <typename F>
+void with_lanes(std::int64_t lanes, F f) {
+  if (lanes == 16) return f(std::integral_constant<std::int64_t, 16>{});
+  if (lanes == 8) return f(std::integral_constant<std::int64_t, 8>{});
+  f(lanes);
+}
+
 // The forward: each lane of each output pixel from its four taps.
 void gather(const Taps& rows, const Taps& cols, const float* in, float* out, std::int64_t planes,
             std::int64_t H, std::int64_t W, std::int64_t oh, std::int64_t ow, std::int64_t lanes) {
-  for_each_output(rows, cols, planes, H, W, oh, ow, lanes,
-                  [&](std::int64_t o, std::int64_t a, std::int64_t b, std::int64_t c,
-                      std::int64_t d, float wy, float wx) {
-                    for (std::int64_t l = 0; l < lanes; ++l)
-                      out[o + l] = (1 - wy) * ((1 - wx) * in[a + l] + wx * in[b + l]) +
-                                   wy * ((1 - wx) * in[c + l] + wx * in[d + l]);
-                  });
+  with_lanes(lanes, [&](auto n) {
+    for_each_output(rows, cols, planes, H, W, oh, ow, n,
+                    [&](std::int64_t o, std::int64_t a, std::int64_t b, std::int64_t c,
+                        std::int64_t d, float wy, float wx) {
+#pragma omp simd
+                      for (std::int64_t l = 0; l < n; ++l)
+                        out[o + l] = (1 - wy) * ((1 - wx) * in[a + l] + wx * in[b + l]) +
+                                     wy * ((1 - wx) * in[c + l] + wx * in[d + l]);
+                    });
+  });
 }
 
-// The backward: each output's gradient added to its four taps, in the forward's order.
+// The backward: each output's gradient added to its four taps, in the forward's order (two taps
+// are one pixel at an edge: its lanes then take both additions in turn).
 void scatter(const Taps& rows, const Taps& cols, const float* g, float* gx, std::int64_t planes,
              std::int64_t H, std::int64_t W, std::int64_t oh, std::int64_t ow, std::int64_t lanes) {
-  for_each_output(rows, cols, planes, H, W, oh, ow, lanes,
-                  [&](std::int64_t o, std::int64_t a, std::int64_t b, std::int64_t c,
-                      std::int64_t d, float wy, float wx) {
-                    for (std::int64_t l = 0; l < lanes; ++l) {
-                      const float v = g[o + l];
-                      gx[a + l] += (1 - wy) * (1 - wx) * v;
-                      gx[b + l] += (1 - wy) * wx * v;
-                      gx[c + l] += wy * (1 - wx) * v;
-                      gx[d + l] += wy * wx * v;
-                    }
-                  });
+  with_lanes(lanes, [&](auto n) {
+    for_each_output(rows, cols, planes, H, W, oh, ow, n,
+                    [&](std::int64_t o, std::int64_t a, std::int64_t b, std::int64_t c,
+                        std::int64_t d, float wy, float wx) {
+#pragma omp simd
+                      for (std::int64_t l = 0; l < n; ++l) {
+                        const float v = g[o + l];
+                        gx[a + l] += (1 - wy) * (1 - wx) * v;
+                        gx[b + l] += (1 - wy) * wx * v;
+                        gx[c + l] += wy * (1 - wx) * v;
+                        gx[d + l] += wy * wx * v;
+                      }
+                    });
+  });
 }
 
 Tensor upsample(const Tensor& x, std::int64_t oh, std::int64_t ow, bool align_corners,
