@@ -215,11 +215,11 @@ void expect_engines_agree(Op op, const Tensor& x, const Tensor& w, const Tensor&
 }  // namespace
 
 // conv2d and conv_transpose2d on oneDNN against the own engine, with 8 channels on every side
-// (so every pass runs on oneDNN: in fp32 a pass writing fewer is left to the own kernels,
-// conv_engine.cpp) and a non-square window, and with 16 channels and a square one, which oneDNN
-// runs in blocked layouts with the output gradient's copy shared by both backward passes (the
-// stride-1 conv2d's output has its input's shape, so a copy served for the wrong buffer would
-// still fit).
+// (so every pass runs on oneDNN: in fp32 fewer output channels, or an input gradient into fewer
+// channels, are left to the own kernels, conv_engine.cpp) and a non-square window, and with 16
+// channels and a square one, which oneDNN runs in blocked layouts with the output gradient's
+// copy shared by both backward passes (the stride-1 conv2d's output has its input's shape, so a
+// copy served for the wrong buffer would still fit).
 TEST(ConvOneDnn, OpsAgreeWithTheOwnEngine) {
   const ConvEngine before = conv_engine();
   Generator gen(31);
