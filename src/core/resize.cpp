@@ -50,26 +50,6 @@ std::int64_t blocks(std::int64_t channels, std::int64_t lanes) {
   return (channels + lanes - 1) / lanes;
 }
 
-// Calls f(o, a, b, c, d, wy, wx) for each output pixel of `planes` planes of H x W pixels of
-// `lanes` values side by side (1: the plain layout; more: a twin whose layout blocks channels,
-// layout_twin.hpp): o the offset of the output pixel's first lane, a, b, c, d those of its
-// source pixels (low row: low and high column, then the high row's), wy and wx the weights of
-// the high row and column. Planes run in parallel, pixels in order within one.
-template <typename F>
-void for_each_output(const Taps& rows, const Taps& cols, std::int64_t planes, std::int64_t H,
-                     std::int64_t W, std::int64_t oh, std::int64_t ow, std::int64_t lanes, F f) {
-#pragma omp parallel for if (planes > 1)
-  for (std::int64_t p = 0; p < planes; ++p)
-    for (std::int64_t y = 0; y < oh; ++y) {
-      const std::int64_t r0 = (p * H + rows.low[y]) * W, r1 = (p * H + rows.high[y]) * W;
-      for (std::int64_t xx = 0; xx < ow; ++xx) {
-        const std::int64_t c0 = cols.low[xx], c1 = cols.high[xx];
-        f(((p * oh + y) * ow + xx) * lanes, (r0 + c0) * lanes, (r0 + c1) * lanes, (r1 + c0) * lanes,
-          (r1 + c1) * lanes, rows.weight_high[y], cols.weight_high[xx]);
-      }
-    }
-}
-
 // Calls f with the lanes of a pixel: as a compile-time count where a twin's layout blocks
 // channels by 16 or 8, so that the loops over them vectorise (the lanes never touch one another,
 // and each lane's sums keep their order: the same bits), else as it is.
@@ -80,39 +60,58 @@ void with_lanes(std::int64_t lanes, F f) {
   f(lanes);
 }
 
+// Calls f(o, a, b, c, d, wy, wx, n) for each output pixel of `planes` planes of H x W pixels of
+// `lanes` values side by side (1: the plain layout; more: a twin whose layout blocks channels,
+// layout_twin.hpp): o the offset of the output pixel's first lane, a, b, c, d those of its
+// source pixels (low row: low and high column, then the high row's), wy and wx the weights of
+// the high row and column, n the lanes (with_lanes). Planes run in parallel, pixels in order
+// within one.
+template <typename F>
+void for_each_output(const Taps& rows, const Taps& cols, std::int64_t planes, std::int64_t H,
+                     std::int64_t W, std::int64_t oh, std::int64_t ow, std::int64_t lanes, F f) {
+  with_lanes(lanes, [&](auto n) {
+#pragma omp parallel for if (planes > 1)
+    for (std::int64_t p = 0; p < planes; ++p)
+      for (std::int64_t y = 0; y < oh; ++y) {
+        const std::int64_t r0 = (p * H + rows.low[y]) * W, r1 = (p * H + rows.high[y]) * W;
+        for (std::int64_t xx = 0; xx < ow; ++xx) {
+          const std::int64_t c0 = cols.low[xx], c1 = cols.high[xx];
+          f(((p * oh + y) * ow + xx) * n, (r0 + c0) * n, (r0 + c1) * n, (r1 + c0) * n,
+            (r1 + c1) * n, rows.weight_high[y], cols.weight_high[xx], n);
+        }
+      }
+  });
+}
+
 // The forward: each lane of each output pixel from its four taps.
 void gather(const Taps& rows, const Taps& cols, const float* in, float* out, std::int64_t planes,
             std::int64_t H, std::int64_t W, std::int64_t oh, std::int64_t ow, std::int64_t lanes) {
-  with_lanes(lanes, [&](auto n) {
-    for_each_output(rows, cols, planes, H, W, oh, ow, n,
-                    [&](std::int64_t o, std::int64_t a, std::int64_t b, std::int64_t c,
-                        std::int64_t d, float wy, float wx) {
+  for_each_output(rows, cols, planes, H, W, oh, ow, lanes,
+                  [&](std::int64_t o, std::int64_t a, std::int64_t b, std::int64_t c,
+                      std::int64_t d, float wy, float wx, auto n) {
 #pragma omp simd
-                      for (std::int64_t l = 0; l < n; ++l)
-                        out[o + l] = (1 - wy) * ((1 - wx) * in[a + l] + wx * in[b + l]) +
-                                     wy * ((1 - wx) * in[c + l] + wx * in[d + l]);
-                    });
-  });
+                    for (std::int64_t l = 0; l < n; ++l)
+                      out[o + l] = (1 - wy) * ((1 - wx) * in[a + l] + wx * in[b + l]) +
+                                   wy * ((1 - wx) * in[c + l] + wx * in[d + l]);
+                  });
 }
 
 // The backward: each output's gradient added to its four taps, in the forward's order (two taps
 // are one pixel at an edge: its lanes then take both additions in turn).
 void scatter(const Taps& rows, const Taps& cols, const float* g, float* gx, std::int64_t planes,
              std::int64_t H, std::int64_t W, std::int64_t oh, std::int64_t ow, std::int64_t lanes) {
-  with_lanes(lanes, [&](auto n) {
-    for_each_output(rows, cols, planes, H, W, oh, ow, n,
-                    [&](std::int64_t o, std::int64_t a, std::int64_t b, std::int64_t c,
-                        std::int64_t d, float wy, float wx) {
+  for_each_output(rows, cols, planes, H, W, oh, ow, lanes,
+                  [&](std::int64_t o, std::int64_t a, std::int64_t b, std::int64_t c,
+                      std::int64_t d, float wy, float wx, auto n) {
 #pragma omp simd
-                      for (std::int64_t l = 0; l < n; ++l) {
-                        const float v = g[o + l];
-                        gx[a + l] += (1 - wy) * (1 - wx) * v;
-                        gx[b + l] += (1 - wy) * wx * v;
-                        gx[c + l] += wy * (1 - wx) * v;
-                        gx[d + l] += wy * wx * v;
-                      }
-                    });
-  });
+                    for (std::int64_t l = 0; l < n; ++l) {
+                      const float v = g[o + l];
+                      gx[a + l] += (1 - wy) * (1 - wx) * v;
+                      gx[b + l] += (1 - wy) * wx * v;
+                      gx[c + l] += wy * (1 - wx) * v;
+                      gx[d + l] += wy * wx * v;
+                    }
+                  });
 }
 
 Tensor upsample(const Tensor& x, std::int64_t oh, std::int64_t ow, bool align_corners,
